@@ -1,0 +1,95 @@
+"""The integrals behind the table, each one estimated over the same visible normals.
+
+For a view direction at ``NoV = mu`` and GGX width ``alpha = roughness**2``, every
+quantity here is an integral of the single-scattering BRDF ``f`` times ``N.L`` over the
+hemisphere, estimated with visible-normal sampling (Heitz 2018): with ``H ~ D_V(H)``
+and ``L = reflect(V, H)``, ``f(V, L) N.L / pdf(L) = G2(V, L) / G1(V)`` for F = 1.
+The sample points are a Hammersley set (deterministic, low discrepancy).
+"""
+
+import numpy as np
+
+from .microfacet import G1, G2_height_correlated, fresnel_dielectric, schlick_weight
+
+
+def hammersley(count):
+    """Hammersley points ((i + 0.5) / n, radical inverse of i in base 2)."""
+    i = np.arange(count, dtype=np.uint64)
+    b = i.copy()
+    b = ((b & 0x55555555) << 1) | ((b & 0xAAAAAAAA) >> 1)
+    b = ((b & 0x33333333) << 2) | ((b & 0xCCCCCCCC) >> 2)
+    b = ((b & 0x0F0F0F0F) << 4) | ((b & 0xF0F0F0F0) >> 4)
+    b = ((b & 0x00FF00FF) << 8) | ((b & 0xFF00FF00) >> 8)
+    b = ((b & 0x0000FFFF) << 16) | ((b & 0xFFFF0000) >> 16)
+    return (i.astype(np.float64) + 0.5) / count, b.astype(np.float64) / 2.0**32
+
+
+# Roughness below this is treated as this: the VNDF frame degenerates at alpha = 0,
+# and at alpha = 1e-8 the lobe is a mirror to float precision.
+ALPHA_MIN = 1e-8
+
+
+class _Lobe:
+    """Visible-normal samples of one lobe: for each (mu, roughness) pair, ``count`` values
+    of V.H, N.L and the F = 1 weight ``G2 / G1(V)`` (zero where L is below the horizon)."""
+
+    def __init__(self, NoV, roughness, count):
+        NoV = np.asarray(NoV, dtype=np.float64).reshape(-1, 1)
+        alpha = np.maximum(np.asarray(roughness, dtype=np.float64).reshape(-1, 1) ** 2, ALPHA_MIN)
+        u1, u2 = hammersley(count)
+        # V = (sin, 0, cos): Heitz 2018 listing 1, written out for a view in the x-z plane.
+        sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
+        norm = np.sqrt((alpha * sin_v) ** 2 + NoV * NoV)
+        vx, vz = alpha * sin_v / norm, NoV / norm
+        r = np.sqrt(u1)
+        t1 = r * np.cos(2.0 * np.pi * u2)
+        t2 = r * np.sin(2.0 * np.pi * u2)
+        s = 0.5 * (1.0 + vz)
+        t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
+        t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
+        # Nh = t1 T1 + t2 T2 + t3 Vh with T1 = (0, 1, 0), T2 = Vh x T1 = (-vz, 0, vx).
+        hx = alpha * (t3 * vx - t2 * vz)
+        hy = alpha * t1
+        hz = np.maximum(t2 * vx + t3 * vz, 0.0)
+        inv = 1.0 / np.sqrt(hx * hx + hy * hy + hz * hz)
+        hx, hz = hx * inv, hz * inv
+        self.VoH = np.clip(sin_v * hx + NoV * hz, 0.0, 1.0)
+        self.NoL = 2.0 * self.VoH * hz - NoV
+        above = self.NoL > 0.0
+        NoL = np.where(above, self.NoL, 1.0)
+        self.alpha, self.NoV, self.above, self.NoL_safe = alpha, NoV, above, NoL
+        self.weight = np.where(above, G2_height_correlated(NoV, NoL, alpha) / G1(NoV, alpha), 0.0)
+
+    def mean(self, integrand):
+        return np.mean(integrand, axis=-1)
+
+
+# A(mu, r) = integral f/F (1 - Fc) N.L dL,  B(mu, r) = integral f/F Fc N.L dL,
+# Fc = (1 - V.H)^5, so that the Schlick lobe's albedo is F0 A + F90 B (Karis 2013).
+def schlick_moments(lobe):
+    Fc = schlick_weight(lobe.VoH)
+    return lobe.mean(lobe.weight * (1.0 - Fc)), lobe.mean(lobe.weight * Fc)
+
+
+# E_eevee(mu, r) = integral D G1(V) G1(L) / (4 N.V) dL: the albedo EEVEE's split-sum
+# table gives a glossy closure, with separable (uncorrelated) Smith masking. Under VNDF
+# sampling its weight is G1(L). Measured against EEVEE renders in tests/test_eevee_albedo.py.
+def eevee_albedo(lobe):
+    return lobe.mean(np.where(lobe.above, G1(lobe.NoL_safe, lobe.alpha), 0.0))
+
+
+# D(mu, r, eta) = integral f/F F_dielectric(V.H, eta) N.L dL: the albedo of a dielectric
+# specular lobe with the real Fresnel term (Walter et al. 2007 eq. 22), as Cycles uses.
+def dielectric_albedo(lobe, eta):
+    return lobe.mean(lobe.weight * fresnel_dielectric(lobe.VoH, eta))
+
+
+# Eavg(r) = 2 integral_0^1 E(mu) mu dmu (Kulla & Conty 2017, slide 18), by Gauss-Legendre.
+def average_albedo(roughness, count, nodes=32):
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    mu, w = 0.5 * (x + 1.0), 0.5 * w
+    r = np.asarray(roughness, dtype=np.float64).reshape(-1)
+    lobe = _Lobe(np.tile(mu, r.size), np.repeat(r, nodes), count)
+    A, B = schlick_moments(lobe)
+    E = (A + B).reshape(r.size, nodes)
+    return 2.0 * np.sum(E * mu * w, axis=-1)

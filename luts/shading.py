@@ -1,0 +1,73 @@
+"""What the node group computes, in numpy: the energy-compensated albedos of a Principled-
+style material, and the glossy colour EEVEE's closure receives. Tests predict rendered
+pixels with these; the node group builds the same expressions out of shader nodes.
+
+Each function takes arrays that broadcast against each other; colours are (..., 3).
+"""
+
+import numpy as np
+
+from .table import NOV_MIN, f0_of_ior
+
+E_MIN = 0.05  # the node floors table albedos here before dividing
+F0_MAX = 0.99
+
+
+def compensation_factor(table, Favg, NoV, roughness, compensation=1.0, variant="KULLA_CONTY"):
+    """1 + c Fms (1/E - 1), Fms = Favg Eavg / (1 - Favg (1 - Eavg)) (Kulla & Conty 2017).
+    The article's fast variant passes F0 as ``Favg`` and uses it for Fms directly."""
+    E = np.maximum(table.ess(NoV, roughness), E_MIN)[..., None]
+    k = compensation * (1.0 / E - 1.0)
+    if variant == "ARTICLE":
+        return 1.0 + Favg * k
+    Eavg = table.eavg(roughness)[..., None]
+    return 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * k
+
+
+def metal_albedo(table, base_color, NoV, roughness, compensation=1.0, variant="KULLA_CONTY"):
+    """Schlick metal, F0 = base colour: (F0 A + B) x compensation, Favg = F0 + (1 - F0)/21."""
+    F0 = np.maximum(base_color, 0.0)
+    A, B = table.moments(NoV, roughness)
+    single = F0 * A[..., None] + B[..., None]
+    Favg = F0 if variant == "ARTICLE" else F0 * 20.0 / 21.0 + 1.0 / 21.0
+    return single * compensation_factor(table, Favg, NoV, roughness, compensation, variant)
+
+
+def dielectric_f0(ior, specular_level=0.5):
+    return np.minimum(f0_of_ior(ior) * 2.0 * np.maximum(specular_level, 0.0), F0_MAX)
+
+
+def dielectric_albedo(table, ior, NoV, roughness, tint=(1.0, 1.0, 1.0), specular_level=0.5,
+                      compensation=1.0, variant="KULLA_CONTY"):
+    """Real dielectric Fresnel tinted at normal incidence, F = mix(F0 tint, 1, s):
+    albedo E (F0 tint (1 - s) + s) x compensation, Favg from Kulla & Conty's fit."""
+    F0 = dielectric_f0(ior, specular_level)
+    eta_table = (1.0 + np.sqrt(F0)) / (1.0 - np.sqrt(F0))
+    s = table.dielectric_s(NoV, roughness, eta_table)[..., None]
+    E = np.maximum(table.ess(NoV, roughness), E_MIN)[..., None]
+    F0_tint = np.asarray(F0)[..., None] * np.maximum(tint, 0.0)
+    single = E * (F0_tint * (1.0 - s) + s)
+    Fss = (eta_table - 1.0) / (4.08567 + 1.00071 * eta_table)
+    s_avg = np.clip((Fss - F0) / (1.0 - F0), 0.0, 1.0)[..., None]
+    Favg = F0_tint if variant == "ARTICLE" else F0_tint * (1.0 - s_avg) + s_avg
+    return single * compensation_factor(table, Favg, NoV, roughness, compensation, variant)
+
+
+def principled(table, NoV, base_color, metallic, roughness, ior=1.5, specular_level=0.5,
+               specular_tint=(1.0, 1.0, 1.0), compensation=1.0, variant="KULLA_CONTY"):
+    """Furnace albedo (uniform white world, no coat) and what the EEVEE closures receive.
+
+    Returns (total, glossy colour, diffuse colour); EEVEE's glossy closure multiplies its
+    colour by E_eevee, so total = glossy colour x E_eevee + diffuse colour.
+    """
+    NoV = np.clip(NoV, NOV_MIN, 1.0)
+    roughness = np.clip(roughness, 0.0, 1.0)
+    metallic = np.clip(metallic, 0.0, 1.0)[..., None] if np.ndim(metallic) else np.clip(metallic, 0, 1)
+    base_color = np.maximum(base_color, 0.0)
+    metal = metal_albedo(table, base_color, NoV, roughness, compensation, variant)
+    dielectric = dielectric_albedo(table, ior, NoV, roughness, specular_tint, specular_level,
+                                   compensation, variant)
+    specular = dielectric * (1.0 - metallic) + metal * metallic
+    diffuse = base_color * np.clip(1.0 - dielectric.max(axis=-1, keepdims=True), 0.0, 1.0) * (1.0 - metallic)
+    E_eevee = np.maximum(table.eevee_albedo(NoV, roughness), E_MIN)[..., None]
+    return specular + diffuse, specular / E_eevee, diffuse

@@ -1,0 +1,222 @@
+"""The Ess table: layout, baking, EXR storage, and lookups exactly as the node does them.
+
+Layout (one RGBA float image, rows listed bottom first as Blender stores them):
+
+    columns  u: x = (sqrt(NoV) - sqrt(NOV_MIN)) / (1 - sqrt(NOV_MIN)), grid nodes on x = 0 and 1
+    rows     v: block b occupies rows [b * R, (b + 1) * R), y = sqrt(roughness), nodes on 0 and 1
+    block 0           R = A, G = B (Schlick split-sum moments), B = E_eevee, A = Eavg(roughness)
+    block 1 + k       R = s(z_k), G = s(z_k+1): dielectric Fresnel of IOR at z_k = k / (Z - 1),
+                      z = sqrt((eta - 1) / (eta + 1)) (the axis Cycles uses), with
+                      s = (D / E - F0) / (1 - F0), D the albedo of the real dielectric lobe
+
+Grid nodes sit on the edges and the node samples texel centres with
+``u = (x (W - 1) + 0.5) / W``, so NoV = 1 and roughness 0 and 1 are reached exactly.
+Bilinear interpolation between texels, linear between the two z slices of a block.
+"""
+
+import os
+import time
+
+import numpy as np
+
+from . import bake as integrals
+from . import exr
+
+FORMAT_VERSION = 1
+NOV_MIN = 1e-3  # N.V floor: grazing 89.94 deg; back faces and silhouettes clamp here
+RESOLUTION = 64
+Z_SLICES = 16
+SAMPLES = 8192
+METHOD = "vndf-hammersley"
+SHIPPED_PATH = os.path.join(os.path.dirname(__file__), "ggx_ess.exr")
+CHANNELS = ("A", "B", "E_eevee", "Eavg")
+
+
+class LUTError(ValueError):
+    """A table file is missing, damaged or of a kind this version cannot use."""
+
+    def __init__(self, path, problem):
+        super().__init__(f"LUT '{path}': {problem}")
+        self.path, self.problem = path, problem
+
+
+def x_of_nov(NoV):
+    x_min = np.sqrt(NOV_MIN)
+    return (np.sqrt(np.clip(NoV, NOV_MIN, 1.0)) - x_min) / (1.0 - x_min)
+
+
+def nov_of_x(x):
+    x_min = np.sqrt(NOV_MIN)
+    return (x_min + np.asarray(x) * (1.0 - x_min)) ** 2
+
+
+def y_of_roughness(roughness):
+    return np.sqrt(np.clip(roughness, 0.0, 1.0))
+
+
+def z_of_ior(ior):
+    """Cycles' IOR axis; IOR below 1 is mirrored (1 / IOR), as Cycles' tables do."""
+    ior = np.maximum(np.asarray(ior, dtype=np.float64), 1e-6)
+    eta = np.where(ior < 1.0, 1.0 / ior, ior)
+    return np.sqrt((eta - 1.0) / (eta + 1.0))
+
+
+def f0_of_ior(ior):
+    z = z_of_ior(ior)
+    return z ** 4
+
+
+class Table:
+    """A baked table: ``rgba`` is (blocks * R) x W x 4 float32, bottom row first."""
+
+    def __init__(self, rgba, metadata):
+        self.rgba = np.ascontiguousarray(rgba, dtype=np.float32)
+        self.metadata = dict(metadata)
+        self.width = self.rgba.shape[1]
+        self.rows = int(self.metadata["cpbr_resolution"])
+        self.z_slices = int(self.metadata["cpbr_z_slices"])
+
+    @property
+    def height(self):
+        return self.rgba.shape[0]
+
+    def _sample(self, block, x, y):
+        """Bilinear texel-centre lookup, as GPU filtering does it (EXTEND at the edges)."""
+        fx = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0) * (self.width - 1)
+        fy = block * self.rows + np.clip(np.asarray(y, dtype=np.float64), 0.0, 1.0) * (self.rows - 1)
+        i0 = np.minimum(np.floor(fx).astype(int), self.width - 2)
+        j0 = np.minimum(np.floor(fy).astype(int), self.height - 2)
+        tx, ty = (fx - i0)[..., None], (fy - j0)[..., None]
+        t = self.rgba
+        return ((t[j0, i0] * (1 - tx) + t[j0, i0 + 1] * tx) * (1 - ty)
+                + (t[j0 + 1, i0] * (1 - tx) + t[j0 + 1, i0 + 1] * tx) * ty)
+
+    def lobe(self, NoV, roughness):
+        """Block 0 at (NoV, roughness): channels A, B, E_eevee, Eavg."""
+        return self._sample(0, x_of_nov(NoV), y_of_roughness(roughness))
+
+    def moments(self, NoV, roughness):
+        c = self.lobe(NoV, roughness)
+        return c[..., 0], c[..., 1]
+
+    def ess(self, NoV, roughness):
+        A, B = self.moments(NoV, roughness)
+        return A + B
+
+    def eevee_albedo(self, NoV, roughness):
+        return self.lobe(NoV, roughness)[..., 2]
+
+    def eavg(self, roughness):
+        return self._sample(0, 1.0, y_of_roughness(roughness))[..., 3]
+
+    def dielectric_s(self, NoV, roughness, ior):
+        zk = z_of_ior(ior) * (self.z_slices - 1)
+        k = np.minimum(np.floor(zk), self.z_slices - 2)
+        c = self._sample(1 + k.astype(int), x_of_nov(NoV), y_of_roughness(roughness))
+        t = zk - k
+        return c[..., 0] * (1 - t) + c[..., 1] * t
+
+    def dielectric_albedo(self, NoV, roughness, ior):
+        """D = integral f F_dielectric(ior) N.L, as E (F0 + (1 - F0) s)."""
+        F0 = f0_of_ior(ior)
+        return self.ess(NoV, roughness) * (F0 + (1.0 - F0) * self.dielectric_s(NoV, roughness, ior))
+
+
+def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 22):
+    """Bake the table (see the module docstring for what each texel holds)."""
+    if resolution < 2 or z_slices < 2 or samples < 1:
+        raise ValueError(f"bake needs resolution >= 2, z_slices >= 2 and samples >= 1, "
+                         f"got {resolution}, {z_slices}, {samples}")
+    start = time.perf_counter()
+    x = np.linspace(0.0, 1.0, resolution)
+    X, Y = np.meshgrid(x, x)  # rows: roughness, columns: NoV
+    NoV, roughness = nov_of_x(X).ravel(), (Y ** 2).ravel()
+    z = np.clip(np.linspace(0.0, 1.0, z_slices), 1e-3, 1.0 - 1e-7)
+    eta = (1.0 + z * z) / (1.0 - z * z)
+    F0 = z ** 4
+    A = np.empty(NoV.size); B = np.empty(NoV.size); Ee = np.empty(NoV.size)
+    s = np.empty((z_slices, NoV.size))
+    step = max(1, chunk // samples)
+    for lo in range(0, NoV.size, step):
+        part = slice(lo, lo + step)
+        lobe = integrals._Lobe(NoV[part], roughness[part], samples)
+        A[part], B[part] = integrals.schlick_moments(lobe)
+        Ee[part] = integrals.eevee_albedo(lobe)
+        E = A[part] + B[part]
+        for k in range(z_slices):
+            D = integrals.dielectric_albedo(lobe, eta[k])
+            s[k, part] = np.clip((D / E - F0[k]) / (1.0 - F0[k]), 0.0, 1.0)
+    s[-1] = 1.0  # eta -> infinity: F = 1 everywhere
+    Eavg = integrals.average_albedo(x ** 2, samples)
+    shape = (resolution, resolution)
+    rgba = np.zeros((z_slices * resolution, resolution, 4), dtype=np.float32)
+    rgba[:resolution, :, 0] = A.reshape(shape)
+    rgba[:resolution, :, 1] = B.reshape(shape)
+    rgba[:resolution, :, 2] = Ee.reshape(shape)
+    rgba[:resolution, :, 3] = Eavg[:, None]
+    for k in range(z_slices - 1):
+        rows = slice((1 + k) * resolution, (2 + k) * resolution)
+        rgba[rows, :, 0] = s[k].reshape(shape)
+        rgba[rows, :, 1] = s[k + 1].reshape(shape)
+        rgba[rows, :, 3] = 1.0
+    metadata = {
+        "cpbr_format": FORMAT_VERSION,
+        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1)",
+        "cpbr_axes": f"u=sqrt(NoV) from sqrt({NOV_MIN}) to 1; v=sqrt(roughness) 0..1 per block; "
+                     "z=sqrt((ior-1)/(ior+1))",
+        "cpbr_resolution": resolution,
+        "cpbr_z_slices": z_slices,
+        "cpbr_samples": samples,
+        "cpbr_method": METHOD,
+        "cpbr_nov_min": NOV_MIN,
+    }
+    table = Table(rgba, {k: str(v) for k, v in metadata.items()})
+    table.bake_seconds = time.perf_counter() - start
+    return table
+
+
+def save(table, path):
+    exr.write(path, table.rgba[::-1], table.metadata)
+
+
+def load(path=None):
+    """Read and validate a table; without ``path``, the table shipped with the add-on."""
+    path = SHIPPED_PATH if path is None else path
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as exc:
+        raise LUTError(path, f"cannot be read ({exc.strerror})") from None
+    return from_bytes(data, path)
+
+
+def from_bytes(data, path="<memory>"):
+    try:
+        top_first, metadata = exr.read(data)
+    except exr.EXRFormatError as exc:
+        raise LUTError(path, str(exc)) from None
+    validate(top_first[::-1], metadata, path)
+    return Table(top_first[::-1], metadata)
+
+
+def validate(rgba, metadata, path):
+    version = metadata.get("cpbr_format")
+    if version is None:
+        raise LUTError(path, "no 'cpbr_format' metadata: not a Compensated PBR table")
+    if version != str(FORMAT_VERSION):
+        raise LUTError(path, f"format version {version} is not supported (this add-on reads "
+                             f"version {FORMAT_VERSION})")
+    try:
+        rows, z_slices = int(metadata["cpbr_resolution"]), int(metadata["cpbr_z_slices"])
+    except (KeyError, ValueError):
+        raise LUTError(path, "resolution metadata missing or not a number") from None
+    expected = (rows * z_slices, rows, 4)
+    if rgba.dtype != np.float32:
+        raise LUTError(path, f"pixels are {rgba.dtype}, expected float32")
+    if rgba.shape != expected:
+        raise LUTError(path, f"size {rgba.shape[1]}x{rgba.shape[0]} with {rgba.shape[2]} channels "
+                             f"does not match its metadata ({expected[1]}x{expected[0]}, RGBA)")
+    if not np.all(np.isfinite(rgba)):
+        raise LUTError(path, f"{int(np.sum(~np.isfinite(rgba)))} values are NaN or infinite")
+    if rgba.min() < 0.0 or rgba.max() > 1.0 + 1e-6:
+        raise LUTError(path, f"values outside [0, 1] (min {rgba.min():.4g}, max {rgba.max():.4g})")

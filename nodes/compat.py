@@ -1,0 +1,38 @@
+"""Every difference between the supported Blender versions (4.2 LTS to 5.3), in one place."""
+
+import bpy
+
+VERSION = bpy.app.version
+
+# EEVEE's engine id is BLENDER_EEVEE_NEXT in 4.2 and BLENDER_EEVEE from 4.3 on.
+EEVEE_ENGINE = next(item.identifier for item in
+                    bpy.types.RenderSettings.bl_rna.properties["engine"].enum_items
+                    if item.identifier.startswith("BLENDER_EEVEE"))
+
+
+def enable_node_tree(idblock):
+    """Give a material or world its node tree. ``use_nodes`` is deprecated from 5.0, where
+    every material has a tree; before 5.0 it must be switched on."""
+    if VERSION < (5, 0, 0):
+        idblock.use_nodes = True
+    return idblock.node_tree
+
+
+def new_material(name):
+    material = bpy.data.materials.new(name)
+    enable_node_tree(material)
+    return material
+
+
+def new_world(name):
+    world = bpy.data.worlds.new(name)
+    enable_node_tree(world)
+    return world
+
+
+def new_socket(tree, name, in_out, socket_type, subtype=None):
+    """A group interface socket; float subtypes are a property of the socket since 4.0."""
+    socket = tree.interface.new_socket(name, in_out=in_out, socket_type=socket_type)
+    if subtype:
+        socket.subtype = subtype
+    return socket

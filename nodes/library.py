@@ -1,0 +1,71 @@
+"""Finding, creating and upgrading the node group in a .blend file.
+
+A group built by the add-on carries its version and a fingerprint of its contents. A
+group whose contents no longer match its fingerprint was edited by someone: it is left
+alone and a fresh group is made beside it.
+"""
+
+import hashlib
+import json
+
+import bpy
+
+from . import group, lut_image
+
+
+def fingerprint(tree):
+    """A digest of what the group computes: nodes, their settings and values, links."""
+    nodes = []
+    for node in sorted(tree.nodes, key=lambda n: n.name):
+        settings = {key: str(getattr(node, key)) for key in
+                    ("operation", "data_type", "distribution", "blend_type", "use_clamp",
+                     "interpolation", "extension") if hasattr(node, key)}
+        if getattr(node, "image", None) is not None:
+            settings["image"] = node.image.name
+        values = [_value(s) for s in node.inputs if not s.is_linked and hasattr(s, "default_value")]
+        nodes.append([node.bl_idname, node.name, settings, values])
+    links = sorted([link.from_node.name, link.from_socket.identifier,
+                    link.to_node.name, link.to_socket.identifier] for link in tree.links)
+    return hashlib.sha256(json.dumps([nodes, links]).encode()).hexdigest()
+
+
+def _value(socket):
+    value = socket.default_value
+    try:
+        return [round(float(v), 6) for v in value]
+    except TypeError:
+        return round(float(value), 6)
+
+
+def is_ours(tree):
+    return "cpbr_version" in tree and tree.library is None
+
+
+def is_edited(tree):
+    return tree.get("cpbr_fingerprint") != fingerprint(tree)
+
+
+def ensure_group(variant="KULLA_CONTY"):
+    """The group for ``variant``: an unedited current one is reused, an unedited older one
+    is rebuilt in place (so every material using it upgrades), an edited one is kept."""
+    image = lut_image.ensure_image()
+    table = lut_image.shipped_table()
+    candidates = [tree for tree in bpy.data.node_groups
+                  if is_ours(tree) and tree.get("cpbr_variant") == variant and not is_edited(tree)]
+    current = [t for t in candidates if t["cpbr_version"] == group.GROUP_VERSION]
+    if current:
+        tree = current[0]
+        if not all(n.image == image for n in tree.nodes if n.bl_idname == "ShaderNodeTexImage"):
+            _build(tree, image, table, variant)
+        return tree
+    if candidates:
+        tree = candidates[0]
+    else:
+        tree = bpy.data.node_groups.new(group.group_name(variant), "ShaderNodeTree")
+    _build(tree, image, table, variant)
+    return tree
+
+
+def _build(tree, image, table, variant):
+    group.build(tree, image, table, variant)
+    tree["cpbr_fingerprint"] = fingerprint(tree)

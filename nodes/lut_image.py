@@ -1,0 +1,84 @@
+"""The table as one packed, Non-Color image datablock per .blend file."""
+
+import hashlib
+
+import bpy
+import numpy as np
+
+from .. import luts
+
+IMAGE_NAME = "Compensated PBR LUT"
+TAG = "cpbr_lut"  # custom property: the table format version the image holds
+
+_shipped = None
+
+
+def shipped_table():
+    """The table shipped with the add-on, read once per session."""
+    global _shipped
+    if _shipped is None:
+        _shipped = luts.load()
+    return _shipped
+
+
+def find_image():
+    return next((image for image in bpy.data.images if TAG in image and image.library is None), None)
+
+
+def _shipped_bytes():
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        return f.read()
+
+
+def ensure_image():
+    """The file's LUT image: created on first use, upgraded in place when this add-on
+    ships a newer table format, otherwise reused as it is."""
+    image = find_image()
+    if image is None:
+        image = bpy.data.images.load(luts.SHIPPED_PATH, check_existing=False)
+        image.name = IMAGE_NAME
+        _pack(image)
+    elif image[TAG] != luts.FORMAT_VERSION or image.get("cpbr_sha256") != _digest(_shipped_bytes()):
+        _pack(image)
+    return image
+
+
+def _pack(image):
+    data = _shipped_bytes()
+    image.colorspace_settings.name = "Non-Color"
+    image.alpha_mode = "CHANNEL_PACKED"
+    image.pack(data=data, data_len=len(data))
+    image.filepath_raw = "//compensated_pbr_lut.exr"
+    image.reload()
+    image[TAG] = luts.FORMAT_VERSION
+    image["cpbr_sha256"] = _digest(data)
+
+
+def _digest(data):
+    return hashlib.sha256(data).hexdigest()
+
+
+def pixels(image):
+    """The image's pixels as (H, W, 4) float32, bottom row first."""
+    px = np.empty(image.size[0] * image.size[1] * 4, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    return px.reshape(image.size[1], image.size[0], 4)
+
+
+def problem(image):
+    """Why ``image`` cannot be trusted as the table, or None when it can."""
+    if image is None:
+        return "the LUT image is missing"
+    if image.packed_file is None:
+        return f"'{image.name}' is not packed"
+    data = bytes(image.packed_file.data)
+    try:
+        table = luts.from_bytes(data, image.name)
+    except luts.LUTError as exc:
+        return exc.problem
+    if image.get("cpbr_sha256") != _digest(data):
+        return f"'{image.name}' was replaced: its packed data is not the table it was made from"
+    px = pixels(image)
+    if px.shape != table.rgba.shape or not np.array_equal(px, table.rgba):
+        return f"'{image.name}' pixels differ from its packed table"
+    return None

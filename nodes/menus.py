@@ -1,0 +1,37 @@
+"""Menu entries: the node in the Shader Editor's Add menu, convert/restore in the
+Material Properties' specials menu."""
+
+import bpy
+
+from .operators import COMPENSATED_PBR_OT_add_node, COMPENSATED_PBR_OT_convert_materials, \
+    COMPENSATED_PBR_OT_restore_materials
+
+
+def draw_add_shader(self, context):
+    if context.space_data.tree_type == "ShaderNodeTree":
+        self.layout.separator()
+        self.layout.operator(COMPENSATED_PBR_OT_add_node.bl_idname, icon="NODE_MATERIAL")
+
+
+def draw_material_specials(self, context):
+    self.layout.separator()
+    op = self.layout.operator(COMPENSATED_PBR_OT_convert_materials.bl_idname)
+    op.scope = "SELECTED"
+    op = self.layout.operator(COMPENSATED_PBR_OT_restore_materials.bl_idname)
+    op.scope = "SELECTED"
+
+
+MENUS = (
+    (bpy.types.NODE_MT_category_shader_shader, draw_add_shader),
+    (bpy.types.MATERIAL_MT_context_menu, draw_material_specials),
+)
+
+
+def register():
+    for menu, draw in MENUS:
+        menu.append(draw)
+
+
+def unregister():
+    for menu, draw in MENUS:
+        menu.remove(draw)

@@ -1,0 +1,79 @@
+"""Operators: thin wrappers that call the functions in ``convert`` and ``library``, report
+what they did in plain words, and are undoable."""
+
+import bpy
+from bpy.app.translations import pgettext_iface as iface_
+from bpy.props import EnumProperty
+
+from . import convert, group, library
+
+SCOPES = (
+    ("SELECTED", "Selected Objects", "Materials of the selected objects"),
+    ("SCENE", "Scene", "Materials used in the active scene"),
+    ("ALL", "All Materials", "Every local material in the file"),
+)
+VARIANT_ITEMS = tuple((key, key.replace("_", "-").title(), text)
+                      for key, text in group.VARIANTS.items())
+
+
+class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
+    """Replace Principled BSDF nodes with the Compensated PBR group, keeping every value and link"""
+
+    bl_idname = "compensated_pbr.convert_materials"
+    bl_label = "Convert to Compensated PBR"
+    bl_options = {"REGISTER", "UNDO"}
+
+    scope: EnumProperty(name="Scope", items=SCOPES, default="SELECTED")
+    variant: EnumProperty(name="Variant", items=VARIANT_ITEMS, default="KULLA_CONTY")
+
+    def execute(self, context):
+        report = convert.convert(convert.materials_in_scope(context, self.scope), self.variant)
+        self.report({"INFO"}, iface_(report.summary("Converted")))
+        return {"FINISHED"}
+
+
+class COMPENSATED_PBR_OT_restore_materials(bpy.types.Operator):
+    """Put the original Principled BSDF nodes back, exactly as they were"""
+
+    bl_idname = "compensated_pbr.restore_materials"
+    bl_label = "Restore Principled BSDF"
+    bl_options = {"REGISTER", "UNDO"}
+
+    scope: EnumProperty(name="Scope", items=SCOPES, default="SELECTED")
+
+    def execute(self, context):
+        report = convert.restore(convert.materials_in_scope(context, self.scope))
+        self.report({"INFO"}, iface_(report.summary("Restored")))
+        return {"FINISHED"}
+
+
+class COMPENSATED_PBR_OT_add_node(bpy.types.Operator):
+    """Add the Compensated PBR node (creates the packed LUT image if the file has none)"""
+
+    bl_idname = "compensated_pbr.add_node"
+    bl_label = "Compensated PBR"
+    bl_options = {"REGISTER", "UNDO"}
+
+    variant: EnumProperty(name="Variant", items=VARIANT_ITEMS, default="KULLA_CONTY")
+
+    @classmethod
+    def poll(cls, context):
+        space = context.space_data
+        return (space is not None and space.type == "NODE_EDITOR"
+                and space.tree_type == "ShaderNodeTree" and space.edit_tree is not None)
+
+    def execute(self, context):
+        tree = context.space_data.edit_tree
+        for node in tree.nodes:
+            node.select = False
+        node = tree.nodes.new("ShaderNodeGroup")
+        node.node_tree = library.ensure_group(self.variant)
+        node.width = 240
+        node.location = context.space_data.cursor_location
+        tree.nodes.active = node
+        self.report({"INFO"}, iface_("Added Compensated PBR node"))
+        return {"FINISHED"}
+
+
+CLASSES = (COMPENSATED_PBR_OT_convert_materials, COMPENSATED_PBR_OT_restore_materials,
+           COMPENSATED_PBR_OT_add_node)

@@ -1,0 +1,3 @@
+def test_addon_enabled():
+    import bpy
+    assert "bl_ext.user_default.compensated_pbr" in bpy.context.preferences.addons
