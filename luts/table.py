@@ -145,7 +145,8 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
         E = A[part] + B[part]
         for k in range(z_slices):
             D = integrals.dielectric_albedo(lobe, eta[k])
-            s[k, part] = np.clip((D / E - F0[k]) / (1.0 - F0[k]), 0.0, 1.0)
+            ratio = np.divide(D, E, out=np.zeros_like(E), where=E > 0.0)
+            s[k, part] = np.clip((ratio - F0[k]) / (1.0 - F0[k]), 0.0, 1.0)
     s[-1] = 1.0  # eta -> infinity: F = 1 everywhere
     Eavg = integrals.average_albedo(x ** 2, samples)
     shape = (resolution, resolution)
@@ -192,9 +193,10 @@ def load(path=None):
 
 def from_bytes(data, path="<memory>"):
     try:
-        top_first, metadata = exr.read(data)
+        top_first, header = exr.read(data)
     except exr.EXRFormatError as exc:
         raise LUTError(path, str(exc)) from None
+    metadata = {key: value for key, value in header.items() if key.startswith("cpbr_")}
     validate(top_first[::-1], metadata, path)
     return Table(top_first[::-1], metadata)
 

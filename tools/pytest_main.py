@@ -1,4 +1,7 @@
-"""pytest inside Blender; a run that collects no test fails (pytest's exit code 5)."""
+"""pytest for one suite (a folder under tests/); a run that collects no test fails.
+
+Run as a plain script for tests/luts (numpy only) and inside Blender for tests/blender.
+"""
 
 import os
 import sys
@@ -6,8 +9,7 @@ import sys
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-code = pytest.main(["-p", "no:cacheprovider", "--rootdir", ROOT, os.path.join(ROOT, "tests"),
-                    *sys.argv[1:]])
+code = pytest.main(["-p", "no:cacheprovider", "--rootdir", ROOT, *sys.argv[1:]])
 if code == pytest.ExitCode.NO_TESTS_COLLECTED:
     print("pytest collected no tests: failing the run", file=sys.stderr)
     code = 1

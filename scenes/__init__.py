@@ -1,0 +1,1 @@
+"""Scenes the add-on builds to measure materials: the furnace grid and its renders."""

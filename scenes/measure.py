@@ -1,0 +1,48 @@
+"""Furnace measurements: build a grid, render it in EEVEE and Cycles, read it back."""
+
+import time
+
+from . import furnace, readout
+
+
+class Measurement:
+    """Band means of every sphere in both engines, with the rows that produced them."""
+
+    def __init__(self, rows, roughness, grid, pixels, means, seconds):
+        self.rows, self.roughness, self.grid = rows, roughness, grid
+        self.pixels, self.means, self.seconds = pixels, means, seconds
+
+    def row(self, preset, mode):
+        return self.rows.index((preset, mode))
+
+
+def measure(presets, modes, roughness, eevee_samples=4, cycles_samples=64, cell_px=64,
+            sun=False, lambert=False, engines=("EEVEE", "CYCLES"), name="Compensated PBR measurement"):
+    """Render each preset in each mode ('GGX', 'MULTI_GGX', 'NODE'); with ``lambert`` a
+    last row of white Lambertian spheres shows what the lighting itself delivers."""
+    rows, builders = [], []
+    for preset in presets:
+        for mode in modes:
+            rows.append((preset, mode))
+            builders.append((f"{preset} | {furnace.MODES[mode]}", _principled(preset, mode)))
+    if lambert:
+        rows.append(("Lambert", "DIFFUSE"))
+        builders.append(("White Lambert", lambda r: furnace.lambert_material("White Lambert", r)))
+    scene, grid = furnace.build_scene(name, builders, roughness, cell_px=cell_px, sun=sun)
+    pixels, means, seconds = {}, {}, {}
+    try:
+        for engine in engines:
+            start = time.perf_counter()
+            pixels[engine] = furnace.render(
+                scene, engine, eevee_samples if engine == "EEVEE" else cycles_samples)
+            seconds[engine] = time.perf_counter() - start
+            means[engine] = readout.sphere_means(pixels[engine], len(rows), len(roughness),
+                                                 grid.cell_px, grid.radius_px)
+    finally:
+        furnace.remove_scene(scene)
+    return Measurement(rows, list(roughness), grid, pixels, means, seconds)
+
+
+def _principled(preset, mode):
+    inputs = furnace.PRESETS[preset]
+    return lambda r: furnace.principled_material(f"{preset} {mode} r{r:.2f}", inputs, r, mode)

@@ -1,0 +1,45 @@
+"""Reading a sphere grid render back into numbers (numpy only).
+
+Under an orthographic camera looking at a sphere of radius R, the pixel at distance d
+from the sphere's centre sees N.V = sqrt(1 - (d / R)^2): each sphere's pixels cover every
+N.V from 0 to 1, so the readout averages two bands, the centre and a ring near 0.6.
+"""
+
+import numpy as np
+
+BANDS = {"centre": (0.97, 1.0), "ring": (0.55, 0.65)}
+
+
+def nov_map(cell_px, radius_px):
+    """N.V for each pixel of one grid cell (pixel centres), NaN off the sphere."""
+    y, x = np.mgrid[0:cell_px, 0:cell_px] + 0.5
+    d = np.hypot(x - cell_px / 2, y - cell_px / 2) / radius_px
+    return np.where(d < 1.0, np.sqrt(np.clip(1.0 - d * d, 0.0, 1.0)), np.nan)
+
+
+def band_masks(cell_px, radius_px):
+    nov = nov_map(cell_px, radius_px)
+    # the outermost pixel ring is left out: it is partly background after anti-aliasing
+    inside = nov > np.sqrt(1.0 - ((radius_px - 1.5) / radius_px) ** 2)
+    return {name: (nov >= lo) & (nov <= hi) & inside for name, (lo, hi) in BANDS.items()}
+
+
+def sphere_means(pixels, rows, columns, cell_px, radius_px):
+    """Mean RGB of each band of each sphere: {band: array (rows, columns, 3)}.
+
+    ``pixels`` is (rows * cell_px, columns * cell_px, >= 3), top row first.
+    """
+    masks = band_masks(cell_px, radius_px)
+    out = {}
+    for name, mask in masks.items():
+        means = np.empty((rows, columns, 3))
+        for r in range(rows):
+            for c in range(columns):
+                cell = pixels[r * cell_px:(r + 1) * cell_px, c * cell_px:(c + 1) * cell_px, :3]
+                means[r, c] = cell[mask].mean(axis=0)
+        out[name] = means
+    return out
+
+
+def relative_error(value, reference):
+    return value / np.maximum(reference, 1e-6) - 1.0

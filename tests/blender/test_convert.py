@@ -1,0 +1,134 @@
+"""Principled BSDF -> Compensated PBR -> Principled BSDF, losslessly."""
+
+import importlib
+
+import pytest
+
+
+@pytest.fixture
+def convert(addon, empty_file):
+    return importlib.import_module(addon.__name__ + ".nodes.convert")
+
+
+def snapshot(tree):
+    """Everything that defines a node tree: nodes, settings, values, links, locations."""
+    nodes = {}
+    for node in tree.nodes:
+        values = []
+        for socket in node.inputs:
+            if hasattr(socket, "default_value"):
+                value = socket.default_value
+                values.append(tuple(value) if hasattr(value, "__len__") else value)
+        settings = {key: getattr(node, key) for key in
+                    ("distribution", "subsurface_method", "target", "label", "hide", "mute", "width")
+                    if hasattr(node, key)}
+        nodes[node.name] = (node.bl_idname, tuple(round(v, 3) for v in node.location),
+                            node.parent.name if node.parent else None, settings, values)
+    links = sorted((l.from_node.name, l.from_socket.identifier, l.to_node.name, l.to_socket.identifier)
+                   for l in tree.links)
+    return nodes, links
+
+
+def textured_material(name="Textured"):
+    import bpy
+    material = bpy.data.materials.new(name)
+    if material.node_tree is None:
+        material.use_nodes = True
+    tree = material.node_tree
+    principled = tree.nodes["Principled BSDF"]
+    principled.location = (123.0, -45.0)
+    principled.label = "Painted metal"
+    noise = tree.nodes.new("ShaderNodeTexNoise")
+    bump = tree.nodes.new("ShaderNodeBump")
+    tree.links.new(noise.outputs["Color"], principled.inputs["Base Color"])
+    tree.links.new(noise.outputs["Fac"], principled.inputs["Roughness"])
+    tree.links.new(noise.outputs["Fac"], bump.inputs["Height"])
+    tree.links.new(bump.outputs["Normal"], principled.inputs["Normal"])
+    tree.links.new(noise.outputs["Fac"], principled.inputs["Subsurface Radius"])  # unmodelled, weight 0
+    principled.inputs["Metallic"].default_value = 0.7
+    principled.inputs["IOR"].default_value = 1.33
+    principled.inputs["Coat Weight"].default_value = 0.2
+    principled.inputs["Emission Strength"].default_value = 0.0
+    principled.inputs["Sheen Tint"].default_value = (0.1, 0.2, 0.3, 1.0)  # unmodelled, weight 0
+    return material
+
+
+def test_convert_keeps_values_links_and_location(convert):
+    material = textured_material()
+    report = convert.convert([material])
+    assert report.converted == ["Textured"] and not report.skipped
+    tree = material.node_tree
+    node = tree.nodes["Principled BSDF"]
+    assert node.bl_idname == "ShaderNodeGroup" and node.node_tree.name == "Compensated PBR"
+    assert tuple(node.location) == (123.0, -45.0) and node.label == "Painted metal"
+    assert node.inputs["Metallic"].default_value == pytest.approx(0.7)
+    assert node.inputs["IOR"].default_value == pytest.approx(1.33)
+    assert node.inputs["Base Color"].links[0].from_node.bl_idname == "ShaderNodeTexNoise"
+    assert node.inputs["Roughness"].links[0].from_socket.identifier == "Fac"
+    assert node.inputs["Normal"].links[0].from_node.bl_idname == "ShaderNodeBump"
+    outputs = {n.target: n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"}
+    assert outputs["EEVEE"].inputs["Surface"].links[0].from_socket.name == "BSDF"
+    assert outputs["CYCLES"].inputs["Surface"].links[0].from_socket.name == "Cycles BSDF"
+
+
+def test_convert_then_restore_gives_back_the_identical_tree(convert):
+    material = textured_material()
+    before = snapshot(material.node_tree)
+    convert.convert([material])
+    assert snapshot(material.node_tree) != before
+    report = convert.restore([material])
+    assert report.restored == ["Textured"]
+    assert snapshot(material.node_tree) == before
+
+
+@pytest.mark.parametrize("input_name, value, reason", [
+    ("Transmission Weight", 0.5, "uses Transmission Weight"),
+    ("Subsurface Weight", 0.1, "uses Subsurface Weight"),
+    ("Sheen Weight", 1.0, "uses Sheen Weight"),
+    ("Anisotropic", 0.3, "uses Anisotropic"),
+    ("Thin Film Thickness", 100.0, "uses Thin Film Thickness"),
+])
+def test_unmodelled_features_leave_the_material_untouched(convert, input_name, value, reason):
+    material = textured_material("Glass")
+    material.node_tree.nodes["Principled BSDF"].inputs[input_name].default_value = value
+    before = snapshot(material.node_tree)
+    report = convert.convert([material])
+    assert report.converted == [] and report.skipped == [("Glass", f"'Principled BSDF' {reason}")]
+    assert "Glass ('Principled BSDF' " + reason in report.summary("Converted")
+    assert snapshot(material.node_tree) == before
+
+
+def test_other_distributions_and_tinted_metals_are_skipped(convert):
+    material = textured_material("Tinted")
+    material.node_tree.nodes["Principled BSDF"].inputs["Specular Tint"].default_value = (1, 0.5, 0.5, 1)
+    assert convert.convert([material]).skipped[0][1].endswith("(F82 edge tint is not modelled)")
+    other = textured_material("Old")
+    other.node_tree.nodes["Principled BSDF"].distribution = "GGX"
+    assert convert.convert([other]).converted == ["Old"]
+
+
+def test_operators_report_and_convert_the_scope(addon, convert):
+    import bpy
+    material = textured_material()
+    bpy.ops.mesh.primitive_cube_add()
+    bpy.context.active_object.data.materials.append(material)
+    assert bpy.ops.compensated_pbr.convert_materials(scope="SELECTED") == {"FINISHED"}
+    assert material.node_tree.nodes["Principled BSDF"].bl_idname == "ShaderNodeGroup"
+    assert bpy.ops.compensated_pbr.restore_materials(scope="ALL") == {"FINISHED"}
+    assert material.node_tree.nodes["Principled BSDF"].bl_idname == "ShaderNodeBsdfPrincipled"
+    summary = convert.convert([material]).summary("Converted")
+    assert summary == "Converted 1 material(s)"
+
+
+def test_linked_materials_are_skipped(convert, tmp_path):
+    import bpy
+    textured_material("Library material")
+    library_file = str(tmp_path / "library.blend")
+    bpy.data.libraries.write(library_file, {bpy.data.materials["Library material"]})
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(library_file, link=True) as (data_from, data_to):
+        data_to.materials = ["Library material"]
+    linked = data_to.materials[0]
+    assert linked.library is not None
+    report = convert.convert([linked])
+    assert report.skipped == [("Library material", "linked from a library")]

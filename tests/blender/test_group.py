@@ -1,0 +1,90 @@
+"""The node group and the packed LUT image in a .blend."""
+
+import numpy as np
+import pytest
+
+
+@pytest.fixture
+def lib(addon, empty_file):
+    from importlib import import_module
+    return import_module(addon.__name__ + ".nodes.library")
+
+
+def test_group_inputs_are_principled_inputs(addon, lib):
+    import bpy
+    group = lib.ensure_group()
+    inputs = [s for s in group.interface.items_tree if s.item_type == "SOCKET" and s.in_out == "INPUT"]
+    outputs = [s.name for s in group.interface.items_tree if s.item_type == "SOCKET" and s.in_out == "OUTPUT"]
+    names = [s.name for s in inputs]
+    assert names == ["Base Color", "Metallic", "Roughness", "IOR", "Alpha", "Normal",
+                     "Specular IOR Level", "Specular Tint", "Coat Weight", "Coat Roughness",
+                     "Coat IOR", "Coat Tint", "Coat Normal", "Emission Color", "Emission Strength",
+                     "Compensation"]
+    assert outputs == ["BSDF", "Cycles BSDF"]
+    probe = bpy.data.node_groups.new("probe", "ShaderNodeTree").nodes.new("ShaderNodeBsdfPrincipled")
+    for socket in inputs[:-1]:
+        if not socket.hide_value:
+            expected = probe.inputs[socket.name].default_value
+            assert np.allclose(np.atleast_1d(socket.default_value), np.atleast_1d(expected)), socket.name
+    assert inputs[-1].default_value == 1.0
+    assert group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
+
+
+def test_lut_image_is_packed_non_color_and_equals_the_table(addon, lib):
+    from importlib import import_module
+    lut_image = import_module(addon.__name__ + ".nodes.lut_image")
+    luts = import_module(addon.__name__ + ".luts")
+    group = lib.ensure_group()
+    images = {n.image for n in group.nodes if n.bl_idname == "ShaderNodeTexImage"}
+    assert len(images) == 1
+    image = images.pop()
+    assert image.packed_file is not None and image.colorspace_settings.name == "Non-Color"
+    assert image.alpha_mode == "CHANNEL_PACKED"
+    assert np.array_equal(lut_image.pixels(image), luts.load().rgba)
+    assert lut_image.problem(image) is None
+
+
+def test_group_and_image_are_reused_not_duplicated(lib):
+    import bpy
+    first = lib.ensure_group()
+    assert lib.ensure_group() == first
+    fast = lib.ensure_group("ARTICLE")
+    assert fast != first
+    assert len([i for i in bpy.data.images if "cpbr_lut" in i]) == 1
+    assert len(bpy.data.node_groups) == 2
+
+
+def test_an_edited_group_is_left_alone(lib):
+    import bpy
+    group = lib.ensure_group()
+    math = next(n for n in group.nodes if n.bl_idname == "ShaderNodeMath")
+    math.inputs[1].default_value += 0.25  # an artist's tweak
+    edited_value = math.inputs[1].default_value
+    fresh = lib.ensure_group()
+    assert fresh != group and not lib.is_edited(fresh)
+    assert group.nodes[math.name].inputs[1].default_value == edited_value
+    assert len(bpy.data.node_groups) == 2
+
+
+def test_an_older_group_is_upgraded_in_place(addon, lib):
+    import bpy
+    group = lib.ensure_group()
+    group["cpbr_version"] = 0
+    group.nodes.remove(group.nodes[0])
+    group["cpbr_fingerprint"] = lib.fingerprint(group)  # an unedited group of an older add-on
+    user = bpy.data.node_groups.new("user", "ShaderNodeTree").nodes.new("ShaderNodeGroup")
+    user.node_tree = group
+    upgraded = lib.ensure_group()
+    assert upgraded == group and group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
+    assert user.node_tree == group and not lib.is_edited(group)
+    assert len([g for g in bpy.data.node_groups if lib.is_ours(g)]) == 1
+
+
+def test_group_layout_reads_left_to_right(lib):
+    group = lib.ensure_group()
+    positions = {(round(n.location[0]), round(n.location[1])) for n in group.nodes
+                 if n.bl_idname != "NodeFrame"}
+    assert len(positions) == len([n for n in group.nodes if n.bl_idname != "NodeFrame"])
+    for link in group.links:
+        assert link.from_node.location[0] < link.to_node.location[0], (link.from_node.name, link.to_node.name)
+    assert all(n.parent is not None for n in group.nodes if n.bl_idname != "NodeFrame")

@@ -1,0 +1,6 @@
+"""The luts tests run in plain Python (./dev test starts them without Blender)."""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))

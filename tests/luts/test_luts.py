@@ -1,0 +1,167 @@
+"""The table maths, numpy only (no Blender needed for any of these)."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import luts
+from luts import exr, microfacet
+from luts.bake import _Lobe
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TABLE = luts.load()
+
+
+def independent_ess(NoV, roughness, count=1 << 18, seed=1):
+    """E by NDF (not visible-normal) importance sampling with jittered random strata:
+    neither the table's sampling scheme nor its point set."""
+    rng = np.random.default_rng(seed)
+    side = int(np.sqrt(count))
+    i, j = np.meshgrid(np.arange(side), np.arange(side))
+    u1 = ((i + rng.random(i.shape)) / side).ravel()
+    u2 = ((j + rng.random(j.shape)) / side).ravel()
+    alpha = max(roughness * roughness, 1e-8)
+    # GGX NDF sampling: tan^2 theta_h = alpha^2 u / (1 - u), pdf(H) = D(H) N.H
+    cos_h = 1.0 / np.sqrt(1.0 + alpha * alpha * u1 / (1.0 - u1))
+    sin_h = np.sqrt(1.0 - cos_h * cos_h)
+    H = np.stack([sin_h * np.cos(2 * np.pi * u2), sin_h * np.sin(2 * np.pi * u2), cos_h], -1)
+    V = np.array([np.sqrt(1.0 - NoV * NoV), 0.0, NoV])
+    VoH = H @ V
+    NoL = 2.0 * VoH * cos_h - NoV
+    ok = (NoL > 0) & (VoH > 0)
+    G2 = microfacet.G2_height_correlated(NoV, np.where(ok, NoL, 1.0), alpha)
+    # f N.L / pdf(L) = G2 V.H / (N.V N.H) for NDF sampling
+    return float(np.mean(np.where(ok, G2 * VoH / (NoV * cos_h), 0.0)))
+
+
+def test_importable_without_blender():
+    code = "import sys, luts; luts.load(); assert 'bpy' not in sys.modules"
+    subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True)
+    for name in os.listdir(os.path.join(ROOT, "luts")):
+        if name.endswith(".py"):
+            with open(os.path.join(ROOT, "luts", name)) as f:
+                assert "import bpy" not in f.read(), name
+
+
+@pytest.mark.parametrize("roughness", [0.0, 0.1, 0.25, 0.5, 0.75, 1.0])
+def test_ess_matches_independent_estimate(roughness):
+    NoV = np.array([0.02, 0.05, 0.1, 0.3, 0.6, 0.9, 1.0])
+    reference = np.array([independent_ess(mu, roughness) for mu in NoV])
+    error = np.abs(TABLE.ess(NoV, roughness) - reference)
+    assert error.max() <= 2e-3, (roughness, error)
+
+
+def test_ess_known_values():
+    # mirror: all energy kept; white rough metal at normal incidence keeps 30.7% (design notes)
+    assert TABLE.ess(np.linspace(0.0, 1.0, 11), 0.0) == pytest.approx(1.0, abs=1e-4)
+    assert TABLE.ess(1.0, 1.0) == pytest.approx(0.307, abs=1e-3)
+    A, B = TABLE.moments(1.0, 0.0)
+    assert (A, B) == pytest.approx((1.0, 0.0), abs=1e-5)  # Fc = 0 at V.H = 1
+
+
+@pytest.mark.parametrize("roughness", [0.0, 0.3, 0.6, 1.0])
+def test_eavg_matches_quadrature_of_independent_estimate(roughness):
+    x, w = np.polynomial.legendre.leggauss(24)
+    mu, w = 0.5 * (x + 1.0), 0.5 * w
+    E = np.array([independent_ess(m, roughness, count=1 << 16) for m in mu])
+    assert TABLE.eavg(roughness) == pytest.approx(2.0 * np.sum(E * mu * w), abs=2e-3)
+
+
+def test_eevee_albedo_is_separable_smith():
+    # E_eevee uses G1(V) G1(L): equal to E at normal incidence, darker towards grazing
+    assert TABLE.eevee_albedo(1.0, 1.0) == pytest.approx(TABLE.ess(1.0, 1.0), abs=2e-3)
+    assert TABLE.eevee_albedo(0.6, 1.0) / TABLE.ess(0.6, 1.0) == pytest.approx(0.932, abs=5e-3)
+
+
+def test_dielectric_albedo_matches_direct_integral():
+    lobe = _Lobe([0.3, 0.8, 1.0], [0.5, 0.2, 1.0], 1 << 16)
+    from luts.bake import dielectric_albedo
+    for ior in (1.33, 1.5, 2.4):
+        direct = dielectric_albedo(lobe, ior)
+        table = TABLE.dielectric_albedo(np.array([0.3, 0.8, 1.0]), np.array([0.5, 0.2, 1.0]), ior)
+        assert np.abs(table - direct).max() <= 2e-3, ior  # the E target; z slices interpolate linearly
+
+
+def test_lookups_beyond_the_domain_clamp():
+    NoV = np.array([-1.0, -1e-3, 0.0, 1e-6, 1.0, 1.5])
+    for roughness in (-1.0, 0.0, 1e-6, 1.0, 2.0):
+        for value in (TABLE.ess(NoV, roughness), TABLE.eevee_albedo(NoV, roughness),
+                      TABLE.dielectric_albedo(NoV, roughness, np.array([0.5, 1.0, 1.5, 100.0, -1.0, 1e9]))):
+            assert np.all(np.isfinite(value)) and np.all(value >= 0.0) and np.all(value <= 1.0 + 1e-6)
+    assert TABLE.ess(-1.0, 0.5) == TABLE.ess(luts.NOV_MIN, 0.5)
+    assert TABLE.ess(0.5, 2.0) == TABLE.ess(0.5, 1.0)
+
+
+def test_shipped_table_is_reproducible():
+    rebaked = luts.bake()
+    assert rebaked.metadata == TABLE.metadata
+    assert np.abs(rebaked.rgba - TABLE.rgba).max() <= 1e-6
+
+
+def test_bake_rejects_degenerate_sizes():
+    with pytest.raises(ValueError, match="resolution >= 2"):
+        luts.bake(resolution=1)
+    with pytest.raises(ValueError, match="samples >= 1"):
+        luts.bake(resolution=4, z_slices=2, samples=0)
+    tiny = luts.bake(resolution=2, z_slices=2, samples=1)
+    assert np.all(np.isfinite(tiny.rgba))
+
+
+def test_exr_round_trip(tmp_path):
+    path = str(tmp_path / "t.exr")
+    luts.save(TABLE, path)
+    again = luts.load(path)
+    assert np.array_equal(again.rgba, TABLE.rgba) and again.metadata == TABLE.metadata
+
+
+def test_own_reader_agrees_with_openexr():
+    import OpenEXR
+    with OpenEXR.File(luts.SHIPPED_PATH) as f:
+        pixels = f.channels()["RGBA"].pixels
+        header = dict(f.header())  # the File empties its header when it closes
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        ours, metadata = exr.read(f.read())
+    assert ours.dtype == np.float32 and np.array_equal(ours, pixels)
+    assert metadata["cpbr_format"] == header["cpbr_format"] == str(luts.FORMAT_VERSION)
+    for key in ("cpbr_axes", "cpbr_resolution", "cpbr_samples", "cpbr_method", "cpbr_nov_min"):
+        assert key in metadata
+
+
+def _write(tmp_path, rgba, **metadata):
+    path = str(tmp_path / "bad.exr")
+    base = dict(TABLE.metadata)
+    base.update(metadata)
+    exr.write(path, rgba, base)
+    return path
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda data: data[:len(data) // 2], "truncated"),
+    (lambda data: b"not an exr at all" + data, "not an EXR file"),
+    (lambda data: b"", "truncated"),
+])
+def test_damaged_files_raise_clear_errors(tmp_path, damage, message):
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        data = damage(f.read())
+    path = tmp_path / "damaged.exr"
+    path.write_bytes(data)
+    with pytest.raises(luts.LUTError, match=message) as info:
+        luts.load(str(path))
+    assert str(path) in str(info.value)
+
+
+def test_invalid_tables_raise_clear_errors(tmp_path):
+    rgba = TABLE.rgba[::-1].copy()
+    with pytest.raises(luts.LUTError, match="does not match its metadata"):
+        luts.load(_write(tmp_path, rgba[:-1]))
+    rgba_nan = rgba.copy()
+    rgba_nan[3, 3, 0] = np.nan
+    with pytest.raises(luts.LUTError, match="1 values are NaN"):
+        luts.load(_write(tmp_path, rgba_nan))
+    with pytest.raises(luts.LUTError, match="format version 99 is not supported"):
+        luts.load(_write(tmp_path, rgba, cpbr_format=99))
+    with pytest.raises(luts.LUTError, match="cannot be read"):
+        luts.load(str(tmp_path / "missing.exr"))

@@ -1,3 +1,0 @@
-def test_addon_enabled():
-    import bpy
-    assert "bl_ext.user_default.compensated_pbr" in bpy.context.preferences.addons
