@@ -36,3 +36,15 @@ def new_socket(tree, name, in_out, socket_type, subtype=None):
     if subtype:
         socket.subtype = subtype
     return socket
+
+
+# EEVEE effect switches a measurement turns off. Fast GI is use_gtao in 4.2 and
+# use_fast_gi from 4.3; the rest are absent from some releases, so each is set if present.
+EEVEE_EFFECT_SWITCHES = ("use_shadows", "use_raytracing", "use_fast_gi", "use_gtao",
+                         "use_bloom", "use_ssr", "use_volumetric_shadows")
+
+
+def disable_eevee_effects(eevee):
+    for name in EEVEE_EFFECT_SWITCHES:
+        if hasattr(eevee, name):
+            setattr(eevee, name, False)

@@ -5,14 +5,12 @@ Everything is built in a new scene: the user's scenes, worlds and materials are 
 touched. Render settings switch on only what the measurement needs.
 """
 
-import os
-import tempfile
-
 import bmesh
 import bpy
 import numpy as np
 
 from ..nodes import compat, convert
+from . import pixels
 
 PRESETS = {
     "White metal": {"Base Color": (1.0, 1.0, 1.0, 1.0), "Metallic": 1.0},
@@ -134,11 +132,8 @@ def configure(scene, engine, samples):
     scene.view_settings.exposure = 0.0
     scene.view_settings.gamma = 1.0
     if engine == "EEVEE":
-        eevee = scene.eevee
-        eevee.taa_render_samples = samples
-        eevee.use_shadows = False
-        eevee.use_raytracing = False
-        eevee.use_fast_gi = False
+        scene.eevee.taa_render_samples = samples
+        compat.disable_eevee_effects(scene.eevee)
     else:
         cycles = scene.cycles
         cycles.device = "CPU"
@@ -154,26 +149,9 @@ def configure(scene, engine, samples):
 
 
 def render(scene, engine, samples):
-    """Render ``scene`` and return its pixels, (H, W, 4) float32, top row first."""
+    """Render ``scene`` in ``engine`` ('EEVEE' or 'CYCLES'): (H, W, 4) float32, top row first."""
     configure(scene, engine, samples)
-    settings = scene.render.image_settings
-    settings.file_format = "OPEN_EXR"
-    settings.color_depth = "32"
-    fd, path = tempfile.mkstemp(suffix=".exr", dir=bpy.app.tempdir or None)
-    os.close(fd)
-    scene.render.filepath = path
-    try:
-        bpy.ops.render.render(write_still=True, scene=scene.name)
-        image = bpy.data.images.load(path, check_existing=False)
-        try:
-            pixels = np.empty(image.size[0] * image.size[1] * 4, dtype=np.float32)
-            image.pixels.foreach_get(pixels)
-        finally:
-            bpy.data.images.remove(image)
-    finally:
-        os.remove(path)
-    width, height = scene.render.resolution_x, scene.render.resolution_y
-    return pixels.reshape(height, width, 4)[::-1]
+    return pixels.render_pixels(scene)
 
 
 def lambert_material(name, roughness):

@@ -25,3 +25,24 @@ def empty_file(addon):
     import bpy
     bpy.ops.wm.read_homefile(use_empty=True)
     return bpy.context
+
+
+def run_blender_without_addon(script, *args):
+    """Run SCRIPT in a fresh headless Blender with a clean profile and no add-on."""
+    import subprocess
+    import tempfile
+
+    import bpy
+    profile = tempfile.mkdtemp(prefix="cpbr-bare-profile-")
+    env = dict(os.environ, BLENDER_USER_CONFIG=f"{profile}/config",
+               BLENDER_USER_SCRIPTS=f"{profile}/scripts",
+               BLENDER_USER_EXTENSIONS=f"{profile}/extensions",
+               BLENDER_USER_DATAFILES=f"{profile}/datafiles")
+    env.pop("CPBR_EXTENSION_ZIP", None)
+    runner = os.path.join(ROOT, "tools", "blender_run.py")
+    if bpy.app.binary_path:  # running inside a Blender binary
+        command = [bpy.app.binary_path, "--background", "--factory-startup",
+                   "--python-exit-code", "1", "--python", runner, "--", script, *args]
+    else:  # the bpy module
+        command = [sys.executable, runner, script, *args]
+    return subprocess.run(command, env=env, capture_output=True, text=True)

@@ -1,0 +1,56 @@
+"""The extension as a user meets it: enable, disable, and files that outlive it."""
+
+import importlib
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+from conftest import ADDON, ROOT, run_blender_without_addon
+
+OPERATORS = ("COMPENSATED_PBR_OT_convert_materials", "COMPENSATED_PBR_OT_restore_materials",
+             "COMPENSATED_PBR_OT_add_node")
+
+
+def draw_functions(menu):
+    return [f.__name__ for f in getattr(menu.draw, "_draw_funcs", [])]
+
+
+def test_disable_and_enable_twice_leaves_nothing_behind(addon):
+    for _ in range(2):
+        bpy.ops.preferences.addon_disable(module=ADDON)
+        assert ADDON not in bpy.context.preferences.addons
+        assert not any(hasattr(bpy.types, name) for name in OPERATORS)
+        assert "draw_add_shader" not in draw_functions(bpy.types.NODE_MT_category_shader_shader)
+        assert "draw_material_specials" not in draw_functions(bpy.types.MATERIAL_MT_context_menu)
+        bpy.ops.preferences.addon_enable(module=ADDON)
+        assert all(hasattr(bpy.types, name) for name in OPERATORS)
+        assert draw_functions(bpy.types.NODE_MT_category_shader_shader).count("draw_add_shader") == 1
+        assert draw_functions(bpy.types.MATERIAL_MT_context_menu).count("draw_material_specials") == 1
+
+
+def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    bpy.ops.wm.read_homefile(use_empty=True)
+    rows = [(name, (lambda preset: lambda r: furnace.principled_material(
+        f"{preset} {r}", furnace.PRESETS[preset], r, "NODE"))(name))
+        for name in ("Gold", "Red dielectric")]
+    scene, _ = furnace.build_scene("Portable", rows, [0.3, 0.8], cell_px=32)
+    scene["cpbr_eevee_engine"] = compat.EEVEE_ENGINE
+    furnace.configure(scene, "CYCLES", 8)
+    furnace.configure(scene, "EEVEE", 1)
+    blend = str(tmp_path / "converted.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
+    here = {"eevee": furnace.pixels.render_pixels(scene)}
+    scene.render.engine = "CYCLES"
+    here["cycles"] = furnace.pixels.render_pixels(scene)
+    result = run_blender_without_addon(os.path.join(ROOT, "tools", "render_file.py"),
+                                       blend, "Portable", str(tmp_path))
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
+    for name, pixels in here.items():
+        there = np.load(tmp_path / f"{name}.npy")
+        assert pixels[..., :3].mean() > 0.1  # spheres were rendered, not an empty frame
+        print(f"{name}: max abs pixel difference without the add-on {np.abs(there - pixels).max():.2e}")
+        assert np.abs(there - pixels).max() <= 2e-3, name

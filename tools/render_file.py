@@ -1,0 +1,25 @@
+"""Open BLEND and render SCENE in EEVEE and in Cycles with the settings saved in it;
+write OUT/eevee.npy and OUT/cycles.npy. Usage: render_file.py BLEND SCENE OUT
+
+Used to check that a converted file renders the same where the add-on is not installed,
+so it asserts that the add-on is absent and loads the renderer helper by path."""
+
+import importlib.util
+import os
+import sys
+
+import bpy
+import numpy as np
+
+blend, scene_name, out = sys.argv[1:4]
+assert not any("compensated_pbr" in addon.module for addon in bpy.context.preferences.addons)
+spec = importlib.util.spec_from_file_location(
+    "pixels", os.path.join(os.path.dirname(__file__), "..", "scenes", "pixels.py"))
+pixels = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(pixels)
+
+bpy.ops.wm.open_mainfile(filepath=blend)
+scene = bpy.data.scenes[scene_name]
+for engine, name in ((scene["cpbr_eevee_engine"], "eevee"), ("CYCLES", "cycles")):
+    scene.render.engine = engine
+    np.save(os.path.join(out, f"{name}.npy"), pixels.render_pixels(scene))
