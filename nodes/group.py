@@ -156,19 +156,17 @@ class _Lobe:
 
 def _lobe(b, image, table, NoV, roughness, ior, specular_level):
     lobe = _Lobe()
-    W, R, H, Z = table.width, table.rows, table.height, table.z_slices
+    W, R, Z = table.width, table.rows, table.z_slices
     x_min = luts.NOV_MIN ** 0.5
-    # u = (x (W - 1) + 0.5) / W with x = (sqrt(NoV) - x_min) / (1 - x_min)
+    # texel coordinates: column x (W - 1) with x = (sqrt(NoV) - x_min) / (1 - x_min),
+    # row block R + y (R - 1) with y = sqrt(roughness)
     NoV = b.math("MAXIMUM", NoV, luts.NOV_MIN, clamp=True, label="N.V floored")
-    u = b.math("MULTIPLY_ADD", b.math("SQRT", NoV, label="sqrt N.V"),
-               (W - 1) / (W * (1 - x_min)), (0.5 - x_min * (W - 1) / (1 - x_min)) / W, label="u")
-    # v = (block R + y (R - 1) + 0.5) / H with y = sqrt(roughness)
-    y = b.math("SQRT", roughness, label="sqrt roughness")
-    v0 = b.math("MULTIPLY_ADD", y, (R - 1) / H, 0.5 / H, label="v (block 0)")
-    moments = _lookup(b, image, u, v0, "A, B, E_eevee | Eavg")
-    split = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [moments.outputs["Color"]])
+    column = b.math("MULTIPLY_ADD", b.math("SQRT", NoV, label="sqrt N.V"),
+                    (W - 1) / (1 - x_min), -x_min * (W - 1) / (1 - x_min), label="column")
+    row = b.math("MULTIPLY", b.math("SQRT", roughness, label="sqrt roughness"), R - 1, label="row")
+    moments, lobe.Eavg = _bilinear(b, image, table, column, row, "block 0: A, B, E_eevee | Eavg")
+    split = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [moments])
     lobe.A, lobe.B, lobe.E_eevee = split.outputs
-    lobe.Eavg = moments.outputs["Alpha"]
     E = b.math("ADD", lobe.A, lobe.B, label="E = A + B")
     lobe.E = b.math("MAXIMUM", E, E_MIN, label="E floored")
     lobe.E_eevee_floored = b.math("MAXIMUM", lobe.E_eevee, E_MIN, label="E_eevee floored")
@@ -182,18 +180,38 @@ def _lobe(b, image, table, NoV, roughness, ior, specular_level):
     zk = b.math("MULTIPLY", b.math("POWER", lobe.F0, 0.25, label="z"), Z - 1, label="slice")
     k = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
     t = b.math("SUBTRACT", zk, k, label="between k and k+1")
-    v = b.math("MULTIPLY_ADD", b.math("ADD", k, 1.0, label="block"), R / H, v0, label="v (block)")
-    slices = _lookup(b, image, u, v, "s at slices k, k+1")
-    pair = b.node("ShaderNodeSeparateColor", "s(k), s(k+1)", [slices.outputs["Color"]])
+    block_row = b.math("MULTIPLY_ADD", k, R, row, label="row in block 1 + k")
+    block_row = b.math("ADD", block_row, R, label="row (block 1 + k)")
+    slices, _ = _bilinear(b, image, table, column, block_row, "block 1 + k: s(k), s(k+1)")
+    pair = b.node("ShaderNodeSeparateColor", "s(k), s(k+1)", [slices])
     lobe.s = b.mix("FLOAT", t, pair.outputs[0], pair.outputs[1], label="s")
     lobe.z2 = b.math("SQRT", lobe.F0, label="sqrt F0")
     return lobe
 
 
-def _lookup(b, image, u, v, label):
-    uv = b.node("ShaderNodeCombineXYZ", "uv", [u, v, 0.0])
-    return b.node("ShaderNodeTexImage", label, [uv.outputs[0]], image=image,
-                  interpolation="Linear", extension="EXTEND")
+def _bilinear(b, image, table, column, row, label):
+    """Bilinear interpolation between the four texels around (column, row), from four
+    Closest lookups: GPU filtering of the image would add mipmaps, which at silhouettes
+    blend rows of different blocks. Returns (colour, alpha)."""
+    W, H = table.width, table.height
+    i0 = b.math("FLOOR", column, label="i")
+    j0 = b.math("FLOOR", row, label="j")
+    tx = b.math("SUBTRACT", column, i0, label="tx")
+    ty = b.math("SUBTRACT", row, j0, label="ty")
+    u = [b.math("MULTIPLY_ADD", i0, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)]
+    v = [b.math("MULTIPLY_ADD", j0, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
+    texels = {}
+    for dj in (0, 1):
+        for di in (0, 1):
+            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [u[di], v[dj], 0.0])
+            texels[di, dj] = b.node("ShaderNodeTexImage", f"{label} ({di}, {dj})", [uv.outputs[0]],
+                                    image=image, interpolation="Closest", extension="EXTEND")
+    rows = [b.mix("RGBA", tx, texels[0, dj].outputs["Color"], texels[1, dj].outputs["Color"],
+                  label=f"row {dj}") for dj in (0, 1)]
+    color = b.mix("RGBA", ty, rows[0], rows[1], label=label)
+    alpha = b.mix("FLOAT", ty, texels[0, 0].outputs["Alpha"], texels[0, 1].outputs["Alpha"],
+                  label=f"{label} alpha")
+    return color, alpha
 
 
 def _compensation(b, F_single, Favg, lobe, compensation, variant):

@@ -29,14 +29,25 @@ MODES = {
 }
 CELL = 2.0     # grid spacing, scene units
 RADIUS = 0.9   # sphere radius, scene units
+LABEL_WIDTH = 3.0 * CELL  # left margin for row labels, scene units (when labelled)
+HEADER = 0.5 * CELL       # top margin for column labels
 
 
 class Grid:
-    """Where each sphere is: ``rows`` labels top to bottom, ``roughness`` left to right."""
+    """Where each sphere is: ``rows`` labels top to bottom, ``roughness`` left to right,
+    the first cell's top-left corner at pixel (left, top)."""
 
-    def __init__(self, rows, roughness, cell_px):
+    def __init__(self, rows, roughness, cell_px, labelled):
         self.rows, self.roughness, self.cell_px = list(rows), list(roughness), cell_px
         self.radius_px = cell_px * RADIUS / CELL
+        self.left = round(LABEL_WIDTH / CELL * cell_px) if labelled else 0
+        self.top = round(HEADER / CELL * cell_px) if labelled else 0
+        self.width = self.left + len(self.roughness) * cell_px
+        self.height = self.top + len(self.rows) * cell_px
+
+    def cell(self, pixels, row, column):
+        y, x = self.top + row * self.cell_px, self.left + column * self.cell_px
+        return pixels[y:y + self.cell_px, x:x + self.cell_px]
 
 
 def principled_material(name, inputs, roughness, mode):
@@ -52,57 +63,100 @@ def principled_material(name, inputs, roughness, mode):
     return material
 
 
-def build_scene(name, rows, roughness, cell_px=64, world=1.0, sun=False):
+def build_scene(name, rows, roughness, cell_px=64, world=1.0, lamp=False, labelled=False):
     """A new scene with one sphere per (row, roughness). ``rows`` is a list of
-    (label, material_for(roughness)); returns (scene, Grid)."""
+    (label, material_for(roughness)); with ``labelled``, text beside the rows and above
+    the columns names them in the render. Returns (scene, Grid)."""
     scene = bpy.data.scenes.new(name)
     scene["cpbr_furnace"] = True
     scene.world = compat.new_world(f"{name} world")
     background = next(n for n in scene.world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
-    value = 0.0 if sun else world
+    value = 0.0 if lamp else world
     background.inputs["Color"].default_value = (value, value, value, 1.0)
     background.inputs["Strength"].default_value = 1.0
-    grid = Grid([label for label, _ in rows], roughness, cell_px)
-    width, height = len(roughness), len(rows)
-    scene.render.resolution_x, scene.render.resolution_y = width * cell_px, height * cell_px
+    grid = Grid([label for label, _ in rows], roughness, cell_px, labelled)
+    scene.render.resolution_x, scene.render.resolution_y = grid.width, grid.height
     scene.render.resolution_percentage = 100
-    _camera(scene, width, height)
+    left, top = _camera(scene, grid)
     mesh = _sphere_mesh(f"{name} sphere")
+    first_row = top - grid.top / cell_px * CELL
     for r, (label, material_for) in enumerate(rows):
+        z = first_row - (r + 0.5) * CELL
+        if labelled:
+            _label(scene, label, (left + 0.1 * CELL, z), 0.22)
         for c, rough in enumerate(roughness):
             obj = bpy.data.objects.new(f"{label} r{rough:.2f}", mesh)
             scene.collection.objects.link(obj)
-            obj.location = ((c - (width - 1) / 2) * CELL, 0.0, ((height - 1) / 2 - r) * CELL)
+            obj.location = (left + grid.left / cell_px * CELL + (c + 0.5) * CELL, 0.0, z)
             obj.material_slots[0].link = "OBJECT"
             obj.material_slots[0].material = material_for(rough)
             # each sphere sees only the world (or the lamp), never its neighbours
             obj.visible_diffuse = obj.visible_glossy = obj.visible_transmission = False
             obj.visible_volume_scatter = obj.visible_shadow = False
-    if sun:
-        _sun(scene)
+    if labelled:
+        for c, rough in enumerate(roughness):
+            x = left + grid.left / cell_px * CELL + (c + 0.25) * CELL
+            _label(scene, f"r = {rough:.2f}", (x, top - 0.25 * CELL), 0.3)
+    if lamp:
+        _lamp(scene)
     return scene, grid
 
 
-def _camera(scene, width, height):
+def _camera(scene, grid):
+    """An orthographic camera framing the grid; returns the frame's left and top edges."""
+    width, height = grid.width / grid.cell_px * CELL, grid.height / grid.cell_px * CELL
     camera = bpy.data.cameras.new(f"{scene.name} camera")
     camera.type = "ORTHO"
     camera.sensor_fit = "HORIZONTAL"
-    camera.ortho_scale = width * CELL
+    camera.ortho_scale = width
     camera.dof.use_dof = False
     obj = bpy.data.objects.new(camera.name, camera)
     scene.collection.objects.link(obj)
     obj.location = (0.0, -20.0, 0.0)
     obj.rotation_euler = (np.pi / 2, 0.0, 0.0)
     scene.camera = obj
+    return -width / 2, height / 2
 
 
-def _sun(scene):
-    light = bpy.data.lights.new(f"{scene.name} sun", "SUN")
-    light.energy = 3.0
+def _label(scene, text, position, size):
+    """Black text facing the camera, seen only by it."""
+    curve = bpy.data.curves.new(f"{scene.name} label", "FONT")
+    curve.body = text
+    curve.size = size
+    curve.align_y = "CENTER"
+    obj = bpy.data.objects.new(curve.name, curve)
+    scene.collection.objects.link(obj)
+    obj.location = (position[0], -RADIUS - 0.1, position[1])
+    obj.rotation_euler = (np.pi / 2, 0.0, 0.0)
+    obj.visible_diffuse = obj.visible_glossy = obj.visible_shadow = False
+    material = bpy.data.materials.get("Compensated PBR label") or _black_material()
+    curve.materials.append(material)
+
+
+def _black_material():
+    material = compat.new_material("Compensated PBR label")
+    material["cpbr_furnace"] = True
+    tree = material.node_tree
+    tree.nodes.clear()
+    emission = tree.nodes.new("ShaderNodeEmission")
+    emission.inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+    output = tree.nodes.new("ShaderNodeOutputMaterial")
+    tree.links.new(emission.outputs[0], output.inputs["Surface"])
+    return material
+
+
+def _lamp(scene):
+    """One large square area lamp behind the camera, facing the spheres, shadows off:
+    broad highlights that both engines resolve."""
+    light = bpy.data.lights.new(f"{scene.name} lamp", "AREA")
+    light.shape = "SQUARE"
+    light.size = 20.0
+    light.energy = 10000.0
     light.use_shadow = False
     obj = bpy.data.objects.new(light.name, light)
     scene.collection.objects.link(obj)
-    obj.rotation_euler = (np.pi / 2, 0.0, 0.0)  # shining along the view direction
+    obj.location = (0.0, -30.0, 0.0)
+    obj.rotation_euler = (np.pi / 2, 0.0, 0.0)  # local -Z turned to +Y: towards the spheres
 
 
 def _sphere_mesh(name):
@@ -168,7 +222,7 @@ def lambert_material(name, roughness):
     return material
 
 
-_DATA_COLLECTIONS = {"MESH": "meshes", "CAMERA": "cameras", "LIGHT": "lights"}
+_DATA_COLLECTIONS = {"MESH": "meshes", "CAMERA": "cameras", "LIGHT": "lights", "FONT": "curves"}
 
 
 def remove_scene(scene):

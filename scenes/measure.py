@@ -17,7 +17,8 @@ class Measurement:
 
 
 def measure(presets, modes, roughness, eevee_samples=4, cycles_samples=64, cell_px=64,
-            sun=False, lambert=False, engines=("EEVEE", "CYCLES"), name="Compensated PBR measurement"):
+            lamp=False, lambert=False, engines=("EEVEE", "CYCLES"), labelled=False,
+            name="Compensated PBR measurement"):
     """Render each preset in each mode ('GGX', 'MULTI_GGX', 'NODE'); with ``lambert`` a
     last row of white Lambertian spheres shows what the lighting itself delivers."""
     rows, builders = [], []
@@ -28,7 +29,8 @@ def measure(presets, modes, roughness, eevee_samples=4, cycles_samples=64, cell_
     if lambert:
         rows.append(("Lambert", "DIFFUSE"))
         builders.append(("White Lambert", lambda r: furnace.lambert_material("White Lambert", r)))
-    scene, grid = furnace.build_scene(name, builders, roughness, cell_px=cell_px, sun=sun)
+    scene, grid = furnace.build_scene(name, builders, roughness, cell_px=cell_px, lamp=lamp,
+                                      labelled=labelled)
     pixels, means, seconds = {}, {}, {}
     try:
         for engine in engines:
@@ -36,8 +38,7 @@ def measure(presets, modes, roughness, eevee_samples=4, cycles_samples=64, cell_
             pixels[engine] = furnace.render(
                 scene, engine, eevee_samples if engine == "EEVEE" else cycles_samples)
             seconds[engine] = time.perf_counter() - start
-            means[engine] = readout.sphere_means(pixels[engine], len(rows), len(roughness),
-                                                 grid.cell_px, grid.radius_px)
+            means[engine] = readout.sphere_means(pixels[engine], grid)
     finally:
         furnace.remove_scene(scene)
     return Measurement(rows, list(roughness), grid, pixels, means, seconds)

@@ -24,19 +24,19 @@ def band_masks(cell_px, radius_px):
     return {name: (nov >= lo) & (nov <= hi) & inside for name, (lo, hi) in BANDS.items()}
 
 
-def sphere_means(pixels, rows, columns, cell_px, radius_px):
+def sphere_means(pixels, grid):
     """Mean RGB of each band of each sphere: {band: array (rows, columns, 3)}.
 
-    ``pixels`` is (rows * cell_px, columns * cell_px, >= 3), top row first.
+    ``pixels`` is (H, W, >= 3), top row first; ``grid`` places the spheres (furnace.Grid).
     """
-    masks = band_masks(cell_px, radius_px)
+    masks = band_masks(grid.cell_px, grid.radius_px)
+    rows, columns = len(grid.rows), len(grid.roughness)
     out = {}
     for name, mask in masks.items():
         means = np.empty((rows, columns, 3))
         for r in range(rows):
             for c in range(columns):
-                cell = pixels[r * cell_px:(r + 1) * cell_px, c * cell_px:(c + 1) * cell_px, :3]
-                means[r, c] = cell[mask].mean(axis=0)
+                means[r, c] = grid.cell(pixels, r, c)[..., :3][mask].mean(axis=0)
         out[name] = means
     return out
 

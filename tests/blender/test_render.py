@@ -81,7 +81,7 @@ def test_numpy_predicts_the_eevee_render(addon, grid, table, band):
                 table, NoV, np.array(inputs["Base Color"][:3]), np.array(inputs["Metallic"]), r)
             predicted = glossy * table.eevee_albedo(NoV, r)[:, None] * glossy_light \
                 + diffuse * floor(grid, band)
-            pixels = grid.pixels["EEVEE"][row * cell:(row + 1) * cell, c * cell:(c + 1) * cell, :3][mask]
+            pixels = grid.grid.cell(grid.pixels["EEVEE"], row, c)[..., :3][mask]
             worst = max(worst, np.abs(pixels.mean(axis=0) - predicted.mean(axis=0)).max())
     print(f"numpy prediction vs EEVEE ({band}): max abs difference of band means {worst:.5f}")
     # EEVEE keeps closure colours in its G-buffer at 10 bits (dielectrics read up to 1e-3
