@@ -59,10 +59,12 @@ def group_name(variant):
 
 
 def build(tree, image, table, variant="KULLA_CONTY"):
-    """Fill ``tree`` (emptied first) with the group's nodes, sampling ``image``."""
+    """Fill ``tree`` (emptied first) with the group's nodes, sampling ``image``. An
+    interface that is already right is kept, so that links into existing group nodes stay."""
     tree.nodes.clear()
-    tree.interface.clear()
-    _interface(tree)
+    if _interface_spec(tree) != _wanted_spec():
+        tree.interface.clear()
+        _interface(tree)
     b = TreeBuilder(tree)
     b.frame("Inputs")
     inp = b.node("NodeGroupInput", "Inputs").outputs
@@ -89,6 +91,19 @@ def build(tree, image, table, variant="KULLA_CONTY"):
     tree["cpbr_version"] = GROUP_VERSION
     tree["cpbr_variant"] = variant
     tree["cpbr_table_format"] = luts.FORMAT_VERSION
+
+
+def _wanted_spec():
+    inputs = [(name, socket_type) for name, socket_type, _, _ in PRINCIPLED_INPUTS]
+    inputs.append(("Compensation", "NodeSocketFloat"))
+    return inputs, [("BSDF", "NodeSocketShader"), ("Cycles BSDF", "NodeSocketShader")]
+
+
+def _interface_spec(tree):
+    """(inputs, outputs) as (name, socket type) lists, each in interface order."""
+    sockets = [item for item in tree.interface.items_tree if item.item_type == "SOCKET"]
+    return tuple([(item.name, item.socket_type) for item in sockets if item.in_out == side]
+                 for side in ("INPUT", "OUTPUT"))
 
 
 def _interface(tree):

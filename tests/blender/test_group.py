@@ -72,11 +72,15 @@ def test_an_older_group_is_upgraded_in_place(addon, lib):
     group["cpbr_version"] = 0
     group.nodes.remove(group.nodes[0])
     group["cpbr_fingerprint"] = lib.fingerprint(group)  # an unedited group of an older add-on
-    user = bpy.data.node_groups.new("user", "ShaderNodeTree").nodes.new("ShaderNodeGroup")
+    material_tree = bpy.data.node_groups.new("user", "ShaderNodeTree")
+    user = material_tree.nodes.new("ShaderNodeGroup")
     user.node_tree = group
+    value = material_tree.nodes.new("ShaderNodeValue")
+    material_tree.links.new(value.outputs[0], user.inputs["Roughness"])
     upgraded = lib.ensure_group()
     assert upgraded == group and group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
     assert user.node_tree == group and not lib.is_edited(group)
+    assert user.inputs["Roughness"].links[0].from_node == value  # the user's links survive
     assert len([g for g in bpy.data.node_groups if lib.is_ours(g)]) == 1
 
 
