@@ -2,10 +2,12 @@
 
 
 def register():
-    from . import nodes
+    from . import nodes, scenes
     nodes.register()
+    scenes.register()
 
 
 def unregister():
-    from . import nodes
+    from . import nodes, scenes
+    scenes.unregister()
     nodes.unregister()

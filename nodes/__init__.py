@@ -1,17 +1,18 @@
-"""Everything Blender-facing: the node group, the LUT image, operators and menus."""
+"""Everything Blender-facing about the material: the node group, the LUT image,
+operators, menus and the material panel."""
 
 import bpy
 
-from . import menus, operators
+from . import menus, operators, ui
 
 
 def register():
-    for cls in operators.CLASSES:
+    for cls in operators.CLASSES + ui.CLASSES:
         bpy.utils.register_class(cls)
     menus.register()
 
 
 def unregister():
     menus.unregister()
-    for cls in reversed(operators.CLASSES):
+    for cls in reversed(operators.CLASSES + ui.CLASSES):
         bpy.utils.unregister_class(cls)

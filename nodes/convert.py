@@ -40,6 +40,9 @@ class Report:
 def materials_in_scope(context, scope):
     if scope == "ALL":
         return list(bpy.data.materials)
+    if scope == "ACTIVE":
+        material = getattr(context, "material", None)
+        return [material] if material is not None else []
     objects = context.selected_objects if scope == "SELECTED" else context.scene.objects
     seen = []
     for obj in objects:

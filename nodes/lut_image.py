@@ -43,6 +43,23 @@ def ensure_image():
     return image
 
 
+def repair():
+    """Put the shipped table back into the file's LUT image (made anew if it is gone) and
+    point every Compensated PBR group at it. Returns the image."""
+    image = find_image()
+    if image is None:
+        image = ensure_image()
+    else:
+        _pack(image)
+    for tree in bpy.data.node_groups:
+        if "cpbr_version" in tree and tree.library is None:
+            for node in tree.nodes:
+                if node.bl_idname == "ShaderNodeTexImage":
+                    node.image = image
+    _problems.clear()
+    return image
+
+
 def _pack(image):
     data = _shipped_bytes()
     image.colorspace_settings.name = "Non-Color"
@@ -63,6 +80,20 @@ def pixels(image):
     px = np.empty(image.size[0] * image.size[1] * 4, dtype=np.float32)
     image.pixels.foreach_get(px)
     return px.reshape(image.size[1], image.size[0], 4)
+
+
+_problems = {}
+
+
+def cached_problem(image):
+    """``problem(image)``, remembered while the packed data stays the same (for UI drawing)."""
+    if image is None:
+        return problem(None)
+    packed = image.packed_file
+    key = (image.name, packed.size if packed else None, image.get("cpbr_sha256"), image.size[:])
+    if key not in _problems:
+        _problems[key] = problem(image)
+    return _problems[key]
 
 
 def problem(image):

@@ -5,9 +5,10 @@ import bpy
 from bpy.app.translations import pgettext_iface as iface_
 from bpy.props import EnumProperty
 
-from . import convert, group, library
+from . import convert, group, library, lut_image
 
 SCOPES = (
+    ("ACTIVE", "Active Material", "The active object's active material"),
     ("SELECTED", "Selected Objects", "Materials of the selected objects"),
     ("SCENE", "Scene", "Materials used in the active scene"),
     ("ALL", "All Materials", "Every local material in the file"),
@@ -75,5 +76,18 @@ class COMPENSATED_PBR_OT_add_node(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class COMPENSATED_PBR_OT_repair_lut(bpy.types.Operator):
+    """Put the add-on's table back into this file's packed LUT image"""
+
+    bl_idname = "compensated_pbr.repair_lut"
+    bl_label = "Repair LUT"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        image = lut_image.repair()
+        self.report({"INFO"}, iface_("Repacked the table into '{}'").format(image.name))
+        return {"FINISHED"}
+
+
 CLASSES = (COMPENSATED_PBR_OT_convert_materials, COMPENSATED_PBR_OT_restore_materials,
-           COMPENSATED_PBR_OT_add_node)
+           COMPENSATED_PBR_OT_add_node, COMPENSATED_PBR_OT_repair_lut)

@@ -7,7 +7,6 @@ DIR/report.md, and prints a summary.
 """
 
 import argparse
-import csv
 import importlib
 import os
 import time
@@ -18,6 +17,7 @@ ADDON = "bl_ext.user_default.compensated_pbr"
 measure = importlib.import_module(ADDON + ".scenes.measure")
 furnace = importlib.import_module(ADDON + ".scenes.furnace")
 picture = importlib.import_module(ADDON + ".scenes.picture")
+report = importlib.import_module(ADDON + ".scenes.report")
 luts = importlib.import_module(ADDON + ".luts")
 
 ROUGHNESS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
@@ -49,44 +49,15 @@ def main():
     sheet = picture.side_by_side([picture.to_srgb8(result.pixels["EEVEE"]),
                                   picture.to_srgb8(result.pixels["CYCLES"])], gap=16)
     picture.write_png(os.path.join(args.out, "furnace.png"), sheet)
-    rows = write_csv(result, os.path.join(args.out, "furnace.csv"))
-    summary = summarize(rows)
+    rows = report.readout_rows(result, lambda preset, band: expected(result, preset, band))
+    report.write_csv(os.path.join(args.out, "furnace.csv"), rows)
+    summary = report.worst_errors(rows)
     write_report(result, summary, os.path.join(args.out, "report.md"))
     print("EEVEE max |error| per material and mode (centre and N.V~0.6 ring, all roughness):")
     for line in format_summary(summary):
         print("  " + line)
     print(f"renders: EEVEE {result.seconds['EEVEE']:.1f} s, Cycles {result.seconds['CYCLES']:.1f} s; "
           f"total {time.perf_counter() - start:.1f} s -> {args.out}")
-
-
-def write_csv(result, path):
-    rows = []
-    for (preset, mode) in result.rows:
-        if mode == "DIFFUSE":
-            continue
-        for band in ("centre", "ring"):
-            target = expected(result, preset, band)
-            for engine in ("EEVEE", "CYCLES"):
-                values = result.means[engine][band][result.row(preset, mode)]
-                for c, rough in enumerate(ROUGHNESS):
-                    error = values[c] / target[c] - 1.0
-                    rows.append([preset, mode, engine, band, rough, *np.round(values[c], 5),
-                                 *np.round(target[c], 5), *np.round(error, 5)])
-    with open(path, "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(["material", "mode", "engine", "band", "roughness", "R", "G", "B",
-                         "expected_R", "expected_G", "expected_B", "error_R", "error_G", "error_B"])
-        writer.writerows(rows)
-    return rows
-
-
-def summarize(rows):
-    worst = {}
-    for preset, mode, engine, band, rough, *rest in rows:
-        if engine == "EEVEE":
-            key = (preset, mode)
-            worst[key] = max(worst.get(key, 0.0), max(abs(e) for e in rest[6:9]))
-    return worst
 
 
 def format_summary(summary):

@@ -1,0 +1,56 @@
+"""Material Properties panel: convert and restore, the Compensation amount, which table and
+variant the material uses, and the LUT's health with a repair button."""
+
+import bpy
+from bpy.app.translations import pgettext_iface as iface_
+
+from . import convert, lut_image
+
+
+def our_nodes(material):
+    tree = material.node_tree
+    if tree is None:
+        return []
+    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree is not None
+            and "cpbr_version" in n.node_tree]
+
+
+class COMPENSATED_PBR_PT_material(bpy.types.Panel):
+    bl_label = "Compensated PBR"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "material"
+
+    @classmethod
+    def poll(cls, context):
+        return getattr(context, "material", None) is not None
+
+    def draw(self, context):
+        layout = self.layout
+        material = context.material
+        row = layout.row(align=True)
+        row.operator("compensated_pbr.convert_materials", text=iface_("Convert")).scope = "ACTIVE"
+        row.operator("compensated_pbr.restore_materials", text=iface_("Restore")).scope = "ACTIVE"
+        nodes = our_nodes(material)
+        if not nodes:
+            layout.label(text=iface_("No Compensated PBR node in this material"))
+            return
+        for node in nodes:
+            box = layout.box()
+            box.label(text=node.label or node.name, icon="NODE_MATERIAL")
+            box.prop(node.inputs["Compensation"], "default_value", text=iface_("Compensation"))
+            variant = node.node_tree.get("cpbr_variant", "?")
+            box.label(text=iface_("Variant: {}").format(variant.replace("_", "-").title()))
+            box.label(text=iface_("Group version {}, table format {}").format(
+                node.node_tree.get("cpbr_version"), node.node_tree.get("cpbr_table_format")))
+            if convert.RESTORE_KEY not in node:
+                box.label(text=iface_("Added by hand: Restore does not apply"), icon="INFO")
+        problem = lut_image.cached_problem(lut_image.find_image())
+        if problem:
+            alert = layout.box()
+            alert.alert = True
+            alert.label(text=iface_("LUT problem: {}").format(problem), icon="ERROR")
+            alert.operator("compensated_pbr.repair_lut", icon="FILE_REFRESH")
+
+
+CLASSES = (COMPENSATED_PBR_PT_material,)

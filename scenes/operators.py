@@ -1,0 +1,76 @@
+"""The furnace-scene operator."""
+
+import os
+
+import bpy
+from bpy.app.translations import pgettext_iface as iface_
+from bpy.props import EnumProperty, IntProperty, StringProperty
+
+from . import furnace_job
+
+
+def default_directory():
+    """Next to the .blend when it is saved, else in Blender's temporary directory."""
+    if bpy.data.filepath:
+        return os.path.join(os.path.dirname(bpy.data.filepath), "furnace")
+    return os.path.join(bpy.app.tempdir or "/tmp", "compensated_pbr_furnace")
+
+
+class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
+    """Build a white-furnace scene: spheres lit only by a uniform world, one row per material
+    (plain GGX, built-in Multiscatter GGX, Compensated PBR), roughness 0 to 1 across"""
+
+    bl_idname = "compensated_pbr.furnace_scene"
+    bl_label = "Furnace Test Scene"
+    bl_options = {"REGISTER", "UNDO"}
+
+    source: EnumProperty(name="Materials", items=(
+        ("PRESETS", "Presets", "White metal, gold, copper, white, grey and red dielectric, a coated red"),
+        ("SELECTED", "Selected Objects", "The materials of the selected objects (copies; yours stay as they are)"),
+    ), default="PRESETS")
+    steps: IntProperty(name="Roughness Steps", default=6, min=2, max=11)
+    world: EnumProperty(name="World", items=(
+        ("WHITE", "White", "Energy loss shows as darker than the background"),
+        ("GREY", "Grey 0.5", "Energy gain shows as brighter than the background"),
+    ), default="WHITE")
+    render: EnumProperty(name="Render", items=(
+        ("NONE", "Don't Render", ""), ("EEVEE", "EEVEE", ""), ("CYCLES", "Cycles", ""),
+        ("BOTH", "EEVEE and Cycles", ""),
+    ), default="NONE")
+    eevee_samples: IntProperty(name="EEVEE Samples", default=4, min=1, max=64)
+    cycles_samples: IntProperty(name="Cycles Samples", default=64, min=1, max=4096)
+    directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="",
+                              description="Where the render, CSV and JSON go (default: next to the .blend)")
+
+    def execute(self, context):
+        materials = None
+        if self.source == "SELECTED":
+            materials = list(dict.fromkeys(
+                slot.material for obj in context.selected_objects
+                for slot in getattr(obj, "material_slots", ()) if slot.material is not None))
+            if not materials:
+                self.report({"ERROR"}, iface_("No selected object has a material"))
+                return {"CANCELLED"}
+        scene, grid, keys = furnace_job.build(materials, self.steps, self.world)
+        if context.window is not None:
+            context.window.scene = scene
+        message = iface_("Built '{}' with {} spheres").format(scene.name, len(keys) * self.steps)
+        if self.render != "NONE":
+            engines = ["EEVEE", "CYCLES"] if self.render == "BOTH" else [self.render]
+            directory = bpy.path.abspath(self.directory) if self.directory else default_directory()
+            wm = context.window_manager
+            wm.progress_begin(0, len(engines))
+            try:
+                rows, paths = furnace_job.render_and_read(
+                    scene, grid, keys, engines, self.eevee_samples, self.cycles_samples, directory,
+                    progress=lambda step, total: wm.progress_update(step))
+            finally:
+                wm.progress_end()
+            flagged = sum(1 for row in rows if row["flagged"])
+            message += iface_("; rendered {}, {} readings beyond tolerance; wrote {}").format(
+                " and ".join(engines), flagged, paths["csv"])
+        self.report({"INFO"}, message)
+        return {"FINISHED"}
+
+
+CLASSES = (COMPENSATED_PBR_OT_furnace_scene,)

@@ -1,0 +1,73 @@
+"""Furnace readouts as rows, CSV and JSON (one implementation for the operator and ./dev demo)."""
+
+import csv
+import json
+import os
+import tempfile
+
+import numpy as np
+
+FIELDS = ("material", "mode", "engine", "band", "roughness", "R", "G", "B",
+          "expected_R", "expected_G", "expected_B", "error_R", "error_G", "error_B", "flagged")
+TOLERANCE = 0.03  # spheres further than this from their expected value are flagged
+
+
+def readout_rows(result, expected_for, tolerance=TOLERANCE):
+    """One row per (material, mode, engine, band, roughness). ``expected_for(preset, band)``
+    gives the expected (roughness, 3) values, or None where there is nothing to expect."""
+    rows = []
+    for preset, mode in result.rows:
+        if mode == "DIFFUSE":
+            continue
+        for band in ("centre", "ring"):
+            target = expected_for(preset, band)
+            for engine, means in result.means.items():
+                values = means[band][result.row(preset, mode)]
+                for c, roughness in enumerate(result.roughness):
+                    row = {"material": preset, "mode": mode, "engine": engine, "band": band,
+                           "roughness": round(float(roughness), 4)}
+                    row.update(zip("RGB", (round(float(v), 5) for v in values[c])))
+                    if target is None:
+                        row.update({f"{k}_{ch}": None for k in ("expected", "error") for ch in "RGB"})
+                        row["flagged"] = False
+                    else:
+                        error = values[c] / np.maximum(target[c], 1e-6) - 1.0
+                        row.update({f"expected_{ch}": round(float(t), 5) for ch, t in zip("RGB", target[c])})
+                        row.update({f"error_{ch}": round(float(e), 5) for ch, e in zip("RGB", error)})
+                        row["flagged"] = bool(np.abs(error).max() > tolerance)
+                    rows.append(row)
+    return rows
+
+
+def _atomic_write(path, text):
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+    with os.fdopen(fd, "w", newline="") as f:
+        f.write(text)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)
+
+
+def write_csv(path, rows):
+    import io
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=FIELDS)
+    writer.writeheader()
+    writer.writerows(rows)
+    _atomic_write(path, buffer.getvalue())
+
+
+def write_json(path, rows, meta):
+    _atomic_write(path, json.dumps({"meta": meta, "spheres": rows}, indent=1))
+
+
+def worst_errors(rows, engine="EEVEE"):
+    """{(material, mode): max |error| over roughness, bands and channels} for ``engine``."""
+    worst = {}
+    for row in rows:
+        if row["engine"] == engine and row["error_R"] is not None:
+            key = (row["material"], row["mode"])
+            error = max(abs(row[f"error_{ch}"]) for ch in "RGB")
+            worst[key] = max(worst.get(key, 0.0), error)
+    return worst

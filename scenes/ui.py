@@ -1,0 +1,42 @@
+"""The furnace entry in the Render menu and, in a furnace scene, its readout as a table."""
+
+import json
+
+import bpy
+from bpy.app.translations import pgettext_iface as iface_
+
+from .operators import COMPENSATED_PBR_OT_furnace_scene
+
+
+def draw_render_menu(self, context):
+    self.layout.separator()
+    op = self.layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname,
+                              text=iface_("Compensated PBR Furnace Test"), icon="SHADING_RENDERED")
+    op.render = "BOTH"
+
+
+class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
+    bl_label = "Compensated PBR Furnace"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "render"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
+        readout = context.scene.get("cpbr_readout")
+        if not readout:
+            return
+        data = json.loads(readout)
+        layout.label(text=iface_("Worst error per row ({}, tolerance {:.0%})").format(
+            data["engine"], data["tolerance"]))
+        grid = layout.grid_flow(row_major=True, columns=3, even_columns=False)
+        for material, mode, error in data["worst"]:
+            flagged = error > data["tolerance"]
+            grid.label(text=material)
+            grid.label(text=mode.replace("_", " ").title())
+            grid.label(text=f"{100 * error:.1f}%", icon="ERROR" if flagged else "CHECKMARK")
+
+
+CLASSES = (COMPENSATED_PBR_PT_furnace,)
+MENUS = ((bpy.types.TOPBAR_MT_render, draw_render_menu),)
