@@ -45,56 +45,106 @@ def write(path, rgba, metadata):
 
 
 def read(data):
-    """Parse EXR ``data`` (bytes). Returns (H x W x 4 float32 top row first, metadata)."""
+    """Parse an RGBA float EXR (``data``: bytes): (H x W x 4 float32 top row first, metadata)."""
+    channels, metadata = read_channels(data)
+    if sorted(channels) != ["A", "B", "G", "R"] or any(c.dtype != np.float32 for c in channels.values()):
+        raise EXRFormatError(f"expected float channels R, G, B, A, found {sorted(channels)}")
+    return np.stack([channels[c] for c in "RGBA"], axis=-1), metadata
+
+
+def read_channels(data):
+    """Parse a scanline EXR: ({channel name: H x W array, top row first}, string metadata).
+    Half channels come back as float16, float channels as float32."""
     try:
         return _read(memoryview(data))
-    except (struct.error, IndexError, zlib.error) as exc:
+    except (struct.error, IndexError, ValueError, zlib.error) as exc:
+        if isinstance(exc, EXRFormatError):
+            raise
         raise EXRFormatError(f"truncated or damaged ({exc})") from None
+
+
+_PIXEL_TYPES = {1: np.dtype("<f2"), 2: np.dtype("<f4")}
 
 
 def _read(buf):
     magic, version = struct.unpack_from("<ii", buf, 0)
     if magic != _MAGIC:
         raise EXRFormatError("not an EXR file (bad magic number)")
-    if version & 0x1E00:  # tiled, long names, deep or multi-part
-        raise EXRFormatError("only single-part scanline EXR files are supported")
-    pos, attrs = 8, {}
+    if version & 0xA00:  # tiled or deep (long names and several parts are fine)
+        raise EXRFormatError("only scanline EXR files are supported")
+    multipart = bool(version & 0x1000)
+    headers, pos = [], 8
+    while True:
+        attrs, pos = _header(buf, pos)
+        headers.append(attrs)
+        if not multipart or buf[pos] == 0:
+            break
+    pos += 1 if multipart else 0
+    parts = [_Part(attrs) for attrs in headers]
+    for part in parts:
+        part.offsets = struct.unpack_from(f"<{part.chunks}Q", buf, pos)
+        pos += 8 * part.chunks
+    out = {}
+    for index, part in enumerate(parts):
+        for offset in part.offsets:
+            if multipart:
+                (number,) = struct.unpack_from("<i", buf, offset)
+                offset += 4
+                if number != index:
+                    raise EXRFormatError("chunk of another part in this part's offset table")
+            part.read_chunk(buf, offset)
+        out.update(part.planes)  # channel names are unique across parts
+    metadata = {name: value.decode("utf-8", "replace")
+                for attrs in headers for name, (kind, value) in attrs.items() if kind == "string"}
+    return out, metadata
+
+
+def _header(buf, pos):
+    attrs = {}
     while buf[pos] != 0:
         name, pos = _cstring(buf, pos)
         kind, pos = _cstring(buf, pos)
         (size,) = struct.unpack_from("<i", buf, pos)
         attrs[name] = (kind, bytes(buf[pos + 4:pos + 4 + size]))
         pos += 4 + size
-    pos += 1
-    channels = _channels(attrs["channels"][1])
-    if [c[0] for c in channels] != ["A", "B", "G", "R"] or any(c[1] != 2 for c in channels):
-        raise EXRFormatError(f"expected float channels R, G, B, A, found {[c[0] for c in channels]}")
-    compression = _COMPRESSION.get(attrs["compression"][1][0])
-    if compression is None:
-        raise EXRFormatError(f"unsupported compression {attrs['compression'][1][0]}")
-    x0, y0, x1, y1 = struct.unpack("<iiii", attrs["dataWindow"][1])
-    width, height = x1 - x0 + 1, y1 - y0 + 1
-    lines = _LINES_PER_CHUNK[compression]
-    chunks = (height + lines - 1) // lines
-    offsets = struct.unpack_from(f"<{chunks}Q", buf, pos)
-    planes = np.empty((height, 4, width), dtype=np.float32)  # channel order A, B, G, R
-    for offset in offsets:
+    return attrs, pos + 1
+
+
+class _Part:
+    """One image part: its channels, size, compression and the pixels read so far."""
+
+    def __init__(self, attrs):
+        self.channels = _channels(attrs["channels"][1])
+        if any(pixel_type not in _PIXEL_TYPES for _, pixel_type in self.channels):
+            raise EXRFormatError("only half and float channels are supported")
+        self.compression = _COMPRESSION.get(attrs["compression"][1][0])
+        if self.compression is None:
+            raise EXRFormatError(f"unsupported compression {attrs['compression'][1][0]}")
+        x0, self.y0, x1, y1 = struct.unpack("<iiii", attrs["dataWindow"][1])
+        self.width, self.height = x1 - x0 + 1, y1 - self.y0 + 1
+        self.lines = _LINES_PER_CHUNK[self.compression]
+        self.chunks = (self.height + self.lines - 1) // self.lines
+        self.dtypes = [_PIXEL_TYPES[t] for _, t in self.channels]
+        self.line_bytes = sum(self.width * d.itemsize for d in self.dtypes)
+        self.planes = {name: np.empty((self.height, self.width), dtype=d)
+                       for (name, _), d in zip(self.channels, self.dtypes)}
+
+    def read_chunk(self, buf, offset):
         y, size = struct.unpack_from("<ii", buf, offset)
         raw = bytes(buf[offset + 8:offset + 8 + size])
         if len(raw) != size:
             raise EXRFormatError("truncated pixel data")
-        row = y - y0
-        count = min(lines, height - row)
-        expected = count * 4 * width * 4
-        if compression != "none" and size < expected:
+        row = y - self.y0
+        count = min(self.lines, self.height - row)
+        if self.compression != "none" and size < count * self.line_bytes:
             raw = _unzip(raw)
-        if len(raw) != expected:
+        if len(raw) != count * self.line_bytes:
             raise EXRFormatError("pixel data of the wrong size")
-        planes[row:row + count] = np.frombuffer(raw, dtype="<f4").reshape(count, 4, width)
-    rgba = planes[:, ::-1, :].transpose(0, 2, 1)  # A, B, G, R -> R, G, B, A
-    metadata = {name: value.decode("utf-8", "replace")
-                for name, (kind, value) in attrs.items() if kind == "string"}
-    return np.ascontiguousarray(rgba), metadata
+        at = 0
+        for line in range(row, row + count):
+            for (name, _), d in zip(self.channels, self.dtypes):
+                self.planes[name][line] = np.frombuffer(raw, dtype=d, count=self.width, offset=at)
+                at += self.width * d.itemsize
 
 
 def _cstring(buf, pos):

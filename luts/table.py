@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 
-from . import bake as integrals
+from . import integrals
 from . import exr
 
 FORMAT_VERSION = 1

@@ -1,4 +1,6 @@
-"""Every difference between the supported Blender versions (4.2 LTS to 5.3), in one place."""
+"""Every difference between the supported Blender versions (4.2 LTS to 5.3), in one place,
+except the EXR output switch, which is in scenes/pixels.py: that file must also load in a
+Blender without the add-on."""
 
 import bpy
 
@@ -48,3 +50,4 @@ def disable_eevee_effects(eevee):
     for name in EEVEE_EFFECT_SWITCHES:
         if hasattr(eevee, name):
             setattr(eevee, name, False)
+

@@ -73,4 +73,36 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (COMPENSATED_PBR_OT_furnace_scene,)
+class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
+    """Render the active camera's view in EEVEE and in Cycles (the scene and its settings stay
+    as they are) and write both images, a difference heatmap, a contact sheet and statistics"""
+
+    bl_idname = "compensated_pbr.lookdev_compare"
+    bl_label = "Lookdev Comparison with Cycles"
+    bl_options = {"REGISTER"}
+
+    eevee_samples: IntProperty(name="EEVEE Samples", default=16, min=1, max=4096)
+    cycles_samples: IntProperty(name="Cycles Samples", default=128, min=1, max=65536)
+    with_uncompensated: bpy.props.BoolProperty(
+        name="Also Uncompensated", default=False,
+        description="Render EEVEE a second time with Compensation 0, so the gain is a number")
+    directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="")
+
+    def execute(self, context):
+        from . import lookdev
+        scene = context.scene
+        if scene.camera is None:
+            self.report({"ERROR"}, iface_("The scene has no camera to compare from"))
+            return {"CANCELLED"}
+        directory = bpy.path.abspath(self.directory) if self.directory else \
+            default_directory().replace("furnace", "lookdev")
+        stats = lookdev.compare(scene, directory, self.eevee_samples, self.cycles_samples,
+                                self.with_uncompensated)
+        parts = [iface_("{}: mean {:.1%}, 95th percentile {:.1%}").format(
+            key, value["overall"]["mean"] or 0.0, value["overall"]["p95"] or 0.0)
+            for key, value in stats.items()]
+        self.report({"INFO"}, "; ".join(parts) + iface_("; wrote {}").format(directory))
+        return {"FINISHED"}
+
+
+CLASSES = (COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare)

@@ -8,11 +8,18 @@ import bpy
 import numpy as np
 
 
+def set_exr_output(image_settings, multilayer=False):
+    """32-bit float EXR output. From 5.0 the format sits under a media type (image,
+    multi-layer image, video) that has to be chosen first."""
+    if hasattr(image_settings, "media_type"):
+        image_settings.media_type = "MULTI_LAYER_IMAGE" if multilayer else "IMAGE"
+    image_settings.file_format = "OPEN_EXR_MULTILAYER" if multilayer else "OPEN_EXR"
+    image_settings.color_depth = "32"
+
+
 def render_pixels(scene):
     """Render ``scene`` with its current settings: (H, W, 4) float32, top row first."""
-    settings = scene.render.image_settings
-    settings.file_format = "OPEN_EXR"
-    settings.color_depth = "32"
+    set_exr_output(scene.render.image_settings)
     fd, path = tempfile.mkstemp(suffix=".exr", dir=bpy.app.tempdir or None)
     os.close(fd)
     scene.render.filepath = path

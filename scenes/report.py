@@ -58,8 +58,8 @@ def write_csv(path, rows):
     _atomic_write(path, buffer.getvalue())
 
 
-def write_json(path, rows, meta):
-    _atomic_write(path, json.dumps({"meta": meta, "spheres": rows}, indent=1))
+def write_json(path, data, meta, key="spheres"):
+    _atomic_write(path, json.dumps({"meta": meta, key: data}, indent=1))
 
 
 def worst_errors(rows, engine="EEVEE"):

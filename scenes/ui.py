@@ -5,7 +5,7 @@ import json
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from .operators import COMPENSATED_PBR_OT_furnace_scene
+from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare
 
 
 def draw_render_menu(self, context):
@@ -13,6 +13,7 @@ def draw_render_menu(self, context):
     op = self.layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname,
                               text=iface_("Compensated PBR Furnace Test"), icon="SHADING_RENDERED")
     op.render = "BOTH"
+    self.layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
 
 
 class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
@@ -24,6 +25,7 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
+        layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
         readout = context.scene.get("cpbr_readout")
         if not readout:
             return

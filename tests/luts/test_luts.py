@@ -9,7 +9,7 @@ import pytest
 
 import luts
 from luts import exr, microfacet
-from luts.bake import _Lobe
+from luts.integrals import _Lobe
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TABLE = luts.load()
@@ -78,7 +78,7 @@ def test_eevee_albedo_is_separable_smith():
 
 def test_dielectric_albedo_matches_direct_integral():
     lobe = _Lobe([0.3, 0.8, 1.0], [0.5, 0.2, 1.0], 1 << 16)
-    from luts.bake import dielectric_albedo
+    from luts.integrals import dielectric_albedo
     for ior in (1.33, 1.5, 2.4):
         direct = dielectric_albedo(lobe, ior)
         table = TABLE.dielectric_albedo(np.array([0.3, 0.8, 1.0]), np.array([0.5, 0.2, 1.0]), ior)
@@ -142,6 +142,7 @@ def _write(tmp_path, rgba, **metadata):
     (lambda data: data[:len(data) // 2], "truncated"),
     (lambda data: b"not an exr at all" + data, "not an EXR file"),
     (lambda data: b"", "truncated"),
+    (lambda data: data[:8] + bytes([data[8] ^ 0xFF]) + data[9:], "truncated or damaged"),
 ])
 def test_damaged_files_raise_clear_errors(tmp_path, damage, message):
     with open(luts.SHIPPED_PATH, "rb") as f:

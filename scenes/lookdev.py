@@ -1,0 +1,170 @@
+"""Lookdev comparison: the active camera's view rendered in EEVEE and in Cycles, compared.
+
+Renders happen on a linked copy of the scene (same objects, its own render settings), so
+the user's scene and its settings are never changed. Per-material statistics come from a
+one-sample Cycles render of the Material Index pass, with each material's pass index set
+for that render and put back afterwards.
+"""
+
+import os
+import tempfile
+
+import bpy
+import numpy as np
+
+from ..luts import exr
+from ..nodes import compat
+from . import picture, pixels, report
+
+SCALE = 0.10  # the heatmap spans -10% to +10% relative difference
+
+
+def luminance(rgb):
+    return rgb[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
+
+
+def relative_difference(test, reference):
+    """Signed (test - reference) / reference of luminance; 0 where the reference is black."""
+    lum_t, lum_r = luminance(test), luminance(reference)
+    return np.where(lum_r > 1e-4, (lum_t - lum_r) / np.maximum(lum_r, 1e-4), 0.0)
+
+
+def statistics(difference, mask=None):
+    values = np.abs(difference if mask is None else difference[mask])
+    if values.size == 0:
+        return {"pixels": 0, "mean": None, "p95": None}
+    return {"pixels": int(values.size), "mean": float(values.mean()),
+            "p95": float(np.percentile(values, 95))}
+
+
+def heatmap(difference, scale=SCALE):
+    """Blue (EEVEE darker) - white - red (EEVEE brighter), 8-bit, with a colour bar below."""
+    image = heatmap_rgb(difference / scale)
+    return np.concatenate([image, colour_bar(image.shape[1], scale)], axis=0)
+
+
+def colour_bar(width, scale, height=28):
+    ramp = np.linspace(-1.0, 1.0, width)[None, :].repeat(12, axis=0)
+    bar = heatmap_rgb(ramp)
+    labels = np.full((height - 12, width, 3), 255, dtype=np.uint8)
+    for text, x in ((f"-{scale:.0%}", 2), ("0", width // 2 - 2), (f"+{scale:.0%}", width - 4 * 6 - 2)):
+        _draw_text(labels, text, x, 4)
+    return np.concatenate([bar, labels], axis=0)
+
+
+def heatmap_rgb(t):
+    """-1 blue, 0 white, +1 red."""
+    t = np.clip(t, -1.0, 1.0)[..., None]
+    white, red, blue = np.ones(3), np.array([0.85, 0.1, 0.1]), np.array([0.1, 0.25, 0.85])
+    rgb = np.where(t > 0, white + (red - white) * t, white + (blue - white) * -t)
+    return np.round(rgb * 255).astype(np.uint8)
+
+
+# 3 x 5 pixel glyphs for the colour bar's labels
+_GLYPHS = {"0": "111101101101111", "1": "010110010010111", "2": "111001111100111",
+           "3": "111001111001111", "4": "101101111001001", "5": "111100111001111",
+           "6": "111100111101111", "7": "111001001001001", "8": "111101111101111",
+           "9": "111101111001111", "%": "101001010100101", "+": "000010111010000",
+           "-": "000000111000000", ".": "000000000000010"}
+
+
+def _draw_text(image, text, x, y, scale=2):
+    for char in text:
+        glyph = np.array([int(b) for b in _GLYPHS.get(char, "0" * 15)]).reshape(5, 3)
+        block = np.kron(glyph, np.ones((scale, scale), dtype=int)).astype(bool)
+        h, w = block.shape
+        if x + w <= image.shape[1] and y + h <= image.shape[0]:
+            image[y:y + h, x:x + w][block] = 0
+        x += w + scale
+
+
+def render_engine(scene, engine, samples):
+    scene.render.engine = compat.EEVEE_ENGINE if engine == "EEVEE" else "CYCLES"
+    if engine == "EEVEE":
+        scene.eevee.taa_render_samples = samples
+    else:
+        scene.cycles.samples = samples
+        scene.cycles.use_denoising = False
+    return pixels.render_pixels(scene)
+
+
+def material_index(scene):
+    """Per-pixel material id (0 = none) from a one-sample Cycles Material Index pass."""
+    materials = [m for m in bpy.data.materials if m.users]
+    saved = {m.name: m.pass_index for m in materials}
+    view_layer = scene.view_layers[0]
+    settings = scene.render.image_settings
+    fd, path = tempfile.mkstemp(suffix=".exr", dir=bpy.app.tempdir or None)
+    os.close(fd)
+    try:
+        for number, material in enumerate(materials, start=1):
+            material.pass_index = number
+        scene.render.engine = "CYCLES"
+        scene.cycles.samples = 1
+        scene.cycles.use_denoising = False
+        view_layer.use_pass_material_index = True
+        pixels.set_exr_output(settings, multilayer=True)
+        scene.render.filepath = path
+        bpy.ops.render.render(write_still=True, scene=scene.name, layer=view_layer.name)
+        with open(path, "rb") as f:
+            channels, _ = exr.read_channels(f.read())
+    finally:
+        for material in materials:
+            material.pass_index = saved[material.name]
+        os.remove(path)
+    # the pass is called "IndexMA" before 5.0 and "Material Index" from 5.0
+    key = next(name for name in channels if name.endswith(("IndexMA.X", "Material Index.X")))
+    ids = np.round(channels[key].astype(np.float32)).astype(int)
+    return ids, {number: m.name for number, m in enumerate(materials, start=1)}
+
+
+def _our_nodes():
+    return [node for material in bpy.data.materials if material.node_tree and material.library is None
+            for node in material.node_tree.nodes
+            if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None
+            and "cpbr_version" in node.node_tree]
+
+
+def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompensated=False):
+    """Render ``scene``'s camera view in both engines and write images and statistics into
+    ``directory``. Returns the statistics."""
+    if scene.camera is None:
+        raise ValueError(f"scene '{scene.name}' has no camera")
+    temp = scene.copy()
+    temp.name = f"{scene.name} (lookdev)"
+    try:
+        images = {"cycles": render_engine(temp, "CYCLES", cycles_samples),
+                  "eevee": render_engine(temp, "EEVEE", eevee_samples)}
+        if with_uncompensated:
+            nodes = _our_nodes()
+            saved = [node.inputs["Compensation"].default_value for node in nodes]
+            try:
+                for node in nodes:
+                    node.inputs["Compensation"].default_value = 0.0
+                images["eevee_uncompensated"] = render_engine(temp, "EEVEE", eevee_samples)
+            finally:
+                for node, value in zip(nodes, saved):
+                    node.inputs["Compensation"].default_value = value
+        ids, names = material_index(temp)
+    finally:
+        bpy.data.scenes.remove(temp)
+    return _write(directory, images, ids, names)
+
+
+def _write(directory, images, ids, names):
+    os.makedirs(directory, exist_ok=True)
+    stats = {}
+    for key in [k for k in images if k.startswith("eevee")]:
+        difference = relative_difference(images[key], images["cycles"])
+        covered = ids > 0
+        stats[key] = {"overall": statistics(difference, covered),
+                      "materials": {names[i]: statistics(difference, ids == i)
+                                    for i in sorted(set(np.unique(ids)) - {0})}}
+        picture.write_png(os.path.join(directory, f"{key}_difference.png"), heatmap(difference))
+    for key, image in images.items():
+        picture.write_png(os.path.join(directory, f"{key}.png"), picture.to_srgb8(image))
+    sheet = picture.side_by_side([picture.to_srgb8(images[k]) for k in images], gap=16)
+    picture.write_png(os.path.join(directory, "contact_sheet.png"), sheet)
+    report.write_json(os.path.join(directory, "lookdev.json"), stats,
+                      {"heatmap_scale": SCALE, "blender": bpy.app.version_string}, key="renders")
+    return stats

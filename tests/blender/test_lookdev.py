@@ -1,0 +1,63 @@
+"""Lookdev comparison: files, sizes, statistics, and the user's scene left as it was."""
+
+import importlib
+import json
+
+import bpy
+import numpy as np
+import pytest
+
+from conftest import ADDON
+from test_convert import textured_material
+from test_furnace import user_state
+
+
+@pytest.fixture
+def zoo(empty_file):
+    """A small scene of textured Principled materials, converted, under a world and a camera."""
+    scene = bpy.context.scene
+    scene.world = bpy.data.worlds.new("Zoo world")
+    scene.render.resolution_x, scene.render.resolution_y = 96, 64
+    for i, name in enumerate(("Zoo A", "Zoo B")):
+        bpy.ops.mesh.primitive_uv_sphere_add(location=(i * 2.2 - 1.1, 0, 0))
+        material = textured_material(name)
+        material.pass_index = 7 + i
+        bpy.context.active_object.data.materials.append(material)
+    bpy.ops.object.camera_add(location=(0, -6, 0), rotation=(np.pi / 2, 0, 0))
+    scene.camera = bpy.context.active_object
+    bpy.ops.compensated_pbr.convert_materials(scope="ALL")
+    return scene
+
+
+def test_lookdev_writes_images_and_statistics_and_changes_nothing(addon, zoo, tmp_path):
+    before = user_state()
+    indices = {m.name: m.pass_index for m in bpy.data.materials}
+    result = bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=1, cycles_samples=4,
+                                                     with_uncompensated=True, directory=str(tmp_path))
+    assert result == {"FINISHED"}
+    assert user_state() == before and len(bpy.data.scenes) == 1
+    assert {m.name: m.pass_index for m in bpy.data.materials} == indices
+    image = bpy.data.images.load(str(tmp_path / "eevee_difference.png"))
+    assert tuple(image.size) == (96, 64 + 28)  # the render and its colour bar
+    sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
+    assert tuple(sheet.size) == (3 * 96 + 2 * 16, 64)
+    stats = json.loads((tmp_path / "lookdev.json").read_text())["renders"]
+    assert set(stats) == {"eevee", "eevee_uncompensated"}
+    assert set(stats["eevee"]["materials"]) == {"Zoo A", "Zoo B"}
+    for key in stats:
+        overall = stats[key]["overall"]
+        assert overall["pixels"] > 500 and 0.0 <= overall["mean"] <= overall["p95"]
+
+
+def test_identical_renders_give_zero_difference(addon, tmp_path):
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    rng = np.random.default_rng(0)
+    image = rng.random((40, 60, 4)).astype(np.float32)
+    ids = np.ones((40, 60), dtype=int)
+    stats = lookdev._write(str(tmp_path), {"cycles": image, "eevee": image.copy()}, ids, {1: "M"})
+    assert stats["eevee"]["overall"] == {"pixels": 2400, "mean": 0.0, "p95": 0.0}
+
+
+def test_no_camera_is_refused(addon, empty_file):
+    with pytest.raises(RuntimeError, match="no camera"):
+        bpy.ops.compensated_pbr.lookdev_compare()

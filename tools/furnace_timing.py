@@ -1,0 +1,60 @@
+"""Render time of the furnace scene with only the effects it needs against Blender's
+default render settings, both engines: ./dev run tools/furnace_timing.py [--steps N]
+
+The same scene (all presets, three modes each) is rendered back to back in one process,
+after a warm-up render so that EEVEE's shader compilation is not counted.
+"""
+
+import argparse
+import importlib
+import time
+
+import bpy
+
+ADDON = "bl_ext.user_default.compensated_pbr"
+furnace = importlib.import_module(ADDON + ".scenes.furnace")
+furnace_job = importlib.import_module(ADDON + ".scenes.furnace_job")
+compat = importlib.import_module(ADDON + ".nodes.compat")
+pixels = importlib.import_module(ADDON + ".scenes.pixels")
+
+
+def timed(scene):
+    start = time.perf_counter()
+    pixels.render_pixels(scene)
+    return time.perf_counter() - start
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="tools/furnace_timing.py")
+    parser.add_argument("--steps", type=int, default=6)
+    args = parser.parse_args()
+    scene, _, keys = furnace_job.build(steps=args.steps)
+    defaults = bpy.data.scenes.new("defaults")  # a new scene carries Blender's default settings
+    print(f"Blender {bpy.app.version_string}; {len(keys) * args.steps} spheres, "
+          f"{scene.render.resolution_x}x{scene.render.resolution_y}")
+    for engine, samples in (("EEVEE", 4), ("CYCLES", 64)):
+        furnace.configure(scene, engine, samples)
+        timed(scene)  # warm-up: shader compilation, scene sync
+        needed = timed(scene)
+        render = scene.render
+        saved = render.engine
+        # Blender's defaults for everything the furnace switches off or down
+        for settings, default in ((scene.eevee, defaults.eevee), (scene.cycles, defaults.cycles)):
+            for prop in settings.bl_rna.properties:
+                if not prop.is_readonly and prop.identifier != "rna_type":
+                    try:
+                        setattr(settings, prop.identifier, getattr(default, prop.identifier))
+                    except (AttributeError, TypeError):
+                        pass
+        for key in ("use_motion_blur", "use_compositing", "use_sequencer"):
+            setattr(render, key, getattr(defaults.render, key))
+        render.engine = saved
+        timed(scene)
+        default = timed(scene)
+        print(f"{engine}: only the needed effects {needed:.1f} s, Blender defaults {default:.1f} s, "
+              f"ratio {default / needed:.1f}x")
+    bpy.data.scenes.remove(defaults)
+
+
+if __name__ == "__main__":
+    main()
