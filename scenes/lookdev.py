@@ -47,8 +47,9 @@ def colour_bar(width, scale, height=28):
     ramp = np.linspace(-1.0, 1.0, width)[None, :].repeat(12, axis=0)
     bar = heatmap_rgb(ramp)
     labels = np.full((height - 12, width, 3), 255, dtype=np.uint8)
-    for text, x in ((f"-{scale:.0%}", 2), ("0", width // 2 - 2), (f"+{scale:.0%}", width - 4 * 6 - 2)):
-        _draw_text(labels, text, x, 4)
+    for text, align in ((f"-{scale:.0%}", 0.0), ("0", 0.5), (f"+{scale:.0%}", 1.0)):
+        text_width = len(text) * 4 * _TEXT_SCALE
+        _draw_text(labels, text, int(2 + align * (width - text_width - 4)), 4)
     return np.concatenate([bar, labels], axis=0)
 
 
@@ -68,7 +69,10 @@ _GLYPHS = {"0": "111101101101111", "1": "010110010010111", "2": "111001111100111
            "-": "000000111000000", ".": "000000000000010"}
 
 
-def _draw_text(image, text, x, y, scale=2):
+_TEXT_SCALE = 2
+
+
+def _draw_text(image, text, x, y, scale=_TEXT_SCALE):
     for char in text:
         glyph = np.array([int(b) for b in _GLYPHS.get(char, "0" * 15)]).reshape(5, 3)
         block = np.kron(glyph, np.ones((scale, scale), dtype=int)).astype(bool)
@@ -163,7 +167,8 @@ def _write(directory, images, ids, names):
         picture.write_png(os.path.join(directory, f"{key}_difference.png"), heatmap(difference))
     for key, image in images.items():
         picture.write_png(os.path.join(directory, f"{key}.png"), picture.to_srgb8(image))
-    sheet = picture.side_by_side([picture.to_srgb8(images[k]) for k in images], gap=16)
+    order = [k for k in ("eevee", "cycles", "eevee_uncompensated") if k in images]
+    sheet = picture.side_by_side([picture.to_srgb8(images[k]) for k in order], gap=16)
     picture.write_png(os.path.join(directory, "contact_sheet.png"), sheet)
     report.write_json(os.path.join(directory, "lookdev.json"), stats,
                       {"heatmap_scale": SCALE, "blender": bpy.app.version_string}, key="renders")

@@ -92,3 +92,28 @@ def test_group_layout_reads_left_to_right(lib):
     for link in group.links:
         assert link.from_node.location[0] < link.to_node.location[0], (link.from_node.name, link.to_node.name)
     assert all(n.parent is not None for n in group.nodes if n.bl_idname != "NodeFrame")
+
+
+@pytest.mark.parametrize("damage, expected", [
+    ("garbage", "not an EXR file"),
+    ("unpacked", "is not packed"),
+    ("deleted", "the LUT image is missing"),
+])
+def test_damaged_lut_is_detected_and_repaired(addon, lib, damage, expected):
+    import bpy
+    from importlib import import_module
+    lut_image = import_module(addon.__name__ + ".nodes.lut_image")
+    group = lib.ensure_group()
+    image = lut_image.find_image()
+    if damage == "garbage":
+        junk = b"definitely not a table" * 10
+        image.pack(data=junk, data_len=len(junk))
+    elif damage == "unpacked":
+        image.unpack(method="REMOVE")
+    else:
+        bpy.data.images.remove(image)
+    assert expected in lut_image.problem(lut_image.find_image())
+    assert bpy.ops.compensated_pbr.repair_lut() == {"FINISHED"}
+    repaired = lut_image.find_image()
+    assert lut_image.problem(repaired) is None
+    assert all(n.image == repaired for n in group.nodes if n.bl_idname == "ShaderNodeTexImage")
