@@ -129,20 +129,9 @@ def _label(scene, text, position, size):
     obj.location = (position[0], -RADIUS - 0.1, position[1])
     obj.rotation_euler = (np.pi / 2, 0.0, 0.0)
     obj.visible_diffuse = obj.visible_glossy = obj.visible_shadow = False
-    material = bpy.data.materials.get("Compensated PBR label") or _black_material()
+    material = bpy.data.materials.get("Compensated PBR label") or \
+        shader_material("Compensated PBR label", "ShaderNodeEmission", (0.0, 0.0, 0.0))
     curve.materials.append(material)
-
-
-def _black_material():
-    material = compat.new_material("Compensated PBR label")
-    material["cpbr_furnace"] = True
-    tree = material.node_tree
-    tree.nodes.clear()
-    emission = tree.nodes.new("ShaderNodeEmission")
-    emission.inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
-    output = tree.nodes.new("ShaderNodeOutputMaterial")
-    tree.links.new(emission.outputs[0], output.inputs["Surface"])
-    return material
 
 
 def _lamp(scene):
@@ -208,17 +197,18 @@ def render(scene, engine, samples):
     return pixels.render_pixels(scene)
 
 
-def lambert_material(name, roughness):
-    """A white Diffuse BSDF: under the furnace it reads what the world lighting delivers."""
+def shader_material(name, shader, color):
+    """A furnace material of one shader node of ``color``: a white Diffuse BSDF reads what
+    the world lighting delivers; a black Emission draws the labels."""
     material = compat.new_material(name)
     material["cpbr_furnace"] = True
     tree = material.node_tree
     tree.nodes.clear()
-    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
-    diffuse.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    node = tree.nodes.new(shader)
+    node.inputs["Color"].default_value = (*color, 1.0)
     output = tree.nodes.new("ShaderNodeOutputMaterial")
     output.location = (300, 0)
-    tree.links.new(diffuse.outputs[0], output.inputs["Surface"])
+    tree.links.new(node.outputs[0], output.inputs["Surface"])
     return material
 
 

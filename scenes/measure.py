@@ -28,7 +28,8 @@ def measure(presets, modes, roughness, eevee_samples=4, cycles_samples=64, cell_
             builders.append((f"{preset} | {furnace.MODES[mode]}", _principled(preset, mode)))
     if lambert:
         rows.append(("Lambert", "DIFFUSE"))
-        builders.append(("White Lambert", lambda r: furnace.lambert_material("White Lambert", r)))
+        builders.append(("White Lambert", lambda r: furnace.shader_material(
+            "White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0))))
     scene, grid = furnace.build_scene(name, builders, roughness, cell_px=cell_px, lamp=lamp,
                                       labelled=labelled)
     pixels, means, seconds = {}, {}, {}
