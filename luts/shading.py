@@ -21,6 +21,7 @@ def compensation_factor(table, Favg, NoV, roughness, compensation=1.0, variant="
     if variant == "ARTICLE":
         return 1.0 + Favg * k
     Eavg = table.eavg(roughness)[..., None]
+    Favg = np.minimum(Favg, 1.0)  # an over-range colour would turn the denominator negative
     return 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * k
 
 

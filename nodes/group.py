@@ -236,6 +236,8 @@ def _compensation(b, F_single, Favg, lobe, compensation, variant):
     if variant == "ARTICLE":
         Fms = F_single
     else:
+        # Favg above 1 (an over-range colour) would turn the denominator negative
+        Favg = b.vmath("MINIMUM", Favg, (1.0, 1.0, 1.0), label="Favg <= 1")
         one_minus_Eavg = b.math("SUBTRACT", 1.0, lobe.Eavg, label="1 - Eavg")
         den = b.vmath("MULTIPLY_ADD", Favg, b.math("MULTIPLY", one_minus_Eavg, -1.0),
                       (1.0, 1.0, 1.0), label="1 - Favg (1 - Eavg)")

@@ -166,3 +166,13 @@ def test_invalid_tables_raise_clear_errors(tmp_path):
         luts.load(_write(tmp_path, rgba, cpbr_format=99))
     with pytest.raises(luts.LUTError, match="cannot be read"):
         luts.load(str(tmp_path / "missing.exr"))
+
+
+def test_node_maths_stays_finite_and_non_negative_for_extreme_inputs():
+    from luts import shading
+    NoV = np.array([-1.0, 0.0, 1e-6, 0.5, 1.0, 2.0])
+    for roughness in (-1.0, 0.0, 1e-6, 1.0, 5.0):
+        for base, metallic, ior in (((0, 0, 0), 0.0, 1.0), ((4, 2, -1), 0.5, 1.0001),
+                                    ((1, 1, 1), 2.0, 100.0), ((1, 1, 1), -1.0, -3.0), ((1, 1, 1), 1.0, 0.0)):
+            for part in shading.principled(TABLE, NoV, np.array(base, float), np.array(metallic), roughness, ior):
+                assert np.all(np.isfinite(part)) and np.all(part >= 0.0)

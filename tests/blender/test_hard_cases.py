@@ -1,0 +1,58 @@
+"""Extreme inputs under a grey furnace (world 0.5): every pixel finite and non-negative, and
+no in-range material reflecting more than it receives (2% tolerance), in both engines."""
+
+import importlib
+
+import numpy as np
+import pytest
+
+from conftest import ADDON
+
+ROUGHNESS = [0.0, 1e-6, 1e-3, 1.0, 1.5, -0.5]
+CASES = [  # label, Principled inputs, in range (when roughness is in [0, 1])
+    ("white metal", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0}, True),
+    ("half metal", {"Base Color": (1, 1, 1, 1), "Metallic": 0.5}, True),
+    ("black, IOR 1", {"Base Color": (0, 0, 0, 1), "IOR": 1.0}, True),
+    ("white, IOR 1.0001", {"Base Color": (1, 1, 1, 1), "IOR": 1.0001}, True),
+    ("white, IOR 100", {"Base Color": (1, 1, 1, 1), "IOR": 100.0}, True),
+    ("white, coat IOR 1", {"Base Color": (1, 1, 1, 1), "Coat Weight": 1.0, "Coat IOR": 1.0,
+                           "Coat Roughness": 0.0}, True),
+    ("white, coat IOR 100", {"Base Color": (1, 1, 1, 1), "Coat Weight": 1.0, "Coat IOR": 100.0}, True),
+    ("over-range colour", {"Base Color": (4, 2, 1, 1), "Metallic": 0.5}, False),
+    ("IOR 0.5", {"Base Color": (1, 1, 1, 1), "IOR": 0.5}, False),
+    ("negative inputs", {"Base Color": (-1, 0.5, 2, 1), "Metallic": -1.0, "IOR": -2.0,
+                         "Coat Weight": 1.5, "Specular IOR Level": -1.0}, False),
+]
+
+
+@pytest.fixture(scope="module")
+def renders(addon):
+    import bpy
+    bpy.ops.wm.read_homefile(use_empty=True)
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
+    rows = [(label, (lambda inputs: lambda r: furnace.principled_material(
+        f"hard {label} {r}", inputs, r, "NODE"))(inputs)) for label, inputs, _ in CASES]
+    scene, grid = furnace.build_scene("Hard cases", rows, ROUGHNESS, cell_px=32, world=0.5)
+    out = {}
+    for engine, samples in (("EEVEE", 1), ("CYCLES", 16)):
+        pixels = furnace.render(scene, engine, samples)
+        out[engine] = (pixels, readout.sphere_means(pixels, grid))
+    furnace.remove_scene(scene)
+    return out
+
+
+@pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
+def test_every_pixel_is_finite_and_non_negative(renders, engine):
+    pixels, _ = renders[engine]
+    assert np.all(np.isfinite(pixels)) and pixels.min() >= 0.0
+
+
+@pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
+def test_in_range_materials_reflect_no_more_than_they_receive(renders, engine):
+    _, means = renders[engine]
+    in_range = [i for i, (_, _, ok) in enumerate(CASES) if ok]
+    columns = [c for c, r in enumerate(ROUGHNESS) if 0.0 <= r <= 1.0]
+    for band in means.values():
+        worst = band[np.ix_(in_range, columns)].max()
+        assert worst <= 0.5 * 1.02, worst
