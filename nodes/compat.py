@@ -51,3 +51,16 @@ def disable_eevee_effects(eevee):
         if hasattr(eevee, name):
             setattr(eevee, name, False)
 
+
+
+def action_fcurves(animation_data):
+    """The F-curves animating an ID: layered actions (4.4 and later) keep them per slot in
+    channel bags; older actions list them directly."""
+    action = animation_data.action
+    if action is None:
+        return []
+    if getattr(action, "layers", None):
+        slot = animation_data.action_slot
+        return [fcurve for layer in action.layers for strip in layer.strips
+                for fcurve in (strip.channelbag(slot).fcurves if slot and strip.channelbag(slot) else [])]
+    return list(getattr(action, "fcurves", ()))

@@ -9,7 +9,7 @@ import json
 
 import bpy
 
-from . import group, library
+from . import compat, group, library
 
 RESTORE_KEY = "cpbr_restore"
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
@@ -77,14 +77,25 @@ def why_not_convertible(material, principled_nodes):
     return None
 
 
+def _groups_with_principled(tree):
+    names, seen = [], set()
+    stack = [n.node_tree for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree]
+    while stack:
+        group = stack.pop()
+        if group.name in seen or "cpbr_version" in group:
+            continue
+        seen.add(group.name)
+        if any(n.bl_idname == "ShaderNodeBsdfPrincipled" for n in group.nodes):
+            names.append(group.name)
+        stack += [n.node_tree for n in group.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree]
+    return sorted(names)
+
+
 def _animated_paths(tree):
     data = tree.animation_data
     if data is None:
         return []
-    paths = [d.data_path for d in data.drivers]
-    if data.action is not None:
-        paths += [fc.data_path for fc in getattr(data.action, "fcurves", ())]
-    return paths
+    return [d.data_path for d in data.drivers] + [fc.data_path for fc in compat.action_fcurves(data)]
 
 
 def convert(materials, variant="KULLA_CONTY"):
@@ -94,9 +105,14 @@ def convert(materials, variant="KULLA_CONTY"):
         nodes = [n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"] \
             if material.node_tree else []
         reason = why_not_convertible(material, nodes)
+        if reason == "no Principled BSDF" and material.node_tree is not None:
+            inside = _groups_with_principled(material.node_tree)
+            if inside:
+                report.skip(material, "Principled BSDF inside node group " +
+                            ", ".join(f"'{name}'" for name in inside) + " (not converted)")
+            continue
         if reason:
-            if reason != "no Principled BSDF" or material.node_tree is None:
-                report.skip(material, reason)
+            report.skip(material, reason)
             continue
         tree_group = tree_group or library.ensure_group(variant)
         for node in nodes:

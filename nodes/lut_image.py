@@ -38,8 +38,26 @@ def ensure_image():
         image = bpy.data.images.load(luts.SHIPPED_PATH, check_existing=False)
         image.name = IMAGE_NAME
         _pack(image)
-    elif image[TAG] != luts.FORMAT_VERSION or image.get("cpbr_sha256") != _digest(_shipped_bytes()):
+    elif image[TAG] != luts.FORMAT_VERSION or (
+            not image.get("cpbr_custom") and image.get("cpbr_sha256") != _digest(_shipped_bytes())):
         _pack(image)
+    return image
+
+
+def load_custom(path):
+    """Pack the table in ``path`` into the file's LUT image, after validating it: a file that
+    is not a valid table raises LUTError and leaves the packed table as it was."""
+    with open(path, "rb") as f:
+        data = f.read()
+    table = luts.from_bytes(data, path)  # raises LUTError naming the file and the problem
+    shipped = shipped_table()
+    if table.rgba.shape != shipped.rgba.shape:
+        raise luts.LUTError(path, f"layout {table.width}x{table.height} differs from the node "
+                                  f"group's {shipped.width}x{shipped.height}")
+    image = ensure_image()
+    _pack(image, data)
+    image["cpbr_custom"] = True
+    _problems.clear()
     return image
 
 
@@ -51,6 +69,7 @@ def repair():
         image = ensure_image()
     else:
         _pack(image)
+        image.pop("cpbr_custom", None)
     for tree in bpy.data.node_groups:
         if "cpbr_version" in tree and tree.library is None:
             for node in tree.nodes:
@@ -60,8 +79,8 @@ def repair():
     return image
 
 
-def _pack(image):
-    data = _shipped_bytes()
+def _pack(image, data=None):
+    data = _shipped_bytes() if data is None else data
     image.colorspace_settings.name = "Non-Color"
     image.alpha_mode = "CHANNEL_PACKED"
     image.pack(data=data, data_len=len(data))

@@ -89,5 +89,30 @@ class COMPENSATED_PBR_OT_repair_lut(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class COMPENSATED_PBR_OT_load_lut(bpy.types.Operator):
+    """Pack a table baked with `python -m luts` into this file, in place of the current one"""
+
+    bl_idname = "compensated_pbr.load_lut"
+    bl_label = "Load LUT"
+    bl_options = {"REGISTER", "UNDO"}
+
+    filepath: bpy.props.StringProperty(subtype="FILE_PATH")
+    filter_glob: bpy.props.StringProperty(default="*.exr", options={"HIDDEN"})
+
+    def invoke(self, context, event):
+        context.window_manager.fileselect_add(self)
+        return {"RUNNING_MODAL"}
+
+    def execute(self, context):
+        from .. import luts
+        try:
+            image = lut_image.load_custom(bpy.path.abspath(self.filepath))
+        except (luts.LUTError, OSError) as exc:
+            self.report({"ERROR"}, iface_("Table not loaded, the packed one is kept: {}").format(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, iface_("Packed '{}' into '{}'").format(self.filepath, image.name))
+        return {"FINISHED"}
+
+
 CLASSES = (COMPENSATED_PBR_OT_convert_materials, COMPENSATED_PBR_OT_restore_materials,
-           COMPENSATED_PBR_OT_add_node, COMPENSATED_PBR_OT_repair_lut)
+           COMPENSATED_PBR_OT_add_node, COMPENSATED_PBR_OT_repair_lut, COMPENSATED_PBR_OT_load_lut)

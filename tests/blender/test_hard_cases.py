@@ -1,5 +1,6 @@
-"""Extreme inputs under a grey furnace (world 0.5): every pixel finite and non-negative, and
-no in-range material reflecting more than it receives (2% tolerance), in both engines."""
+"""Extreme inputs under a grey furnace (world 0.5), silhouettes and back faces: every pixel
+finite and non-negative, and no in-range material reflecting more than it receives (2%
+tolerance), in both engines."""
 
 import importlib
 
@@ -34,6 +35,13 @@ def renders(addon):
     rows = [(label, (lambda inputs: lambda r: furnace.principled_material(
         f"hard {label} {r}", inputs, r, "NODE"))(inputs)) for label, inputs, _ in CASES]
     scene, grid = furnace.build_scene("Hard cases", rows, ROUGHNESS, cell_px=32, world=0.5)
+    # behind the spheres, a wall turned away from the camera: everything between them is a
+    # back face (N.V < 0 before Blender flips the shading normal)
+    wall = bpy.data.meshes.new("Back wall")
+    wall.from_pydata([(-50, 5, -50), (-50, 5, 50), (50, 5, 50), (50, 5, -50)], [], [(0, 1, 2, 3)])
+    assert wall.polygons[0].normal.y > 0  # facing away from the camera at y = -20
+    wall.materials.append(furnace.principled_material("hard wall", {"Metallic": 1.0}, 0.5, "NODE"))
+    scene.collection.objects.link(bpy.data.objects.new("Back wall", wall))
     out = {}
     for engine, samples in (("EEVEE", 1), ("CYCLES", 16)):
         pixels = furnace.render(scene, engine, samples)
@@ -46,6 +54,8 @@ def renders(addon):
 def test_every_pixel_is_finite_and_non_negative(renders, engine):
     pixels, _ = renders[engine]
     assert np.all(np.isfinite(pixels)) and pixels.min() >= 0.0
+    print(f"{engine}: min pixel {pixels.min():.4f}, max pixel {pixels[..., :3].max():.4f}")
+    assert abs(pixels[0, 0, 0] - 0.5) > 0.01  # the corner shows the back wall, not the world
 
 
 @pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
@@ -55,4 +65,5 @@ def test_in_range_materials_reflect_no_more_than_they_receive(renders, engine):
     columns = [c for c, r in enumerate(ROUGHNESS) if 0.0 <= r <= 1.0]
     for band in means.values():
         worst = band[np.ix_(in_range, columns)].max()
+        print(f"{engine}: brightest in-range band mean {worst:.4f} (world 0.5)")
         assert worst <= 0.5 * 1.02, worst

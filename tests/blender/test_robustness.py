@@ -1,0 +1,164 @@
+"""Bad input and damaged state: clear messages, nothing lost; lifecycle."""
+
+import importlib
+import os
+
+import bpy
+import numpy as np
+import pytest
+
+from conftest import ADDON
+from test_convert import snapshot, textured_material
+
+
+@pytest.fixture
+def lut_image(addon, empty_file):
+    module = importlib.import_module(ADDON + ".nodes.lut_image")
+    importlib.import_module(ADDON + ".nodes.library").ensure_group()
+    return module
+
+
+def write_bad(tmp_path, kind):
+    luts = importlib.import_module(ADDON + ".luts")
+    exr = importlib.import_module(ADDON + ".luts.exr")
+    table = luts.load()
+    path = str(tmp_path / f"{kind}.exr")
+    if kind == "truncated":
+        with open(luts.SHIPPED_PATH, "rb") as f:
+            data = f.read()
+        with open(path, "wb") as f:
+            f.write(data[:5000])
+        return path, "truncated"
+    rgba, meta = table.rgba[::-1].copy(), dict(table.metadata)
+    if kind == "nan":
+        rgba[0, 0, 0] = np.nan
+        message = "values are NaN"
+    elif kind == "version":
+        meta["cpbr_format"] = "7"
+        message = "format version 7 is not supported"
+    else:  # a valid table of another size
+        rgba, meta["cpbr_resolution"] = rgba[:16 * 16, :16], "16"
+        message = "differs from the node group's"
+    try:
+        import OpenEXR  # noqa: F401 (the writer needs it; Blender's Python lacks it)
+    except ImportError:
+        pytest.skip("OpenEXR is not importable in this Blender's Python")
+    exr.write(path, rgba, meta)
+    return path, message
+
+
+@pytest.mark.parametrize("kind", ["truncated", "nan", "version", "size"])
+def test_bad_lut_files_are_refused_and_the_packed_table_kept(lut_image, tmp_path, kind):
+    image = lut_image.find_image()
+    before = lut_image.pixels(image).copy()
+    path, message = write_bad(tmp_path, kind)
+    with pytest.raises(RuntimeError, match="Table not loaded, the packed one is kept") as info:
+        bpy.ops.compensated_pbr.load_lut(filepath=path)
+    assert message in str(info.value) and path in str(info.value)
+    assert np.array_equal(lut_image.pixels(lut_image.find_image()), before)
+    assert lut_image.problem(lut_image.find_image()) is None
+
+
+def test_a_valid_custom_table_is_packed_and_kept(lut_image, tmp_path):
+    luts = importlib.import_module(ADDON + ".luts")
+    path = str(tmp_path / "custom.exr")
+    custom = luts.bake(samples=256)
+    luts.save(custom, path)
+    assert bpy.ops.compensated_pbr.load_lut(filepath=path) == {"FINISHED"}
+    image = lut_image.find_image()
+    assert np.array_equal(lut_image.pixels(image), custom.rgba) and lut_image.problem(image) is None
+    importlib.import_module(ADDON + ".nodes.library").ensure_group()  # no silent re-upgrade
+    assert np.array_equal(lut_image.pixels(lut_image.find_image()), custom.rgba)
+
+
+def test_edited_pixels_are_detected(lut_image):
+    image = lut_image.find_image()
+    image.pixels[0] = 0.5
+    assert "pixels differ" in lut_image.problem(image)
+
+
+def test_save_and_reopen_keeps_the_packed_table(lut_image, tmp_path):
+    path = str(tmp_path / "saved.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    image = lut_image.find_image()
+    assert image.packed_file is not None and lut_image.problem(image) is None
+
+
+@pytest.fixture
+def convert(addon, empty_file):
+    return importlib.import_module(ADDON + ".nodes.convert")
+
+
+def test_several_principled_in_frames_with_reroutes_round_trip(convert):
+    material = textured_material("Busy")
+    tree = material.node_tree
+    frame = tree.nodes.new("NodeFrame")
+    first = tree.nodes["Principled BSDF"]
+    first.parent = frame
+    second = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    second.location = (0, -700)
+    reroute = tree.nodes.new("NodeReroute")
+    tree.links.new(tree.nodes["Noise Texture"].outputs["Color"], reroute.inputs[0])
+    tree.links.new(reroute.outputs[0], second.inputs["Base Color"])
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(first.outputs[0], mix.inputs[1])
+    tree.links.new(second.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    before = snapshot(tree)
+    report = convert.convert([material])
+    assert report.converted == ["Busy"]
+    assert tree.nodes["Principled BSDF"].parent == frame
+    assert tree.nodes["Principled BSDF.001"].inputs["Base Color"].links[0].from_node == reroute
+    assert any("feeds 'Mix Shader'" in note for note in report.notes)
+    convert.restore([material])
+    assert snapshot(tree) == before
+
+
+@pytest.mark.parametrize("animation", ["driver", "keyframe"])
+def test_animated_inputs_are_skipped_with_a_report(convert, animation):
+    material = textured_material("Animated")
+    socket = material.node_tree.nodes["Principled BSDF"].inputs["Coat Weight"]
+    if animation == "driver":
+        socket.driver_add("default_value").driver.expression = "0.5"
+    else:
+        socket.keyframe_insert("default_value", frame=1)
+    before = snapshot(material.node_tree)
+    report = convert.convert([material])
+    assert report.skipped == [("Animated", "'Principled BSDF' has animated or driven inputs")]
+    assert snapshot(material.node_tree) == before
+
+
+def test_principled_inside_a_group_is_reported(convert):
+    material = textured_material("Grouped")
+    tree = material.node_tree
+    inner = bpy.data.node_groups.new("Inner shader", "ShaderNodeTree")
+    inner.nodes.new("ShaderNodeBsdfPrincipled")
+    tree.nodes.remove(tree.nodes["Principled BSDF"])
+    tree.nodes.new("ShaderNodeGroup").node_tree = inner
+    report = convert.convert([material])
+    assert report.skipped == [("Grouped", "Principled BSDF inside node group 'Inner shader' (not converted)")]
+
+
+def test_a_material_without_a_node_tree_is_reported(convert):
+    material = bpy.data.materials.new("Bare")
+    report = convert.convert([material])
+    if material.node_tree is None:  # Blender before 5.0
+        assert report.skipped == [("Bare", "no node tree")]
+    else:  # from 5.0 every material has a tree, with a Principled BSDF
+        assert report.converted == ["Bare"]
+
+
+def test_enable_and_disable_fifty_times(addon):
+    for _ in range(50):
+        bpy.ops.preferences.addon_disable(module=ADDON)
+        bpy.ops.preferences.addon_enable(module=ADDON)
+    assert hasattr(bpy.types, "COMPENSATED_PBR_OT_convert_materials")
+    draws = [f.__name__ for f in bpy.types.TOPBAR_MT_render.draw._draw_funcs]
+    assert draws.count("draw_render_menu") == 1
+
+
+def test_reload_scripts_keeps_the_addon_working(addon):
+    bpy.ops.script.reload()
+    assert ADDON in bpy.context.preferences.addons
+    assert bpy.ops.compensated_pbr.convert_materials.poll()
