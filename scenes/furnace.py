@@ -50,7 +50,7 @@ class Grid:
         return pixels[y:y + self.cell_px, x:x + self.cell_px]
 
 
-def principled_material(name, inputs, roughness, mode):
+def principled_material(name, inputs, roughness, mode, variant="KULLA_CONTY"):
     material = compat.new_material(name)
     material["cpbr_furnace"] = True
     principled = next(n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
@@ -59,7 +59,7 @@ def principled_material(name, inputs, roughness, mode):
     principled.inputs["Roughness"].default_value = roughness
     principled.distribution = "MULTI_GGX" if mode == "NODE" else mode
     if mode == "NODE":
-        convert.convert([material])
+        convert.convert([material], variant)
     return material
 
 
