@@ -147,7 +147,7 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
     lines = ["# Accuracy against time", "",
              f"`./dev bench{' --quick' if quick else ''}` on {platform.processor() or platform.machine()}, "
              f"{os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}"
-             + (f", Blender {blender_rows['version']}" if blender_rows else "") + ".", "",
+             + f", Blender {blender_rows['version']}.", "",
              "## 1. LUT bake", "",
              f"Error of E as the node samples it (bilinear) over {ref['points'][1]} N.V values in "
              f"[0.02, 1] x {ref['points'][0]} roughness values in [0, 1], against a reference: the "
@@ -171,22 +171,21 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
               "## 2. Storage and lookup", "", "| storage | file bytes (= packed bytes) | max change of E lookups |",
               "|---|---|---|"]
     lines += [f"| {s['storage']} | {s['bytes']} | {s['lookup_change']:.1e} |" for s in storage]
-    if blender_rows:
-        lines += ["", "## 3. Compensation variants (EEVEE)", "",
-                  "Furnace and parity error: max per-channel relative error over the six parity materials, roughness 0-1, "
-                  "both bands, against Cycles' Multiscatter GGX of the same row. Render time: best of three renders "
-                  "after the first; compilation = first render minus that (EEVEE shares compiled shaders "
-                  "between materials of the same node code in one process, so later rows can read low).", "",
-                  "| variant | max error | mean error | render s | ratio | compile s | group nodes |", "|---|---|---|---|---|---|---|"]
-        base = blender_rows["variants"][0]["render"]
-        for v in blender_rows["variants"]:
-            lines.append(f"| {v['name']} | {100 * v['max']:.2f}% | {100 * v['mean']:.2f}% | {v['render']:.2f} | "
-                         f"{v['render'] / base:.2f} | {v['compile']:.1f} | {v['nodes']} |")
-        lines += ["", "## 4. Engines", "", f"Against Cycles at {blender_rows['reference_samples']} samples "
-                  "(Principled Multiscatter GGX rows), max per-channel relative error of band means.", "",
-                  "| engine | samples | render s | max error |", "|---|---|---|---|"]
-        lines += [f"| {e['engine']} | {e['samples']} | {e['seconds']:.2f} | {100 * e['error']:.2f}% |"
-                  for e in blender_rows["engines"]]
+    lines += ["", "## 3. Compensation variants (EEVEE)", "",
+              "Furnace and parity error: max per-channel relative error over the six parity materials, roughness 0-1, "
+              "both bands, against Cycles' Multiscatter GGX of the same row. Render time: best of three renders "
+              "after the first; compilation = first render minus that (EEVEE shares compiled shaders "
+              "between materials of the same node code in one process, so later rows can read low).", "",
+              "| variant | max error | mean error | render s | ratio | compile s | group nodes |", "|---|---|---|---|---|---|---|"]
+    base = blender_rows["variants"][0]["render"]
+    for v in blender_rows["variants"]:
+        lines.append(f"| {v['name']} | {100 * v['max']:.2f}% | {100 * v['mean']:.2f}% | {v['render']:.2f} | "
+                     f"{v['render'] / base:.2f} | {v['compile']:.1f} | {v['nodes']} |")
+    lines += ["", "## 4. Engines", "", f"Against Cycles at {blender_rows['reference_samples']} samples "
+              "(Principled Multiscatter GGX rows), max per-channel relative error of band means.", "",
+              "| engine | samples | render s | max error |", "|---|---|---|---|"]
+    lines += [f"| {e['engine']} | {e['samples']} | {e['seconds']:.2f} | {100 * e['error']:.2f}% |"
+              for e in blender_rows["engines"]]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -273,19 +272,12 @@ def main():
     import tempfile
     storage = storage_study(tempfile.mkdtemp())
     full = full_table_study(args.quick)
-    blender_rows = blender_study(args.quick) if "bpy" in sys.modules or _has_bpy() else None
+    blender_rows = blender_study(args.quick)
     pareto_plot(os.path.join(args.out, "images", "bench_pareto.png"), bake_rows)
     write_report(os.path.join(args.out, "accuracy-vs-time.md"), bake_rows, ref, storage, blender_rows,
                  args.quick, full)
     print(f"wrote {args.out}/accuracy-vs-time.md in {time.perf_counter() - start:.0f} s")
 
-
-def _has_bpy():
-    try:
-        import bpy  # noqa: F401
-        return True
-    except ImportError:
-        return False
 
 
 if __name__ == "__main__":

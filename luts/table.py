@@ -29,7 +29,6 @@ Z_SLICES = 16
 SAMPLES = 8192
 METHOD = "vndf-hammersley"
 SHIPPED_PATH = os.path.join(os.path.dirname(__file__), "ggx_ess.exr")
-CHANNELS = ("A", "B", "E_eevee", "Eavg")
 
 
 class LUTError(ValueError):

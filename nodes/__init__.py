@@ -3,16 +3,18 @@ operators, menus and the material panel."""
 
 import bpy
 
-from . import menus, operators, ui
+from . import handlers, menus, operators, ui
 
 
 def register():
     for cls in operators.CLASSES + ui.CLASSES:
         bpy.utils.register_class(cls)
     menus.register()
+    handlers.register()
 
 
 def unregister():
+    handlers.unregister()
     menus.unregister()
     for cls in reversed(operators.CLASSES + ui.CLASSES):
         bpy.utils.unregister_class(cls)

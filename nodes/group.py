@@ -15,8 +15,6 @@ EEVEE and at Cycles):
 ``Compensation`` blends from plain single scattering (0) to full compensation (1).
 """
 
-import bpy
-
 from .. import luts
 from . import compat
 from .layout import TreeBuilder

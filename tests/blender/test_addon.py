@@ -5,7 +5,6 @@ import os
 
 import bpy
 import numpy as np
-import pytest
 
 from conftest import ADDON, ROOT, run_blender_without_addon
 

@@ -1,7 +1,6 @@
 """Bad input and damaged state: clear messages, nothing lost; lifecycle."""
 
 import importlib
-import os
 
 import bpy
 import numpy as np
@@ -158,7 +157,32 @@ def test_enable_and_disable_fifty_times(addon):
     assert draws.count("draw_render_menu") == 1
 
 
+@pytest.mark.skipif(bpy.app.version < (5, 0, 0), reason=(
+    "the bpy module of 4.2 crashes (4.5 hangs) on exit after script.reload, with no add-on "
+    "installed at all (./dev run --no-addon, measured)"))
 def test_reload_scripts_keeps_the_addon_working(addon):
     bpy.ops.script.reload()
     assert ADDON in bpy.context.preferences.addons
     assert bpy.ops.compensated_pbr.convert_materials.poll()
+
+
+def test_a_render_with_a_damaged_lut_warns(lut_image, capfd):
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    rows = [("gold", lambda r: furnace.principled_material("w", furnace.PRESETS["Gold"], r, "NODE"))]
+    scene, _ = furnace.build_scene("Warn", rows, [0.5], cell_px=16)
+    furnace.render(scene, "EEVEE", 1)
+    assert "Compensated PBR WARNING" not in capfd.readouterr().out
+    junk = b"not a table" * 20
+    lut_image.find_image().pack(data=junk, data_len=len(junk))
+    furnace.render(scene, "EEVEE", 1)
+    assert "Compensated PBR WARNING: not an EXR file" in capfd.readouterr().out
+    assert len(bpy.app.handlers.render_pre) >= 1
+
+
+def test_disabling_removes_the_render_check(addon):
+    names = lambda: [h.__name__ for h in bpy.app.handlers.render_pre]  # noqa: E731
+    assert names().count("check_lut_before_render") == 1
+    bpy.ops.preferences.addon_disable(module=ADDON)
+    assert "check_lut_before_render" not in names()
+    bpy.ops.preferences.addon_enable(module=ADDON)
+    assert names().count("check_lut_before_render") == 1
