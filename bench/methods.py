@@ -27,18 +27,7 @@ def ndf_hammersley(NoV, roughness, samples):
     """The source article's bake: Hammersley points, GGX NDF importance sampling,
     E = mean(G2 V.H / (N.V N.H))."""
     u1, u2 = integrals.hammersley(samples)
-
-    def estimate(mu, alpha):
-        cos_h = 1.0 / np.sqrt(1.0 + alpha * alpha * u1 / np.maximum(1.0 - u1, 1e-12))
-        sin_h = np.sqrt(1.0 - cos_h * cos_h)
-        H = np.stack([sin_h * np.cos(2 * np.pi * u2), sin_h * np.sin(2 * np.pi * u2), cos_h], -1)
-        V = np.array([np.sqrt(1.0 - mu * mu), 0.0, mu])
-        VoH = H @ V
-        NoL = 2.0 * VoH * cos_h - mu
-        ok = (NoL > 0) & (VoH > 0)
-        G2 = microfacet.G2_height_correlated(mu, np.where(ok, NoL, 1.0), alpha)
-        return np.where(ok, G2 * VoH / (mu * cos_h), 0.0)
-    return _integrate(NoV, roughness, estimate)
+    return _integrate(NoV, roughness, lambda mu, alpha: integrals.ndf_sampled_albedo(mu, alpha, u1, u2))
 
 
 def vndf_hammersley(NoV, roughness, samples):
@@ -68,7 +57,7 @@ def _integrate(NoV, roughness, per_sample):
     for j, r in enumerate(roughness):
         alpha = max(r * r, integrals.ALPHA_MIN)
         for i, mu in enumerate(NoV):
-            out[j, i] = per_sample(mu, alpha).mean()
+            out[j, i] = np.mean(per_sample(mu, alpha))
     return out
 
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import luts
-from luts import exr, microfacet
-from luts.integrals import _Lobe
+from luts import exr
+from luts.integrals import _Lobe, ndf_sampled_albedo
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TABLE = luts.load()
@@ -23,18 +23,7 @@ def independent_ess(NoV, roughness, count=1 << 18, seed=1):
     i, j = np.meshgrid(np.arange(side), np.arange(side))
     u1 = ((i + rng.random(i.shape)) / side).ravel()
     u2 = ((j + rng.random(j.shape)) / side).ravel()
-    alpha = max(roughness * roughness, 1e-8)
-    # GGX NDF sampling: tan^2 theta_h = alpha^2 u / (1 - u), pdf(H) = D(H) N.H
-    cos_h = 1.0 / np.sqrt(1.0 + alpha * alpha * u1 / (1.0 - u1))
-    sin_h = np.sqrt(1.0 - cos_h * cos_h)
-    H = np.stack([sin_h * np.cos(2 * np.pi * u2), sin_h * np.sin(2 * np.pi * u2), cos_h], -1)
-    V = np.array([np.sqrt(1.0 - NoV * NoV), 0.0, NoV])
-    VoH = H @ V
-    NoL = 2.0 * VoH * cos_h - NoV
-    ok = (NoL > 0) & (VoH > 0)
-    G2 = microfacet.G2_height_correlated(NoV, np.where(ok, NoL, 1.0), alpha)
-    # f N.L / pdf(L) = G2 V.H / (N.V N.H) for NDF sampling
-    return float(np.mean(np.where(ok, G2 * VoH / (NoV * cos_h), 0.0)))
+    return ndf_sampled_albedo(NoV, max(roughness * roughness, 1e-8), u1, u2)
 
 
 def test_importable_without_blender():
