@@ -1,11 +1,11 @@
 """Pictures for people: linear renders to 8-bit sRGB PNG files (numpy and zlib only)."""
 
-import os
 import struct
-import tempfile
 import zlib
 
 import numpy as np
+
+from .files import atomic_write
 
 
 def to_srgb8(linear):
@@ -38,9 +38,4 @@ def write_png(path, rgb8):
 
     png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
            + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(suffix=".png", dir=folder)
-    with os.fdopen(fd, "wb") as f:
-        f.write(png)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
+    atomic_write(path, png)

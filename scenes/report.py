@@ -1,11 +1,12 @@
 """Furnace readouts as rows, CSV and JSON (one implementation for the operator and ./dev demo)."""
 
 import csv
+import io
 import json
-import os
-import tempfile
 
 import numpy as np
+
+from .files import atomic_write
 
 FIELDS = ("material", "mode", "engine", "band", "roughness", "R", "G", "B",
           "expected_R", "expected_G", "expected_B", "error_R", "error_G", "error_B", "flagged")
@@ -39,27 +40,16 @@ def readout_rows(result, expected_for, tolerance=TOLERANCE):
     return rows
 
 
-def _atomic_write(path, text):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
-    with os.fdopen(fd, "w", newline="") as f:
-        f.write(text)
-    os.chmod(tmp, 0o644)
-    os.replace(tmp, path)
-
-
 def write_csv(path, rows):
-    import io
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=FIELDS)
     writer.writeheader()
     writer.writerows(rows)
-    _atomic_write(path, buffer.getvalue())
+    atomic_write(path, buffer.getvalue())
 
 
 def write_json(path, data, meta, key="spheres"):
-    _atomic_write(path, json.dumps({"meta": meta, key: data}, indent=1))
+    atomic_write(path, json.dumps({"meta": meta, key: data}, indent=1))
 
 
 def worst_errors(rows, engine="EEVEE"):
