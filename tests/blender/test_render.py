@@ -36,8 +36,8 @@ def values(grid, engine, preset, mode, band):
 def floor(grid, band):
     """What EEVEE's world lighting delivers to a white Lambertian sphere, per channel.
 
-    EEVEE stores filtered world lighting with 6-bit (R, G) and 5-bit (B) mantissas: every
-    surface but a mirror receives 1 - 1/128 (R, G) and 1 - 1/64 (B) of a white world."""
+    Every surface but a mirror receives exactly 1 - 1/128 (R, G) and 1 - 1/64 (B) of a white
+    world, as if EEVEE stored filtered world lighting with 6-bit (R, G) and 5-bit (B) mantissas."""
     return values(grid, "EEVEE", "Lambert", "DIFFUSE", band).mean(axis=0)
 
 
@@ -84,9 +84,9 @@ def test_numpy_predicts_the_eevee_render(addon, grid, table, band):
             pixels = grid.grid.cell(grid.pixels["EEVEE"], row, c)[..., :3][mask]
             worst = max(worst, np.abs(pixels.mean(axis=0) - predicted.mean(axis=0)).max())
     print(f"numpy prediction vs EEVEE ({band}): max abs difference of band means {worst:.5f}")
-    # EEVEE keeps closure colours in its G-buffer at 10 bits (dielectrics read up to 1e-3
-    # low) and colours above 1 with a 2-bit exponent (white metal, colour 3.2: +0.5%).
-    assert worst <= 6e-3
+    # measured 2.1e-3 (5.3) and 1.5e-3 (4.2): dielectrics read up to 1e-3 low (10-bit G-buffer
+    # colours, we think), metals differ where EEVEE's own albedo table differs from ours
+    assert worst <= 3e-3
 
 
 def test_white_furnace_metal_spheres_match_the_mirror(grid):
