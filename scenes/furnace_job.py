@@ -2,30 +2,15 @@
 
 import json
 import os
-import time
 
 import bpy
 
-from . import furnace, picture, readout, report
-from .measure import Measurement
+from . import furnace, measure, picture, readout, report
 
 SCENE_NAME = "Compensated PBR Furnace"
 OWNER = "furnace_scene"
 WORLDS = {"WHITE": 1.0, "GREY": 0.5}
 WHITE_PRESETS = {"White metal", "White dielectric"}
-
-
-def preset_rows():
-    rows, keys = [], []
-    for preset, inputs in furnace.PRESETS.items():
-        for mode in furnace.MODES:
-            keys.append((preset, mode))
-            rows.append((f"{preset} | {furnace.MODES[mode]}", _preset_builder(preset, inputs, mode)))
-    return keys, rows
-
-
-def _preset_builder(preset, inputs, mode):
-    return lambda r: furnace.principled_material(f"{preset} {mode} r{r:.2f}", inputs, r, mode)
 
 
 def material_rows(materials):
@@ -66,13 +51,12 @@ def remove_previous():
 def build(materials=None, steps=6, world="WHITE"):
     """A new furnace scene (replacing this operator's earlier one, never a user's)."""
     remove_previous()
-    keys, rows = material_rows(materials) if materials else preset_rows()
+    keys, rows = material_rows(materials) if materials else \
+        measure.preset_rows(list(furnace.PRESETS), list(furnace.MODES))
     roughness = [i / (steps - 1) for i in range(steps)]
     scene, grid = furnace.build_scene(SCENE_NAME, rows, roughness, world=WORLDS[world], labelled=True)
     scene["cpbr_owner"] = OWNER
-    scene["cpbr_rows"] = json.dumps(keys)
     scene["cpbr_world"] = WORLDS[world]
-    scene["cpbr_grid"] = json.dumps({"cell_px": grid.cell_px, "labelled": True})
     return scene, grid, keys
 
 
@@ -80,15 +64,8 @@ def render_and_read(scene, grid, keys, engines, eevee_samples, cycles_samples, d
                     progress=lambda step, total: None):
     """Render ``scene`` in each engine, read every sphere, write PNG, CSV and JSON into
     ``directory``; returns (rows, paths)."""
-    pixels, means, seconds = {}, {}, {}
-    for step, engine in enumerate(engines):
-        progress(step, len(engines))
-        start = time.perf_counter()
-        pixels[engine] = furnace.render(scene, engine, eevee_samples if engine == "EEVEE" else cycles_samples)
-        seconds[engine] = time.perf_counter() - start
-        means[engine] = readout.sphere_means(pixels[engine], grid)
-    progress(len(engines), len(engines))
-    result = Measurement(keys, grid.roughness, grid, pixels, means, seconds)
+    result = measure.render_all(scene, grid, keys, engines, eevee_samples, cycles_samples, progress)
+    pixels, means, seconds = result.pixels, result.means, result.seconds
     world = scene["cpbr_world"]
 
     def expected(name, band):
@@ -99,7 +76,6 @@ def render_and_read(scene, grid, keys, engines, eevee_samples, cycles_samples, d
         return None
 
     rows = report.readout_rows(result, expected)
-    os.makedirs(directory, exist_ok=True)
     paths = {"csv": os.path.join(directory, "furnace.csv"),
              "json": os.path.join(directory, "furnace.json"),
              "png": os.path.join(directory, "furnace.png")}

@@ -21,30 +21,43 @@ def measure(presets, modes, roughness, eevee_samples=4, cycles_samples=64, cell_
             name="Compensated PBR measurement"):
     """Render each preset in each mode ('GGX', 'MULTI_GGX', 'NODE'); with ``lambert`` a
     last row of white Lambertian spheres shows what the lighting itself delivers."""
-    rows, builders = [], []
-    for preset in presets:
-        for mode in modes:
-            rows.append((preset, mode))
-            builders.append((f"{preset} | {furnace.MODES[mode]}", _principled(preset, mode)))
+    rows, builders = preset_rows(presets, modes)
     if lambert:
         rows.append(("Lambert", "DIFFUSE"))
         builders.append(("White Lambert", lambda r: furnace.shader_material(
             "White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0))))
     scene, grid = furnace.build_scene(name, builders, roughness, cell_px=cell_px, lamp=lamp,
                                       labelled=labelled)
-    pixels, means, seconds = {}, {}, {}
     try:
-        for engine in engines:
-            start = time.perf_counter()
-            pixels[engine] = furnace.render(
-                scene, engine, eevee_samples if engine == "EEVEE" else cycles_samples)
-            seconds[engine] = time.perf_counter() - start
-            means[engine] = readout.sphere_means(pixels[engine], grid)
+        return render_all(scene, grid, rows, engines, eevee_samples, cycles_samples)
     finally:
         furnace.remove_scene(scene)
-    return Measurement(rows, list(roughness), grid, pixels, means, seconds)
+
+
+def preset_rows(presets, modes):
+    """(keys, builders) for build_scene: each preset in each mode, keyed (preset, mode)."""
+    keys, builders = [], []
+    for preset in presets:
+        for mode in modes:
+            keys.append((preset, mode))
+            builders.append((f"{preset} | {furnace.MODES[mode]}", _principled(preset, mode)))
+    return keys, builders
 
 
 def _principled(preset, mode):
     inputs = furnace.PRESETS[preset]
     return lambda r: furnace.principled_material(f"{preset} {mode} r{r:.2f}", inputs, r, mode)
+
+
+def render_all(scene, grid, keys, engines, eevee_samples, cycles_samples,
+               progress=lambda step, total: None):
+    """Render ``scene`` in each engine and read every sphere back: a Measurement."""
+    pixels, means, seconds = {}, {}, {}
+    for step, engine in enumerate(engines):
+        progress(step, len(engines))
+        start = time.perf_counter()
+        pixels[engine] = furnace.render(scene, engine, eevee_samples if engine == "EEVEE" else cycles_samples)
+        seconds[engine] = time.perf_counter() - start
+        means[engine] = readout.sphere_means(pixels[engine], grid)
+    progress(len(engines), len(engines))
+    return Measurement(keys, list(grid.roughness), grid, pixels, means, seconds)
