@@ -41,6 +41,15 @@ def is_ours(tree):
     return "cpbr_version" in tree and tree.library is None
 
 
+def group_nodes(material):
+    """The Compensated PBR group nodes in ``material``'s node tree."""
+    tree = material.node_tree
+    if tree is None:
+        return []
+    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree is not None
+            and is_ours(n.node_tree)]
+
+
 def is_edited(tree):
     return tree.get("cpbr_fingerprint") != fingerprint(tree)
 

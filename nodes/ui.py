@@ -4,15 +4,7 @@ variant the material uses, and the LUT's health with a repair button."""
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from . import convert, lut_image
-
-
-def our_nodes(material):
-    tree = material.node_tree
-    if tree is None:
-        return []
-    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree is not None
-            and "cpbr_version" in n.node_tree]
+from . import convert, library, lut_image
 
 
 class COMPENSATED_PBR_PT_material(bpy.types.Panel):
@@ -31,7 +23,7 @@ class COMPENSATED_PBR_PT_material(bpy.types.Panel):
         row = layout.row(align=True)
         row.operator("compensated_pbr.convert_materials", text=iface_("Convert")).scope = "ACTIVE"
         row.operator("compensated_pbr.restore_materials", text=iface_("Restore")).scope = "ACTIVE"
-        nodes = our_nodes(material)
+        nodes = library.group_nodes(material)
         if not nodes:
             layout.label(text=iface_("No Compensated PBR node in this material"))
             return

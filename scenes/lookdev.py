@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 
 from ..luts import exr
-from ..nodes import compat
+from ..nodes import compat, library
 from . import picture, pixels, report
 
 SCALE = 0.10  # the heatmap spans -10% to +10% relative difference
@@ -122,13 +122,6 @@ def material_index(scene):
     return ids, {number: m.name for number, m in enumerate(materials, start=1)}
 
 
-def _our_nodes():
-    return [node for material in bpy.data.materials if material.node_tree and material.library is None
-            for node in material.node_tree.nodes
-            if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None
-            and "cpbr_version" in node.node_tree]
-
-
 def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompensated=False):
     """Render ``scene``'s camera view in both engines and write images and statistics into
     ``directory``. Returns the statistics."""
@@ -140,7 +133,8 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
         images = {"cycles": render_engine(temp, "CYCLES", cycles_samples),
                   "eevee": render_engine(temp, "EEVEE", eevee_samples)}
         if with_uncompensated:
-            nodes = _our_nodes()
+            nodes = [node for material in bpy.data.materials if material.library is None
+                     for node in library.group_nodes(material)]
             saved = [node.inputs["Compensation"].default_value for node in nodes]
             try:
                 for node in nodes:
