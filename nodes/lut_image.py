@@ -1,5 +1,6 @@
 """The table as one packed, Non-Color image datablock per .blend file."""
 
+import functools
 import hashlib
 
 import bpy
@@ -10,24 +11,21 @@ from .. import luts
 IMAGE_NAME = "Compensated PBR LUT"
 TAG = "cpbr_lut"  # custom property: the table format version the image holds
 
-_shipped = None
+@functools.lru_cache(maxsize=None)
+def _shipped_bytes():
+    """The shipped table's file, read once per session (every conversion checks against it)."""
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        return f.read()
 
 
+@functools.lru_cache(maxsize=None)
 def shipped_table():
-    """The table shipped with the add-on, read once per session."""
-    global _shipped
-    if _shipped is None:
-        _shipped = luts.load()
-    return _shipped
+    """The table shipped with the add-on, parsed once per session."""
+    return luts.from_bytes(_shipped_bytes(), luts.SHIPPED_PATH)
 
 
 def find_image():
     return next((image for image in bpy.data.images if TAG in image and image.library is None), None)
-
-
-def _shipped_bytes():
-    with open(luts.SHIPPED_PATH, "rb") as f:
-        return f.read()
 
 
 def ensure_image():
@@ -39,7 +37,7 @@ def ensure_image():
         image.name = IMAGE_NAME
         _pack(image)
     elif image[TAG] != luts.FORMAT_VERSION or (
-            not image.get("cpbr_custom") and image.get("cpbr_sha256") != _digest(_shipped_bytes())):
+            not image.get("cpbr_custom") and image.get("cpbr_sha256") != _shipped_digest()):
         _pack(image)
     return image
 
@@ -92,6 +90,11 @@ def _pack(image, data=None):
 
 def _digest(data):
     return hashlib.sha256(data).hexdigest()
+
+
+@functools.lru_cache(maxsize=None)
+def _shipped_digest():
+    return _digest(_shipped_bytes())
 
 
 def pixels(image):
