@@ -135,24 +135,26 @@ def _shared_inputs(b, inp, table):
     s.incoming = geometry.outputs["Incoming"]
     s.NoV = b.vmath("DOT_PRODUCT", s.N, s.incoming, label="N.V")
     s.coat_NoV = b.vmath("DOT_PRODUCT", s.coat_N, s.incoming, label="N.V (coat)")
-    s.roughness = b.math("ADD", inp["Roughness"], 0.0, clamp=True, label="roughness in [0, 1]")
-    s.coat_roughness = b.math("ADD", inp["Coat Roughness"], 0.0, clamp=True,
-                              label="coat roughness in [0, 1]")
-    s.metallic = b.math("ADD", inp["Metallic"], 0.0, clamp=True, label="metallic in [0, 1]")
-    s.coat_weight = b.math("ADD", inp["Coat Weight"], 0.0, clamp=True, label="coat in [0, 1]")
-    s.compensation = b.math("ADD", inp["Compensation"], 0.0, clamp=True,
-                            label="compensation in [0, 1]")
-    s.alpha = b.math("ADD", inp["Alpha"], 0.0, clamp=True, label="alpha in [0, 1]")
+    s.roughness = _clamped(b, inp["Roughness"], "roughness in [0, 1]")
+    s.coat_roughness = _clamped(b, inp["Coat Roughness"], "coat roughness in [0, 1]")
+    s.metallic = _clamped(b, inp["Metallic"], "metallic in [0, 1]")
+    s.coat_weight = _clamped(b, inp["Coat Weight"], "coat in [0, 1]")
+    s.compensation = _clamped(b, inp["Compensation"], "compensation in [0, 1]")
+    s.alpha = _clamped(b, inp["Alpha"], "alpha in [0, 1]")
     s.base_color = b.vmath("MAXIMUM", inp["Base Color"], (0.0, 0.0, 0.0), label="base colour >= 0")
     s.specular_tint = b.vmath("MAXIMUM", inp["Specular Tint"], (0.0, 0.0, 0.0), label="tint >= 0")
     s.specular_level = b.math("MAXIMUM", inp["Specular IOR Level"], 0.0, label="level >= 0")
     s.ior = b.math("MAXIMUM", inp["IOR"], IOR_MIN, label="IOR > 0")
     s.coat_ior = b.math("MAXIMUM", inp["Coat IOR"], 1.0, label="coat IOR >= 1")
     s.coat_tint = b.vmath("MAXIMUM", inp["Coat Tint"], (0.0, 0.0, 0.0), label="coat tint >= 0")
-    s.emission = b.vmath("SCALE", inp["Emission Color"], None, label="emission")
-    b.feed(s.emission.node, {"Scale": inp["Emission Strength"]})
+    s.emission = b.scale(inp["Emission Color"], inp["Emission Strength"], label="emission")
     s.inputs = inp
     return s
+
+
+def _clamped(b, socket, label):
+    """``socket`` limited to [0, 1] (a Math node's clamp)."""
+    return b.math("ADD", socket, 0.0, clamp=True, label=label)
 
 
 def _normal_or(b, normal, fallback, label):
@@ -255,12 +257,10 @@ def _dielectric_albedo(b, tint, lobe, compensation, variant):
     """Real dielectric Fresnel, tinted at normal incidence as Cycles' Principled does:
     F = mix(F0 tint, 1, s), so the albedo is E (F0 tint (1 - s) + s).
     Favg from Kulla & Conty's fit (eta - 1) / (4.08567 + 1.00071 eta), as Cycles."""
-    F0_tint = b.vmath("SCALE", tint, None, label="F0 tint")
-    b.feed(F0_tint.node, {"Scale": lobe.F0})
+    F0_tint = b.scale(tint, lobe.F0, label="F0 tint")
     one_minus_s = b.math("SUBTRACT", 1.0, lobe.s, label="1 - s")
-    single = b.vmath("SCALE", b.vmath("MULTIPLY_ADD", F0_tint, one_minus_s, lobe.s,
-                                      label="F0 tint (1 - s) + s"), None, label="dielectric albedo 1x")
-    b.feed(single.node, {"Scale": lobe.E})
+    single = b.scale(b.vmath("MULTIPLY_ADD", F0_tint, one_minus_s, lobe.s, label="F0 tint (1 - s) + s"),
+                     lobe.E, label="dielectric albedo 1x")
     eta = b.math("DIVIDE", b.math("ADD", 1.0, lobe.z2), b.math("SUBTRACT", 1.0, lobe.z2),
                  label="eta")
     Fss = b.math("DIVIDE", b.math("SUBTRACT", eta, 1.0),
@@ -293,25 +293,19 @@ def _coat_transmittance(b, s, coat_albedo):
     depth = b.math("DIVIDE", 1.0, b.math("MAXIMUM", cos_t, 1e-3), label="optical depth")
     absorbed = b.node("ShaderNodeGamma", "tint ^ depth", [s.coat_tint, depth]).outputs[0]
     tint = b.mix("RGBA", s.coat_weight, (1.0, 1.0, 1.0, 1.0), absorbed, label="coat absorption")
-    return _scale(b, tint, kept, "under the coat")
-
-
-def _scale(b, vector, scalar, label):
-    out = b.vmath("SCALE", vector, None, label=label)
-    b.feed(out.node, {"Scale": scalar})
-    return out
+    return b.scale(tint, kept, "under the coat")
 
 
 def _eevee_closures(b, s, base, coat, metal, dielectric, coat_albedo, under_coat):
     specular = b.mix("VECTOR", s.metallic, dielectric, metal, label="specular albedo")
     diffuse_kept = b.math("SUBTRACT", 1.0, _max_channel(b, dielectric, "dielectric albedo"),
                           clamp=True, label="1 - specular")
-    diffuse = _scale(b, s.base_color, b.math("MULTIPLY", diffuse_kept,
+    diffuse = b.scale(s.base_color, b.math("MULTIPLY", diffuse_kept,
                                              b.math("SUBTRACT", 1.0, s.metallic)), "diffuse albedo")
     glossy_color = b.vmath("MULTIPLY", b.vmath("DIVIDE", specular, base.E_eevee_floored,
                                                label="/ E_eevee"), under_coat, label="glossy colour")
     diffuse_color = b.vmath("MULTIPLY", diffuse, under_coat, label="diffuse colour")
-    coat_color = _scale(b, b.vmath("DIVIDE", coat_albedo, coat.E_eevee_floored, label="/ E_eevee"),
+    coat_color = b.scale(b.vmath("DIVIDE", coat_albedo, coat.E_eevee_floored, label="/ E_eevee"),
                         s.coat_weight, "coat colour")
     emission_color = b.vmath("MULTIPLY", s.emission, under_coat, label="emission colour")
     glossy = b.node("ShaderNodeBsdfGlossy", "Specular (metal + dielectric)",

@@ -51,6 +51,12 @@ class TreeBuilder:
         node = self.node("ShaderNodeVectorMath", label, inputs, operation=operation)
         return node.outputs["Value" if operation in {"DOT_PRODUCT", "LENGTH", "DISTANCE"} else "Vector"]
 
+    def scale(self, vector, scalar, label=""):
+        """Vector Math Scale: ``vector`` times ``scalar`` (a socket or a number)."""
+        out = self.vmath("SCALE", vector, label=label)
+        self.feed(out.node, {"Scale": scalar})
+        return out
+
     def mix(self, data_type, factor, a, b, label="", blend="MIX"):
         node = self.node("ShaderNodeMix", label, data_type=data_type, blend_type=blend)
         sockets = [s for s in node.inputs if s.enabled]
