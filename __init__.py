@@ -2,12 +2,14 @@
 
 
 def register():
-    from . import nodes, scenes
+    from . import cli, nodes, scenes
     nodes.register()
     scenes.register()
+    cli.register()
 
 
 def unregister():
-    from . import nodes, scenes
+    from . import cli, nodes, scenes
+    cli.unregister()
     scenes.unregister()
     nodes.unregister()

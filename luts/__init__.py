@@ -5,5 +5,5 @@ Importable without Blender; the add-on's node group samples the same table the s
 
 from .table import (  # noqa: F401
     FORMAT_VERSION, NOV_MIN, SHIPPED_PATH, LUTError, Table, bake, f0_of_ior,
-    from_bytes, load, save, validate, z_of_ior,
+    from_pixels, load, save, validate, z_of_ior,
 )

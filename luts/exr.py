@@ -1,24 +1,27 @@
-"""Float EXR files: written with OpenEXR, read back by a small reader of our own.
+"""Float EXR files: written and read with OpenEXR outside Blender (bake, tests, bench).
 
-Blender's bundled Python has numpy but not the OpenEXR module, so the add-on reads the
-table with ``read`` below; it understands what ``write`` produces (scanline, FLOAT
-channels, no or ZIP compression) and refuses anything else with a clear reason.
+Inside Blender, Blender decodes the pixels (``bpy.data.images.load``). Two things its
+Python API does not give, so this module reads them from the bytes itself, and nothing more:
+
+* ``header``: the string attributes of a file's header, where a table keeps its format
+  version and layout (``bpy.types.Image`` exposes no EXR attributes, 4.2 to 5.3);
+* ``read_uncompressed``: the channels of an uncompressed scanline EXR, which is how the
+  lookdev comparison has Blender write its Material Index pass (``Image.pixels`` of a
+  multi-layer EXR is empty: size (0, 0), "does not have any image data", measured on 5.3).
 """
 
 import os
 import struct
 import tempfile
-import zlib
 
 import numpy as np
 
 _MAGIC = 20000630
-_COMPRESSION = {0: "none", 2: "zips", 3: "zip"}
-_LINES_PER_CHUNK = {"none": 1, "zips": 1, "zip": 16}
+_PIXEL_TYPES = {1: np.dtype("<f2"), 2: np.dtype("<f4")}
 
 
 class EXRFormatError(ValueError):
-    """The bytes are not an EXR image this reader understands."""
+    """The bytes are not an EXR image this module can read."""
 
 
 def write(path, rgba, metadata):
@@ -44,107 +47,118 @@ def write(path, rgba, metadata):
             os.remove(tmp)
 
 
-def read(data):
-    """Parse an RGBA float EXR (``data``: bytes): (H x W x 4 float32 top row first, metadata)."""
-    channels, metadata = read_channels(data)
-    if sorted(channels) != ["A", "B", "G", "R"] or any(c.dtype != np.float32 for c in channels.values()):
-        raise EXRFormatError(f"expected float channels R, G, B, A, found {sorted(channels)}")
-    return np.stack([channels[c] for c in "RGBA"], axis=-1), metadata
+def read(path):
+    """An RGBA float EXR file, with OpenEXR: (H x W x 4 float32 top row first, metadata)."""
+    import OpenEXR
 
-
-def read_channels(data):
-    """Parse a scanline EXR: ({channel name: H x W array, top row first}, string metadata).
-    Half channels come back as float16, float channels as float32."""
+    with open(path, "rb") as f:
+        header(f.read(1 << 16))  # a clear reason for files that are not EXR at all
     try:
-        return _read(memoryview(data))
-    except (struct.error, IndexError, ValueError, zlib.error) as exc:
+        with OpenEXR.File(path) as exr:  # the File empties what it read when it closes
+            channels = {name: channel.pixels for name, channel in exr.channels().items()}
+            attributes = dict(exr.header())
+    except (RuntimeError, ValueError) as exc:
+        raise EXRFormatError(f"truncated or damaged ({exc})") from None
+    rgba = channels.get("RGBA")
+    if rgba is None or rgba.dtype != np.float32 or rgba.shape[-1:] != (4,):
+        raise EXRFormatError(f"expected float channels R, G, B, A, found {sorted(channels)}")
+    return rgba, {k: v for k, v in attributes.items() if isinstance(v, str)}
+
+
+def header(data):
+    """The string attributes of the (first) header of EXR ``data`` (bytes)."""
+    try:
+        attributes, _ = _header(memoryview(data), _check_magic(data)[0])
+    except (struct.error, IndexError, ValueError) as exc:
+        if isinstance(exc, EXRFormatError):
+            raise
+        raise EXRFormatError(f"truncated or damaged header ({exc})") from None
+    return {name: value.decode("utf-8", "replace")
+            for name, (kind, value) in attributes.items() if kind == "string"}
+
+
+def read_uncompressed(data):
+    """{channel name: H x W array, top row first} of an uncompressed scanline EXR, single-
+    or multi-part (``data``: bytes); half channels come back as float16, float as float32."""
+    buf = memoryview(data)
+    try:
+        return _read_uncompressed(buf)
+    except (struct.error, IndexError, KeyError, ValueError) as exc:
         if isinstance(exc, EXRFormatError):
             raise
         raise EXRFormatError(f"truncated or damaged ({exc})") from None
 
 
-_PIXEL_TYPES = {1: np.dtype("<f2"), 2: np.dtype("<f4")}
-
-
-def _read(buf):
-    magic, version = struct.unpack_from("<ii", buf, 0)
-    if magic != _MAGIC:
-        raise EXRFormatError("not an EXR file (bad magic number)")
-    if version & 0xA00:  # tiled or deep (long names and several parts are fine)
-        raise EXRFormatError("only scanline EXR files are supported")
-    multipart = bool(version & 0x1000)
-    headers, pos = [], 8
+def _read_uncompressed(buf):
+    pos, multipart = _check_magic(buf)
+    parts = []
     while True:
-        attrs, pos = _header(buf, pos)
-        headers.append(attrs)
+        attributes, pos = _header(buf, pos)
+        parts.append(_Part(attributes))
         if not multipart or buf[pos] == 0:
             break
     pos += 1 if multipart else 0
-    parts = [_Part(attrs) for attrs in headers]
     for part in parts:
-        part.offsets = struct.unpack_from(f"<{part.chunks}Q", buf, pos)
-        pos += 8 * part.chunks
-    out = {}
+        part.offsets = struct.unpack_from(f"<{part.height}Q", buf, pos)
+        pos += 8 * part.height
+    planes = {}
     for index, part in enumerate(parts):
-        for offset in part.offsets:
+        for offset in part.offsets:  # one line per chunk: [part], y, byte count, the line
             if multipart:
-                (number,) = struct.unpack_from("<i", buf, offset)
-                offset += 4
-                if number != index:
+                if struct.unpack_from("<i", buf, offset)[0] != index:
                     raise EXRFormatError("chunk of another part in this part's offset table")
-            part.read_chunk(buf, offset)
-        out.update(part.planes)  # channel names are unique across parts
-    metadata = {name: value.decode("utf-8", "replace")
-                for attrs in headers for name, (kind, value) in attrs.items() if kind == "string"}
-    return out, metadata
+                offset += 4
+            part.read_line(buf, offset)
+        planes.update(part.planes)  # channel names are unique across parts
+    return planes
+
+
+class _Part:
+    """One image part: its channels, size and the pixels read so far."""
+
+    def __init__(self, attributes):
+        if attributes["compression"][1][0] != 0:
+            raise EXRFormatError("only uncompressed files are read here")
+        self.channels = _channels(attributes["channels"][1])
+        x0, self.y0, x1, y1 = struct.unpack("<iiii", attributes["dataWindow"][1])
+        self.width, self.height = x1 - x0 + 1, y1 - self.y0 + 1
+        self.planes = {name: np.empty((self.height, self.width), dtype=dtype)
+                       for name, dtype in self.channels}
+
+    def read_line(self, buf, offset):
+        y, size = struct.unpack_from("<ii", buf, offset)
+        if size != self.width * sum(dtype.itemsize for _, dtype in self.channels):
+            raise EXRFormatError("pixel data of the wrong size")
+        at = offset + 8
+        for name, dtype in self.channels:
+            self.planes[name][y - self.y0] = np.frombuffer(buf, dtype=dtype, count=self.width, offset=at)
+            at += self.width * dtype.itemsize
+
+
+def _check_magic(data):
+    """(position after the magic number and version, whether the file is multi-part)."""
+    if len(data) < 8:
+        raise EXRFormatError(f"truncated ({len(data)} bytes)")
+    magic, version = struct.unpack_from("<ii", data, 0)
+    if magic != _MAGIC:
+        raise EXRFormatError("not an EXR file (bad magic number)")
+    if version & 0xA00:  # tiled or deep (long names and several parts are fine)
+        raise EXRFormatError("only scanline EXR files are read here")
+    return 8, bool(version & 0x1000)
 
 
 def _header(buf, pos):
-    attrs = {}
+    attributes = {}
     while buf[pos] != 0:
         name, pos = _cstring(buf, pos)
         kind, pos = _cstring(buf, pos)
         (size,) = struct.unpack_from("<i", buf, pos)
-        attrs[name] = (kind, bytes(buf[pos + 4:pos + 4 + size]))
+        value = bytes(buf[pos + 4:pos + 4 + size])
+        if len(value) != size:
+            raise EXRFormatError("truncated header")
+        attributes[name] = (kind, value)
         pos += 4 + size
-    return attrs, pos + 1
-
-
-class _Part:
-    """One image part: its channels, size, compression and the pixels read so far."""
-
-    def __init__(self, attrs):
-        self.channels = _channels(attrs["channels"][1])
-        if any(pixel_type not in _PIXEL_TYPES for _, pixel_type in self.channels):
-            raise EXRFormatError("only half and float channels are supported")
-        self.compression = _COMPRESSION.get(attrs["compression"][1][0])
-        if self.compression is None:
-            raise EXRFormatError(f"unsupported compression {attrs['compression'][1][0]}")
-        x0, self.y0, x1, y1 = struct.unpack("<iiii", attrs["dataWindow"][1])
-        self.width, self.height = x1 - x0 + 1, y1 - self.y0 + 1
-        self.lines = _LINES_PER_CHUNK[self.compression]
-        self.chunks = (self.height + self.lines - 1) // self.lines
-        self.dtypes = [_PIXEL_TYPES[t] for _, t in self.channels]
-        self.line_bytes = sum(self.width * d.itemsize for d in self.dtypes)
-        self.planes = {name: np.empty((self.height, self.width), dtype=d)
-                       for (name, _), d in zip(self.channels, self.dtypes)}
-
-    def read_chunk(self, buf, offset):
-        y, size = struct.unpack_from("<ii", buf, offset)
-        raw = bytes(buf[offset + 8:offset + 8 + size])
-        if len(raw) != size:
-            raise EXRFormatError("truncated pixel data")
-        row = y - self.y0
-        count = min(self.lines, self.height - row)
-        if self.compression != "none" and size < count * self.line_bytes:
-            raw = _unzip(raw)
-        if len(raw) != count * self.line_bytes:
-            raise EXRFormatError("pixel data of the wrong size")
-        at = 0
-        for line in range(row, row + count):
-            for (name, _), d in zip(self.channels, self.dtypes):
-                self.planes[name][line] = np.frombuffer(raw, dtype=d, count=self.width, offset=at)
-                at += self.width * d.itemsize
+    return attributes, pos + 1
 
 
 def _cstring(buf, pos):
@@ -156,20 +170,9 @@ def _channels(raw):
     out, pos = [], 0
     while raw[pos] != 0:
         end = raw.index(b"\0", pos)
-        name = raw[pos:end].decode("ascii")
         (pixel_type,) = struct.unpack_from("<i", raw, end + 1)
-        out.append((name, pixel_type))
+        if pixel_type not in _PIXEL_TYPES:
+            raise EXRFormatError("only half and float channels are read here")
+        out.append((raw[pos:end].decode("ascii"), _PIXEL_TYPES[pixel_type]))
         pos = end + 1 + 16
     return out
-
-
-def _unzip(raw):
-    # OpenEXR's ZIP: zlib, then a byte-delta predictor, then the two halves interleaved.
-    delta = np.frombuffer(zlib.decompress(raw), dtype=np.uint8).astype(np.int64)
-    delta[1:] -= 128
-    t = np.cumsum(delta) & 0xFF
-    half = (t.size + 1) // 2
-    out = np.empty(t.size, dtype=np.uint8)
-    out[0::2] = t[:half]
-    out[1::2] = t[half:]
-    return out.tobytes()

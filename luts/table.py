@@ -180,24 +180,23 @@ def save(table, path):
 
 
 def load(path=None):
-    """Read and validate a table; without ``path``, the table shipped with the add-on."""
+    """Read (with OpenEXR) and validate a table; without ``path``, the table shipped with
+    the add-on. Inside Blender the add-on decodes with Blender instead (nodes/lut_image.py)."""
     path = SHIPPED_PATH if path is None else path
     try:
-        with open(path, "rb") as f:
-            data = f.read()
+        top_first, header = exr.read(path)
     except OSError as exc:
         raise LUTError(path, f"cannot be read ({exc.strerror})") from None
-    return from_bytes(data, path)
-
-
-def from_bytes(data, path="<memory>"):
-    try:
-        top_first, header = exr.read(data)
     except exr.EXRFormatError as exc:
         raise LUTError(path, str(exc)) from None
+    return from_pixels(top_first[::-1], header, path)
+
+
+def from_pixels(rgba, header, path):
+    """A validated Table from its pixels (bottom row first) and its file's header."""
     metadata = {key: value for key, value in header.items() if key.startswith("cpbr_")}
-    validate(top_first[::-1], metadata, path)
-    return Table(top_first[::-1], metadata)
+    validate(rgba, metadata, path)
+    return Table(rgba, metadata)
 
 
 def validate(rgba, metadata, path):

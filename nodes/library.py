@@ -78,3 +78,17 @@ def ensure_group(variant="KULLA_CONTY"):
 def _build(tree, image, table, variant):
     group.build(tree, image, table, variant)
     tree["cpbr_fingerprint"] = fingerprint(tree)
+
+
+def stale_reason(tree, image):
+    """Why the add-on's group ``tree`` does not compute what this add-on's would with the
+    file's LUT ``image``, or None."""
+    if tree["cpbr_version"] != group.GROUP_VERSION:
+        return (f"built as group version {tree['cpbr_version']}, this add-on builds version "
+                f"{group.GROUP_VERSION} (converting any material upgrades it)")
+    if is_edited(tree):
+        return "edited by hand since the add-on built it"
+    images = {n.image.name if n.image else None for n in tree.nodes if n.bl_idname == "ShaderNodeTexImage"}
+    if image is None or images != {image.name}:
+        return f"reads {', '.join(repr(name) for name in sorted(images, key=str))}, not the file's LUT"
+    return None

@@ -7,6 +7,7 @@ import bpy
 import numpy as np
 
 from .. import luts
+from ..luts import exr
 
 IMAGE_NAME = "Compensated PBR LUT"
 TAG = "cpbr_lut"  # custom property: the table format version the image holds
@@ -20,8 +21,30 @@ def _shipped_bytes():
 
 @functools.lru_cache(maxsize=None)
 def shipped_table():
-    """The table shipped with the add-on, parsed once per session."""
-    return luts.from_bytes(_shipped_bytes(), luts.SHIPPED_PATH)
+    """The table shipped with the add-on, decoded once per session."""
+    return _decode(luts.SHIPPED_PATH, _shipped_bytes())
+
+
+def _decode(path, data):
+    """The table in the file at ``path`` (whose bytes are ``data``), pixels decoded by
+    Blender: LUTError naming the file and the problem when it is not a valid table."""
+    try:
+        header = exr.header(data)
+    except exr.EXRFormatError as exc:
+        raise luts.LUTError(path, str(exc)) from None
+    image = bpy.data.images.load(path, check_existing=False)
+    try:
+        image.colorspace_settings.name = "Non-Color"
+        rgba = _decoded_pixels(image, path)
+    finally:
+        bpy.data.images.remove(image)
+    return luts.from_pixels(rgba, header, path)
+
+
+def _decoded_pixels(image, path):
+    if not image.has_data and image.size[0] * image.size[1] == 0:
+        raise luts.LUTError(path, "truncated or damaged (Blender cannot decode its pixels)")
+    return pixels(image)
 
 
 def find_image():
@@ -45,9 +68,12 @@ def ensure_image():
 def load_custom(path):
     """Pack the table in ``path`` into the file's LUT image, after validating it: a file that
     is not a valid table raises LUTError and leaves the packed table as it was."""
-    with open(path, "rb") as f:
-        data = f.read()
-    table = luts.from_bytes(data, path)  # raises LUTError naming the file and the problem
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as exc:
+        raise luts.LUTError(path, f"cannot be read ({exc.strerror})") from None
+    table = _decode(path, data)  # raises LUTError naming the file and the problem
     shipped = shipped_table()
     if table.rgba.shape != shipped.rgba.shape:
         raise luts.LUTError(path, f"layout {table.width}x{table.height} differs from the node "
@@ -86,6 +112,7 @@ def _pack(image, data=None):
     image.reload()
     image[TAG] = luts.FORMAT_VERSION
     image["cpbr_sha256"] = _digest(data)
+    image["cpbr_pixels_sha256"] = _digest(pixels(image).tobytes())
 
 
 def _digest(data):
@@ -125,13 +152,28 @@ def problem(image):
     if image.packed_file is None:
         return f"'{image.name}' is not packed"
     data = bytes(image.packed_file.data)
+    if image.get("cpbr_sha256") != _digest(data):
+        try:
+            exr.header(data)
+        except exr.EXRFormatError as exc:
+            return str(exc)
+        return f"'{image.name}' was replaced: its packed data is not the table it was made from"
     try:
-        table = luts.from_bytes(data, image.name)
+        px = _decoded_pixels(image, image.name)
+        luts.from_pixels(px, exr.header(data), image.name)
     except luts.LUTError as exc:
         return exc.problem
-    if image.get("cpbr_sha256") != _digest(data):
-        return f"'{image.name}' was replaced: its packed data is not the table it was made from"
-    px = pixels(image)
-    if px.shape != table.rgba.shape or not np.array_equal(px, table.rgba):
+    expected = _expected_pixels_digest(image)
+    if expected is not None and _digest(px.tobytes()) != expected:
         return f"'{image.name}' pixels differ from its packed table"
+    return None
+
+
+def _expected_pixels_digest(image):
+    """Recorded when the table was packed. Files from 0.1.0 lack it: those holding the
+    shipped file are checked against the shipped table, a custom one cannot be."""
+    if "cpbr_pixels_sha256" in image:
+        return image["cpbr_pixels_sha256"]
+    if image["cpbr_sha256"] == _shipped_digest():
+        return _digest(shipped_table().rgba.tobytes())
     return None

@@ -66,14 +66,14 @@ def principled_material(name, inputs, roughness, mode, variant="KULLA_CONTY"):
 def build_scene(name, rows, roughness, cell_px=64, world=1.0, lamp=False, labelled=False):
     """A new scene with one sphere per (row, roughness). ``rows`` is a list of
     (label, material_for(roughness)); with ``labelled``, text beside the rows and above
-    the columns names them in the render. Returns (scene, Grid)."""
+    the columns names them in the render. ``world`` is a uniform world's value, or a user's
+    World used as it is (never changed). Returns (scene, Grid)."""
     scene = bpy.data.scenes.new(name)
     scene["cpbr_furnace"] = True
-    scene.world = compat.new_world(f"{name} world")
-    background = next(n for n in scene.world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
-    value = 0.0 if lamp else world
-    background.inputs["Color"].default_value = (value, value, value, 1.0)
-    background.inputs["Strength"].default_value = 1.0
+    if isinstance(world, bpy.types.World):
+        scene.world = world
+    else:
+        scene.world = _uniform_world(f"{name} world", 0.0 if lamp else world)
     grid = Grid([label for label, _ in rows], roughness, cell_px, labelled)
     scene.render.resolution_x, scene.render.resolution_y = grid.width, grid.height
     scene.render.resolution_percentage = 100
@@ -100,6 +100,15 @@ def build_scene(name, rows, roughness, cell_px=64, world=1.0, lamp=False, labell
     if lamp:
         _lamp(scene)
     return scene, grid
+
+
+def _uniform_world(name, value):
+    world = compat.new_world(name)
+    world["cpbr_furnace"] = True
+    background = next(n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    background.inputs["Color"].default_value = (value, value, value, 1.0)
+    background.inputs["Strength"].default_value = 1.0
+    return world
 
 
 def _camera(scene, grid):
@@ -227,7 +236,7 @@ def remove_scene(scene):
         bpy.data.objects.remove(obj)
         if data is not None and data.users == 0:
             getattr(bpy.data, collection).remove(data)
-    if world is not None and world.users == 0:
+    if world is not None and world.users == 0 and world.get("cpbr_furnace"):
         bpy.data.worlds.remove(world)
     for material in materials:
         if material.users == 0 and material.get("cpbr_furnace"):

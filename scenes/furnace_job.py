@@ -5,12 +5,32 @@ import os
 
 import bpy
 
+from ..nodes import convert, library
 from . import furnace, measure, picture, readout, report
 
 SCENE_NAME = "Compensated PBR Furnace"
 OWNER = "furnace_scene"
-WORLDS = {"WHITE": 1.0, "GREY": 0.5}
+# uniform worlds by value; SCENE lights the spheres with the user's own world
+WORLDS = {"WHITE": 1.0, "GREY": 0.5, "SCENE": None}
 WHITE_PRESETS = {"White metal", "White dielectric"}
+
+
+def measurable(materials):
+    """(materials the furnace can show in all three modes, [(name, why not)] for the rest):
+    converted ones, and ones the converter would convert."""
+    chosen, skipped = [], []
+    for material in materials:
+        if any(convert.RESTORE_KEY in node for node in library.group_nodes(material)):
+            chosen.append(material)
+            continue
+        nodes = [n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"] \
+            if material.node_tree else []
+        reason = convert.why_not_convertible(material, nodes)
+        if reason:
+            skipped.append((material.name, reason))
+        else:
+            chosen.append(material)
+    return chosen, skipped
 
 
 def material_rows(materials):
@@ -25,10 +45,14 @@ def material_rows(materials):
 
 
 def _copy_builder(material, mode):
+    variant = next((node.node_tree.get("cpbr_variant") for node in library.group_nodes(material)),
+                   "KULLA_CONTY")
+
     def build(roughness):
         copy = material.copy()
         copy.name = f"{material.name} {mode} r{roughness:.2f}"
         copy["cpbr_furnace"] = True
+        convert.restore([copy])  # a converted material is measured from its Principled
         for node in copy.node_tree.nodes:
             if node.bl_idname == "ShaderNodeBsdfPrincipled":
                 for link in list(node.inputs["Roughness"].links):
@@ -36,8 +60,7 @@ def _copy_builder(material, mode):
                 node.inputs["Roughness"].default_value = roughness
                 node.distribution = "MULTI_GGX" if mode == "NODE" else mode
         if mode == "NODE":
-            from ..nodes import convert
-            convert.convert([copy])
+            convert.convert([copy], variant)
         return copy
     return build
 
@@ -48,15 +71,21 @@ def remove_previous():
             furnace.remove_scene(scene)
 
 
-def build(materials=None, steps=6, world="WHITE"):
-    """A new furnace scene (replacing this operator's earlier one, never a user's)."""
+def build(materials=None, steps=6, world="WHITE", scene_world=None):
+    """A new furnace scene (replacing this operator's earlier one, never a user's), lit by
+    a uniform ``world`` or, for 'SCENE', by ``scene_world`` as it is."""
+    if world == "SCENE" and scene_world is None:
+        raise ValueError("the scene has no world to light the furnace with")
     remove_previous()
     keys, rows = material_rows(materials) if materials else \
         measure.preset_rows(list(furnace.PRESETS), list(furnace.MODES))
     roughness = [i / (steps - 1) for i in range(steps)]
-    scene, grid = furnace.build_scene(SCENE_NAME, rows, roughness, world=WORLDS[world], labelled=True)
+    uniform = WORLDS[world]
+    scene, grid = furnace.build_scene(SCENE_NAME, rows, roughness, labelled=True,
+                                      world=scene_world if uniform is None else uniform)
     scene["cpbr_owner"] = OWNER
-    scene["cpbr_world"] = WORLDS[world]
+    if uniform is not None:  # a uniform world is what white materials must return
+        scene["cpbr_world"] = uniform
     return scene, grid, keys
 
 
@@ -66,10 +95,10 @@ def render_and_read(scene, grid, keys, engines, eevee_samples, cycles_samples, d
     ``directory``; returns (rows, paths)."""
     result = measure.render_all(scene, grid, keys, engines, eevee_samples, cycles_samples, progress)
     pixels, means, seconds = result.pixels, result.means, result.seconds
-    world = scene["cpbr_world"]
+    world = scene.get("cpbr_world")
 
     def expected(name, band):
-        if name in WHITE_PRESETS:
+        if name in WHITE_PRESETS and world is not None:
             return [[world] * 3] * len(grid.roughness)
         if "CYCLES" in means and (name, "MULTI_GGX") in keys:
             return means["CYCLES"][band][keys.index((name, "MULTI_GGX"))]
@@ -80,7 +109,7 @@ def render_and_read(scene, grid, keys, engines, eevee_samples, cycles_samples, d
              "json": os.path.join(directory, "furnace.json"),
              "png": os.path.join(directory, "furnace.png")}
     report.write_csv(paths["csv"], rows)
-    meta = {"world": world, "roughness": grid.roughness, "seconds": seconds,
+    meta = {"world": scene.world.name if world is None else world, "roughness": grid.roughness, "seconds": seconds,
             "samples": {"EEVEE": eevee_samples, "CYCLES": cycles_samples},
             "bands": readout.BANDS, "tolerance": report.TOLERANCE,
             "blender": bpy.app.version_string}

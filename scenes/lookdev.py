@@ -108,10 +108,11 @@ def material_index(scene):
         scene.cycles.use_denoising = False
         view_layer.use_pass_material_index = True
         pixels.set_exr_output(settings, multilayer=True)
+        settings.exr_codec = "NONE"  # what exr.read_uncompressed reads
         scene.render.filepath = path
         bpy.ops.render.render(write_still=True, scene=scene.name, layer=view_layer.name)
         with open(path, "rb") as f:
-            channels, _ = exr.read_channels(f.read())
+            channels = exr.read_uncompressed(f.read())
     finally:
         for material in materials:
             material.pass_index = saved[material.name]

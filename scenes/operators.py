@@ -32,6 +32,8 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
     world: EnumProperty(name="World", items=(
         ("WHITE", "White", "Energy loss shows as darker than the background"),
         ("GREY", "Grey 0.5", "Energy gain shows as brighter than the background"),
+        ("SCENE", "Scene's World", "The active scene's own world (an HDRI, a sky), used as it is: "
+                                   "how the materials look in it, EEVEE against Cycles"),
     ), default="WHITE")
     render: EnumProperty(name="Render", items=(
         ("NONE", "Don't Render", ""), ("EEVEE", "EEVEE", ""), ("CYCLES", "Cycles", ""),
@@ -43,18 +45,23 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
                               description="Where the render, CSV and JSON go (default: next to the .blend)")
 
     def execute(self, context):
-        materials = None
+        materials, skipped = None, []
         if self.source == "SELECTED":
-            materials = list(dict.fromkeys(
+            materials, skipped = furnace_job.measurable(dict.fromkeys(
                 slot.material for obj in context.selected_objects
                 for slot in getattr(obj, "material_slots", ()) if slot.material is not None))
             if not materials:
-                self.report({"ERROR"}, iface_("No selected object has a material"))
+                self.report({"ERROR"}, iface_("No selected object has a material the furnace can show") +
+                            "".join(f"; {name}: {why}" for name, why in skipped))
                 return {"CANCELLED"}
-        scene, grid, keys = furnace_job.build(materials, self.steps, self.world)
+        if self.world == "SCENE" and context.scene.world is None:
+            self.report({"ERROR"}, iface_("The scene has no world to light the furnace with"))
+            return {"CANCELLED"}
+        scene, grid, keys = furnace_job.build(materials, self.steps, self.world, context.scene.world)
         if context.window is not None:
             context.window.scene = scene
         message = iface_("Built '{}' with {} spheres").format(scene.name, len(keys) * self.steps)
+        message += "".join(iface_("; left out {} ({})").format(name, why) for name, why in skipped)
         if self.render != "NONE":
             engines = ["EEVEE", "CYCLES"] if self.render == "BOTH" else [self.render]
             directory = bpy.path.abspath(self.directory) if self.directory else default_directory()

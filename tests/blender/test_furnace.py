@@ -111,3 +111,27 @@ def test_readout_equals_the_pixels_it_summarizes(addon):
         nov = readout.nov_map(grid.cell_px, grid.radius_px)[mask]
         low, high = readout.BANDS[band]
         assert nov.min() >= low and nov.max() <= high
+
+
+def test_furnace_in_the_scenes_own_world_uses_it_as_it_is(addon, user_scene):
+    scene, material = user_scene
+    world = scene.world
+    world["marker"] = 1
+    assert bpy.ops.compensated_pbr.furnace_scene(steps=2, world="SCENE") == {"FINISHED"}
+    assert bpy.data.scenes["Compensated PBR Furnace"].world == world
+    assert bpy.ops.compensated_pbr.furnace_scene(steps=2) == {"FINISHED"}  # replaces the first
+    assert bpy.data.worlds.get("User world") == world and world["marker"] == 1
+    assert scene.world == world
+
+
+def test_selected_materials_the_converter_refuses_are_left_out(addon, user_scene):
+    scene, material = user_scene
+    glass = material.copy()
+    glass.name = "Glass"
+    glass.node_tree.nodes["Principled BSDF"].inputs["Transmission Weight"].default_value = 1.0
+    bpy.context.active_object.data.materials.append(glass)
+    bpy.ops.compensated_pbr.furnace_scene(source="SELECTED", steps=2)
+    furnace = bpy.data.scenes["Compensated PBR Furnace"]
+    labels = {o.data.body for o in furnace.objects if o.type == "FONT"}
+    assert "User material | Compensated PBR" in labels
+    assert not any(label.startswith("Glass") for label in labels)

@@ -106,17 +106,43 @@ def test_exr_round_trip(tmp_path):
     assert np.array_equal(again.rgba, TABLE.rgba) and again.metadata == TABLE.metadata
 
 
-def test_own_reader_agrees_with_openexr():
+def test_header_reader_agrees_with_openexr():
     import OpenEXR
-    with OpenEXR.File(luts.SHIPPED_PATH) as f:
-        pixels = f.channels()["RGBA"].pixels
-        header = dict(f.header())  # the File empties its header when it closes
+    with OpenEXR.File(luts.SHIPPED_PATH, header_only=True) as f:
+        expected = {k: v for k, v in f.header().items() if k.startswith("cpbr_")}
     with open(luts.SHIPPED_PATH, "rb") as f:
-        ours, metadata = exr.read(f.read())
-    assert ours.dtype == np.float32 and np.array_equal(ours, pixels)
-    assert metadata["cpbr_format"] == header["cpbr_format"] == str(luts.FORMAT_VERSION)
-    for key in ("cpbr_axes", "cpbr_resolution", "cpbr_samples", "cpbr_method", "cpbr_nov_min"):
-        assert key in metadata
+        ours = exr.header(f.read())
+    assert len(expected) == 8 and {k: ours[k] for k in expected} == expected
+    assert ours["type"] == "scanlineimage" and ours["cpbr_format"] == str(luts.FORMAT_VERSION)
+
+
+@pytest.mark.parametrize("parts", [1, 2])
+def test_uncompressed_reader_agrees_with_openexr(tmp_path, parts):
+    import OpenEXR
+    rng = np.random.default_rng(1)
+    planes = [{"ViewLayer.Combined.R": rng.random((5, 7), dtype=np.float32),
+               "ViewLayer.Material Index.X": rng.random((5, 7)).astype(np.float16)}
+              for _ in range(parts)]
+    if parts == 2:
+        planes[1] = {"Other." + name: value for name, value in planes[1].items()}
+    expected = {name: value for channels in planes for name, value in channels.items()}
+    header = {"compression": OpenEXR.NO_COMPRESSION, "type": OpenEXR.scanlineimage}
+    path = str(tmp_path / "passes.exr")
+    with OpenEXR.File([OpenEXR.Part(dict(header, name=f"part{i}"), dict(channels))
+                       for i, channels in enumerate(planes)]) as f:
+        f.write(path)
+    with open(path, "rb") as f:
+        ours = exr.read_uncompressed(f.read())
+    assert sorted(ours) == sorted(expected)
+    for name, value in expected.items():
+        assert ours[name].dtype == value.dtype and np.array_equal(ours[name], value)
+
+
+def test_uncompressed_reader_refuses_compressed_files():
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        data = f.read()
+    with pytest.raises(exr.EXRFormatError, match="only uncompressed files"):
+        exr.read_uncompressed(data)
 
 
 def _write(tmp_path, rgba, **metadata):

@@ -1,0 +1,269 @@
+"""``blender -b FILE.blend -c compensated_pbr SUBCOMMAND ...``: the add-on's commands for
+pipelines, acting on the open file.
+
+Exit codes: 0 success, 1 a check failed, 2 a usage error or unreadable input (one line on
+stderr). Progress goes to stderr, results to stdout; ``--report PATH`` writes one JSON
+document with everything a machine needs.
+"""
+
+import argparse
+import json
+import os
+import sys
+
+import bpy
+
+SUCCESS, CHECK_FAILED, USAGE = 0, 1, 2
+COMMAND = "compensated_pbr"
+
+
+class UsageError(Exception):
+    """Bad arguments or input this command cannot use: exit 2 with the message."""
+
+
+def main(argv):
+    """Run one subcommand; returns the exit code."""
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse has printed the help (0) or the usage error (2)
+        return exc.code if isinstance(exc.code, int) else USAGE
+    try:
+        status, result = args.run(args)
+    except (UsageError, OSError) as exc:
+        print(f"{COMMAND} {args.command}: {exc}", file=sys.stderr)
+        status, result = USAGE, {"error": str(exc)}
+    if args.report:
+        from .scenes.files import atomic_write
+        document = {"command": args.command, "status": status, "file": bpy.data.filepath,
+                    "blender": bpy.app.version_string, **result}
+        atomic_write(os.path.abspath(args.report), json.dumps(document, indent=1))
+    return status
+
+
+def _parser():
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--report", metavar="PATH", help="also write the result as one JSON document")
+    parser = argparse.ArgumentParser(
+        prog=f"blender -b FILE.blend -c {COMMAND}",
+        description="Compensated PBR for pipelines. Exit codes: 0 success, 1 a check failed, "
+                    "2 a usage error or unreadable input.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="SUBCOMMAND")
+
+    def command(name, run, text):
+        sub = commands.add_parser(name, parents=[common], help=text, description=text)
+        sub.set_defaults(run=run)
+        return sub
+
+    for name, run, verb in (("convert", _convert, "Convert the file's Principled BSDFs to Compensated PBR"),
+                            ("restore", _restore, "Put the original Principled BSDFs back")):
+        sub = command(name, run, f"{verb}; exit 1 where a material is left untouched." if name == "convert"
+                      else f"{verb}.")
+        sub.add_argument("--scope", choices=("ALL", "SCENE"), default="ALL",
+                         help="every local material (default) or those of the active scene")
+        if name == "convert":
+            from .nodes import group
+            sub.add_argument("--variant", choices=tuple(group.VARIANTS), default="KULLA_CONTY")
+        sub.add_argument("--save", metavar="PATH",
+                         help="write the result to PATH (the open file is overwritten only when "
+                              "PATH is that file); without it nothing is written")
+    command("check", _check, "Check the packed LUT and every Compensated PBR group; exit 1 "
+                             "naming each problem.")
+    sub = command("furnace", _furnace, "Furnace test of the presets or the file's materials; with "
+                                       "--fail-above, exit 1 where the node is further off.")
+    sub.add_argument("--materials", choices=("presets", "file"), default="presets")
+    sub.add_argument("--world", choices=("white", "grey", "scene"), default="white")
+    sub.add_argument("--engine", choices=("EEVEE", "CYCLES", "BOTH"), default="BOTH")
+    sub.add_argument("--steps", type=int, default=6, choices=range(2, 12), metavar="2..11",
+                     help="roughness steps from 0 to 1 (default 6)")
+    sub.add_argument("--eevee-samples", type=int, default=4)
+    sub.add_argument("--cycles-samples", type=int, default=64)
+    sub.add_argument("--out", metavar="DIR", help="where furnace.csv/json/png go "
+                                                  "(default: a furnace/ folder next to the .blend)")
+    _fail_above(sub, "a Compensated PBR sphere's largest per-channel error against its expected "
+                     "value (the world's value for white presets in a uniform world, else Cycles' "
+                     "Multiscatter GGX)")
+    sub = command("lookdev", _lookdev, "EEVEE against Cycles from the active camera; with "
+                                       "--fail-above, exit 1 where they differ more.")
+    sub.add_argument("--out", metavar="DIR", help="where the images and lookdev.json go "
+                                                  "(default: a lookdev/ folder next to the .blend)")
+    sub.add_argument("--samples", type=int, default=128, help="Cycles samples (default 128)")
+    sub.add_argument("--eevee-samples", type=int, default=16)
+    _fail_above(sub, "the mean relative luminance difference, overall or of any material")
+    return parser
+
+
+def _fail_above(sub, what):
+    sub.add_argument("--fail-above", type=float, metavar="PERCENT", help=f"exit 1 where {what} "
+                                                                           "exceeds PERCENT")
+
+
+def _progress(text):
+    print(f"{COMMAND}: {text}", file=sys.stderr, flush=True)
+
+
+def _materials(scope):
+    from .nodes import convert
+    return convert.materials_in_scope(bpy.context, scope)
+
+
+def _save(path):
+    """Write the open file's current state to ``path``, leaving the open file's own path
+    (and the file on disk) as they were; None without ``path``."""
+    if not path:
+        print("not saved (no --save)")
+        return None
+    path = os.path.abspath(bpy.path.abspath(path))
+    if not os.path.isdir(os.path.dirname(path)):
+        raise UsageError(f"cannot save to {path}: the folder does not exist")
+    try:
+        bpy.ops.wm.save_as_mainfile(filepath=path, copy=path != os.path.abspath(bpy.data.filepath or "."))
+    except RuntimeError as exc:
+        raise UsageError(f"cannot save to {path}: {exc}") from None
+    print(f"saved: {path}")
+    return path
+
+
+def _conversion_result(report, done):
+    for name in done:
+        print(f"{'converted' if done is report.converted else 'restored'}: {name}")
+    for name, why in report.skipped:
+        print(f"left untouched: {name}: {why}")
+    for note in report.notes:
+        print(f"note: {note}")
+    return {"materials": list(done), "skipped": [{"material": n, "reason": why} for n, why in report.skipped],
+            "notes": list(report.notes)}
+
+
+def _convert(args):
+    from .nodes import convert
+    report = convert.convert(_materials(args.scope), args.variant)
+    result = _conversion_result(report, report.converted)
+    result["saved"] = _save(args.save)
+    return (CHECK_FAILED if report.skipped else SUCCESS), result
+
+
+def _restore(args):
+    from .nodes import convert
+    report = convert.restore(_materials(args.scope))
+    result = _conversion_result(report, report.restored)
+    result["saved"] = _save(args.save)
+    return (CHECK_FAILED if report.skipped else SUCCESS), result
+
+
+def _check(args):
+    from .nodes import library, lut_image
+    image = lut_image.find_image()
+    groups = [tree for tree in bpy.data.node_groups if library.is_ours(tree)]
+    if image is None and not groups:
+        print("no Compensated PBR group or LUT in this file: nothing to check")
+        return SUCCESS, {"problems": [], "groups": []}
+    problems = []
+    lut_problem = lut_image.problem(image)
+    if lut_problem:
+        problems.append(f"LUT: {lut_problem}")
+    for tree in groups:
+        reason = library.stale_reason(tree, image)
+        if reason:
+            problems.append(f"group '{tree.name}': {reason}")
+    for problem in problems:
+        print(f"problem: {problem}")
+    if not problems:
+        print(f"ok: the LUT and {len(groups)} group(s)")
+    return (CHECK_FAILED if problems else SUCCESS), {"problems": problems,
+                                                     "groups": [tree.name for tree in groups]}
+
+
+def _furnace(args):
+    from .scenes import furnace_job, operators
+    materials, skipped = None, []
+    if args.materials == "file":
+        materials, skipped = furnace_job.measurable(
+            [m for m in bpy.data.materials if m.library is None and not m.get("cpbr_furnace")])
+        if not materials:
+            raise UsageError("the file has no material the furnace can show (a Principled BSDF or "
+                             "a converted one)" + "".join(f"; {n}: {why}" for n, why in skipped))
+    for name, why in skipped:
+        print(f"left out: {name}: {why}")
+    world = bpy.context.scene.world
+    if args.world == "scene" and world is None:
+        raise UsageError("--world scene: the scene has no world")
+    engines = ["EEVEE", "CYCLES"] if args.engine == "BOTH" else [args.engine]
+    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else operators.default_directory()
+    scene, grid, keys = furnace_job.build(materials, args.steps, args.world.upper(), world)
+    _progress(f"rendering {len(keys) * args.steps} spheres in {' and '.join(engines)}")
+    rows, paths = furnace_job.render_and_read(
+        scene, grid, keys, engines, args.eevee_samples, args.cycles_samples, directory,
+        progress=lambda step, total: step < total and _progress(f"{engines[step]} ({step + 1}/{total})"))
+    for (material, mode), engine_errors in _worst(rows, engines).items():
+        shown = ", ".join(f"{e} {'-' if v is None else f'{v:.2%}'}" for e, v in engine_errors.items())
+        print(f"{material} | {mode}: max error {shown}")
+    result = {"paths": paths, "skipped": [{"material": n, "reason": why} for n, why in skipped],
+              "spheres": rows}
+    if args.fail_above is None:
+        return SUCCESS, result
+    judged = [row for row in rows if row["mode"] == "NODE" and row["error_R"] is not None]
+    if not judged:
+        raise UsageError("--fail-above: nothing to judge; coloured materials are judged against "
+                         "Cycles' render, so render both engines (--engine BOTH)")
+    failed = sorted((row for row in judged if _error(row) > args.fail_above / 100),
+                    key=_error, reverse=True)
+    for row in failed[:10]:
+        print(f"FAIL {row['material']} ({row['engine']}, roughness {row['roughness']}, "
+              f"{row['band']}): {_error(row):.2%} > {args.fail_above}%")
+    print(f"{len(failed)} of {len(judged)} Compensated PBR readings above {args.fail_above}%")
+    result["failed"] = failed
+    return (CHECK_FAILED if failed else SUCCESS), result
+
+
+def _error(row):
+    return max(abs(row[f"error_{ch}"]) for ch in "RGB")
+
+
+def _worst(rows, engines):
+    """{(material, mode label): {engine: worst |error| or None}} in the rows' order."""
+    from .scenes import furnace, report
+    per_engine = {engine: report.worst_errors(rows, engine) for engine in engines}
+    keys = dict.fromkeys((row["material"], row["mode"]) for row in rows)
+    return {(material, furnace.MODES[mode]): {e: per_engine[e].get((material, mode)) for e in engines}
+            for material, mode in keys}
+
+
+def _lookdev(args):
+    from .scenes import lookdev, operators
+    scene = bpy.context.scene
+    if scene.camera is None:
+        raise UsageError(f"scene '{scene.name}' has no active camera to compare from")
+    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else \
+        operators.default_directory().replace("furnace", "lookdev")
+    _progress(f"rendering '{scene.name}' in EEVEE ({args.eevee_samples} samples) and Cycles "
+              f"({args.samples} samples)")
+    stats = lookdev.compare(scene, directory, args.eevee_samples, args.samples)["eevee"]
+    rows = [("overall", stats["overall"])] + list(stats["materials"].items())
+    for name, values in rows:
+        if values["mean"] is not None:
+            print(f"{name}: mean {values['mean']:.2%}, 95th percentile {values['p95']:.2%}")
+    print(f"wrote {directory}")
+    result = {"directory": directory, "eevee": stats}
+    if args.fail_above is None:
+        return SUCCESS, result
+    failed = [name for name, values in rows
+              if values["mean"] is not None and values["mean"] > args.fail_above / 100]
+    for name in failed:
+        print(f"FAIL {name}: mean difference above {args.fail_above}%")
+    result["failed"] = failed
+    return (CHECK_FAILED if failed else SUCCESS), result
+
+
+_handle = None
+
+
+def register():
+    global _handle
+    _handle = bpy.utils.register_cli_command(COMMAND, main)
+
+
+def unregister():
+    global _handle
+    bpy.utils.unregister_cli_command(_handle)
+    _handle = None
