@@ -49,6 +49,18 @@ def test_lookdev_writes_images_and_statistics_and_changes_nothing(addon, zoo, tm
         assert overall["pixels"] > 500 and 0.0 <= overall["mean"] <= overall["p95"]
 
 
+def test_lookdev_command_judges_the_mean_difference(addon, zoo, tmp_path, capsys):
+    cli = importlib.import_module(ADDON + ".cli")
+    args = ["lookdev", "--samples", "4", "--eevee-samples", "1", "--out", str(tmp_path)]
+    assert cli.main(args + ["--fail-above", "1000", "--report", str(tmp_path / "r.json")]) == 0
+    document = json.loads((tmp_path / "r.json").read_text())
+    assert document["status"] == 0 and set(document["eevee"]["materials"]) == {"Zoo A", "Zoo B"}
+    mean = document["eevee"]["overall"]["mean"]
+    assert f"overall: mean {mean:.2%}" in capsys.readouterr().out
+    assert cli.main(args + ["--fail-above", str(100 * mean * 0.99)]) == 1
+    assert "FAIL overall: mean difference above" in capsys.readouterr().out
+
+
 def test_identical_renders_give_zero_difference(addon, tmp_path):
     lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
     rng = np.random.default_rng(0)
