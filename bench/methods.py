@@ -27,7 +27,20 @@ def ndf_hammersley(NoV, roughness, samples):
     """The source article's bake: Hammersley points, GGX NDF importance sampling,
     E = mean(G2 V.H / (N.V N.H))."""
     u1, u2 = integrals.hammersley(samples)
-    return _integrate(NoV, roughness, lambda mu, alpha: integrals.ndf_sampled_albedo(mu, alpha, u1, u2))
+    return _integrate(NoV, roughness, lambda mu, alpha: ndf_sampled_albedo(mu, alpha, u1, u2))
+
+
+# E(mu, r) by NDF importance sampling, the source article's bake: H from the GGX normal
+# distribution (tan^2 theta_h = alpha^2 u / (1 - u), pdf(H) = D N.H), L = reflect(V, H),
+# f N.L / pdf(L) = G2 V.H / (N.V N.H). The article's method, not what the table uses.
+def ndf_sampled_albedo(NoV, alpha, u1, u2):
+    cos_h = 1.0 / np.sqrt(1.0 + alpha * alpha * u1 / np.maximum(1.0 - u1, 1e-12))
+    sin_h = np.sqrt(1.0 - cos_h * cos_h)
+    VoH = np.sqrt(1.0 - NoV * NoV) * sin_h * np.cos(2.0 * np.pi * u2) + NoV * cos_h
+    NoL = 2.0 * VoH * cos_h - NoV
+    ok = (NoL > 0) & (VoH > 0)
+    G2 = microfacet.G2_height_correlated(NoV, np.where(ok, NoL, 1.0), alpha)
+    return float(np.mean(np.where(ok, G2 * VoH / (NoV * cos_h), 0.0)))
 
 
 def vndf_hammersley(NoV, roughness, samples):

@@ -33,8 +33,7 @@ def write(path, rgba, metadata):
     import OpenEXR
 
     rgba = np.ascontiguousarray(rgba, dtype=np.float32)
-    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
-    header.update({key: str(value) for key, value in metadata.items()})
+    header = {key: str(value) for key, value in metadata.items()}  # OpenEXR's default: ZIP scanlines
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(suffix=".exr", dir=folder)
     os.close(fd)

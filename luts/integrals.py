@@ -73,7 +73,8 @@ def schlick_moments(lobe):
 
 # E_eevee(mu, r) = integral D G1(V) G1(L) / (4 N.V) dL: the albedo EEVEE's split-sum
 # table gives a glossy closure, with separable (uncorrelated) Smith masking. Under VNDF
-# sampling its weight is G1(L). Measured against EEVEE renders in tests/test_eevee_albedo.py.
+# sampling its weight is G1(L). Measured against EEVEE renders in
+# tests/blender/test_render.py (test_eevee_applies_separable_smith_albedo_to_glossy).
 def eevee_albedo(lobe):
     return lobe.mean(np.where(lobe.above, G1(lobe.NoL_safe, lobe.alpha), 0.0))
 
@@ -82,20 +83,6 @@ def eevee_albedo(lobe):
 # specular lobe with the real Fresnel term (Walter et al. 2007 eq. 22), as Cycles uses.
 def dielectric_albedo(lobe, eta):
     return lobe.mean(lobe.weight * fresnel_dielectric(lobe.VoH, eta))
-
-
-# E(mu, r) by NDF importance sampling, the source article's bake: H from the GGX normal
-# distribution (tan^2 theta_h = alpha^2 u / (1 - u), pdf(H) = D N.H), L = reflect(V, H),
-# f N.L / pdf(L) = G2 V.H / (N.V N.H). Not what the table uses; kept as the independent check
-# of the tests and the baseline of the bench.
-def ndf_sampled_albedo(NoV, alpha, u1, u2):
-    cos_h = 1.0 / np.sqrt(1.0 + alpha * alpha * u1 / np.maximum(1.0 - u1, 1e-12))
-    sin_h = np.sqrt(1.0 - cos_h * cos_h)
-    VoH = np.sqrt(1.0 - NoV * NoV) * sin_h * np.cos(2.0 * np.pi * u2) + NoV * cos_h
-    NoL = 2.0 * VoH * cos_h - NoV
-    ok = (NoL > 0) & (VoH > 0)
-    G2 = G2_height_correlated(NoV, np.where(ok, NoL, 1.0), alpha)
-    return float(np.mean(np.where(ok, G2 * VoH / (NoV * cos_h), 0.0)))
 
 
 # Eavg(r) = 2 integral_0^1 E(mu) mu dmu (Kulla & Conty 2017, slide 18), by Gauss-Legendre.

@@ -7,10 +7,11 @@ Each function takes arrays that broadcast against each other; colours are (..., 
 
 import numpy as np
 
-from .table import NOV_MIN, f0_of_ior
+from .table import f0_of_ior
 
-E_MIN = 0.05  # the node floors table albedos here before dividing
-F0_MAX = 0.99
+# shared with the node group (nodes/group.py imports them)
+E_MIN = 0.05  # floor on table albedos before dividing: bounds 1/E at 20
+F0_MAX = 0.99  # as Cycles' ior_from_F0
 
 
 def compensation_factor(table, Favg, NoV, roughness, compensation=1.0, variant="KULLA_CONTY"):
@@ -25,16 +26,28 @@ def compensation_factor(table, Favg, NoV, roughness, compensation=1.0, variant="
     return 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * k
 
 
+# Favg = 2 integral_0^1 (F0 + (1 - F0) (1 - mu)^5) mu dmu = F0 + (1 - F0) / 21
+# (Kulla & Conty 2017, slide 19: Schlick's Fresnel averaged over the hemisphere).
+def schlick_average(F0):
+    return F0 * 20.0 / 21.0 + 1.0 / 21.0
+
+
+# Favg of a real dielectric of relative IOR eta >= 1, Kulla & Conty's fit as Cycles has it
+# (``fresnel_dielectric_Fss``, intern/cycles/kernel/closure/bsdf_util.h).
+def dielectric_average(eta):
+    return (eta - 1.0) / (4.08567 + 1.00071 * eta)
+
+
 def metal_albedo(table, base_color, NoV, roughness, compensation=1.0, variant="KULLA_CONTY"):
     """Schlick metal, F0 = base colour: (F0 A + B) x compensation, Favg = F0 + (1 - F0)/21."""
     F0 = np.maximum(base_color, 0.0)
     A, B = table.moments(NoV, roughness)
     single = F0 * A[..., None] + B[..., None]
-    Favg = F0 if variant == "ARTICLE" else F0 * 20.0 / 21.0 + 1.0 / 21.0
+    Favg = F0 if variant == "ARTICLE" else schlick_average(F0)
     return single * compensation_factor(table, Favg, NoV, roughness, compensation, variant)
 
 
-def dielectric_f0(ior, specular_level=0.5):
+def dielectric_f0(ior, specular_level):
     return np.minimum(f0_of_ior(ior) * 2.0 * np.maximum(specular_level, 0.0), F0_MAX)
 
 
@@ -48,8 +61,7 @@ def dielectric_albedo(table, ior, NoV, roughness, tint=(1.0, 1.0, 1.0), specular
     E = np.maximum(table.ess(NoV, roughness), E_MIN)[..., None]
     F0_tint = np.asarray(F0)[..., None] * np.maximum(tint, 0.0)
     single = E * (F0_tint * (1.0 - s) + s)
-    Fss = (eta_table - 1.0) / (4.08567 + 1.00071 * eta_table)
-    s_avg = np.clip((Fss - F0) / (1.0 - F0), 0.0, 1.0)[..., None]
+    s_avg = np.clip((dielectric_average(eta_table) - F0) / (1.0 - F0), 0.0, 1.0)[..., None]
     Favg = F0_tint if variant == "ARTICLE" else F0_tint * (1.0 - s_avg) + s_avg
     return single * compensation_factor(table, Favg, NoV, roughness, compensation, variant)
 
@@ -61,14 +73,13 @@ def principled(table, NoV, base_color, metallic, roughness, ior=1.5, specular_le
     Returns (total, glossy colour, diffuse colour); EEVEE's glossy closure multiplies its
     colour by E_eevee, so total = glossy colour x E_eevee + diffuse colour.
     """
-    NoV = np.clip(NoV, NOV_MIN, 1.0)
-    roughness = np.clip(roughness, 0.0, 1.0)
-    metallic = np.clip(metallic, 0.0, 1.0)[..., None] if np.ndim(metallic) else np.clip(metallic, 0, 1)
+    # N.V and roughness need no clamp here: every table lookup clamps them
+    metallic = np.clip(metallic, 0.0, 1.0)[..., None]  # per pixel, against the colour axis
     base_color = np.maximum(base_color, 0.0)
     metal = metal_albedo(table, base_color, NoV, roughness, compensation, variant)
     dielectric = dielectric_albedo(table, ior, NoV, roughness, specular_tint, specular_level,
                                    compensation, variant)
     specular = dielectric * (1.0 - metallic) + metal * metallic
-    diffuse = base_color * np.clip(1.0 - dielectric.max(axis=-1, keepdims=True), 0.0, 1.0) * (1.0 - metallic)
+    diffuse = base_color * np.maximum(1.0 - dielectric.max(axis=-1, keepdims=True), 0.0) * (1.0 - metallic)
     E_eevee = np.maximum(table.eevee_albedo(NoV, roughness), E_MIN)[..., None]
     return specular + diffuse, specular / E_eevee, diffuse

@@ -69,7 +69,7 @@ class Table:
     """A baked table: ``rgba`` is (blocks * R) x W x 4 float32, bottom row first."""
 
     def __init__(self, rgba, metadata):
-        self.rgba = np.ascontiguousarray(rgba, dtype=np.float32)
+        self.rgba = np.ascontiguousarray(rgba)  # float32: validated, or baked as such
         self.metadata = dict(metadata)
         self.width = self.rgba.shape[1]
         self.rows = int(self.metadata["cpbr_resolution"])
@@ -80,9 +80,10 @@ class Table:
         return self.rgba.shape[0]
 
     def _sample(self, block, x, y):
-        """Bilinear texel-centre lookup, as GPU filtering does it (EXTEND at the edges)."""
-        fx = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0) * (self.width - 1)
-        fy = block * self.rows + np.clip(np.asarray(y, dtype=np.float64), 0.0, 1.0) * (self.rows - 1)
+        """Bilinear texel-centre lookup at ``x``, ``y`` in [0, 1] (x_of_nov and y_of_roughness
+        clamp, as EXTEND does at the edges)."""
+        fx = np.asarray(x) * (self.width - 1)
+        fy = block * self.rows + np.asarray(y) * (self.rows - 1)
         i0 = np.minimum(np.floor(fx).astype(int), self.width - 2)
         j0 = np.minimum(np.floor(fy).astype(int), self.height - 2)
         tx, ty = (fx - i0)[..., None], (fy - j0)[..., None]

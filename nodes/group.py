@@ -16,14 +16,13 @@ EEVEE and at Cycles):
 """
 
 from .. import luts
+from ..luts.shading import E_MIN, F0_MAX
 from . import compat
 from .layout import TreeBuilder
 
 GROUP_NAME = "Compensated PBR"
-GROUP_VERSION = 1
-E_MIN = 0.05  # floor on table albedos before dividing: bounds 1/E at 20
+GROUP_VERSION = 2  # 2: an unconnected Coat Normal falls back to the geometry's normal
 IOR_MIN = 1e-4
-F0_MAX = 0.99  # as Cycles' ior_from_F0
 
 VARIANTS = {
     "KULLA_CONTY": "Kulla-Conty multi-bounce Fresnel (matches Cycles)",
@@ -131,7 +130,9 @@ def _shared_inputs(b, inp, table):
     s = _Shared()
     geometry = b.node("ShaderNodeNewGeometry", "Geometry")
     s.N = _normal_or(b, inp["Normal"], geometry.outputs["Normal"], "Normal")
-    s.coat_N = _normal_or(b, inp["Coat Normal"], s.N, "Coat Normal")
+    # an unconnected Coat Normal is the surface's own normal, not the Normal input: Cycles'
+    # Principled falls back to sd->N (svm_closure.h), EEVEE's to world_normals_get
+    s.coat_N = _normal_or(b, inp["Coat Normal"], geometry.outputs["Normal"], "Coat Normal")
     s.incoming = geometry.outputs["Incoming"]
     s.NoV = b.vmath("DOT_PRODUCT", s.N, s.incoming, label="N.V")
     s.coat_NoV = b.vmath("DOT_PRODUCT", s.coat_N, s.incoming, label="N.V (coat)")

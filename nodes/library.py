@@ -75,6 +75,20 @@ def ensure_group(variant="KULLA_CONTY"):
     return tree
 
 
+def add_node(tree, location, variant="KULLA_CONTY"):
+    """A Compensated PBR node in ``tree`` at ``location``, the only one selected and active
+    (the Add menu's entry; the first one in a file packs the LUT into it)."""
+    for node in tree.nodes:
+        node.select = False
+    node = tree.nodes.new("ShaderNodeGroup")
+    node.node_tree = ensure_group(variant)
+    node.width = 240
+    node.location = location
+    node.select = True
+    tree.nodes.active = node
+    return node
+
+
 def _build(tree, image, table, variant):
     group.build(tree, image, table, variant)
     tree["cpbr_fingerprint"] = fingerprint(tree)

@@ -64,14 +64,7 @@ class COMPENSATED_PBR_OT_add_node(bpy.types.Operator):
                 and space.tree_type == "ShaderNodeTree" and space.edit_tree is not None)
 
     def execute(self, context):
-        tree = context.space_data.edit_tree
-        for node in tree.nodes:
-            node.select = False
-        node = tree.nodes.new("ShaderNodeGroup")
-        node.node_tree = library.ensure_group(self.variant)
-        node.width = 240
-        node.location = context.space_data.cursor_location
-        tree.nodes.active = node
+        library.add_node(context.space_data.edit_tree, context.space_data.cursor_location, self.variant)
         self.report({"INFO"}, iface_("Added Compensated PBR node"))
         return {"FINISHED"}
 

@@ -172,7 +172,8 @@ def _sphere_mesh(name):
 def configure(scene, engine, samples):
     """Only what a furnace measurement needs: no shadows, ray tracing, AO/GI, motion blur,
     depth of field or compositing; Cycles on the CPU with one bounce (each sphere sees only
-    the world), no denoising, no adaptive sampling; a view transform that leaves values."""
+    the world; transparent bounces cost nothing where nothing is transparent), no denoising,
+    no adaptive sampling; a view transform that leaves values."""
     render = scene.render
     render.engine = compat.EEVEE_ENGINE if engine == "EEVEE" else "CYCLES"
     render.use_motion_blur = False
@@ -195,7 +196,7 @@ def configure(scene, engine, samples):
         cycles.max_bounces = 1
         cycles.diffuse_bounces = cycles.glossy_bounces = 1
         cycles.transmission_bounces = cycles.volume_bounces = 0
-        cycles.transparent_max_bounces = 0
+        cycles.transparent_max_bounces = 8  # an Alpha below 1 lets the world through, as in EEVEE
         cycles.caustics_reflective = cycles.caustics_refractive = False
         cycles.seed = 0
 

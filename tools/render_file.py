@@ -1,10 +1,12 @@
 """Open BLEND and render SCENE in EEVEE and in Cycles with the settings saved in it;
-write OUT/eevee.npy and OUT/cycles.npy. Usage: render_file.py BLEND SCENE OUT
+write OUT/eevee.npy, OUT/cycles.npy and OUT/contents.json (which materials use a Compensated
+PBR group, whether its LUT is packed). Usage: render_file.py BLEND SCENE OUT
 
 Used to check that a converted file renders the same where the add-on is not installed,
 so it asserts that the add-on is absent and loads the renderer helper by path."""
 
 import importlib.util
+import json
 import os
 import sys
 
@@ -20,6 +22,11 @@ spec.loader.exec_module(pixels)
 
 bpy.ops.wm.open_mainfile(filepath=blend)
 scene = bpy.data.scenes[scene_name]
+converted = sorted(m.name for m in bpy.data.materials if m.node_tree and any(
+    n.bl_idname == "ShaderNodeGroup" and n.node_tree and "cpbr_version" in n.node_tree for n in m.node_tree.nodes))
+packed = [image.name for image in bpy.data.images if "cpbr_lut" in image and image.packed_file]
+with open(os.path.join(out, "contents.json"), "w") as f:
+    json.dump({"converted": converted, "packed_lut": packed}, f)
 for engine, name in ((scene["cpbr_eevee_engine"], "eevee"), ("CYCLES", "cycles")):
     scene.render.engine = engine
     np.save(os.path.join(out, f"{name}.npy"), pixels.render_pixels(scene))

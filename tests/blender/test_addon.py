@@ -1,6 +1,7 @@
 """The extension as a user meets it: enable, disable, and files that outlive it."""
 
 import importlib
+import json
 import os
 
 import bpy
@@ -9,7 +10,12 @@ import numpy as np
 from conftest import ADDON, ROOT, run_blender_without_addon
 
 OPERATORS = ("COMPENSATED_PBR_OT_convert_materials", "COMPENSATED_PBR_OT_restore_materials",
-             "COMPENSATED_PBR_OT_add_node")
+             "COMPENSATED_PBR_OT_add_node", "COMPENSATED_PBR_OT_repair_lut", "COMPENSATED_PBR_OT_load_lut",
+             "COMPENSATED_PBR_OT_furnace_scene", "COMPENSATED_PBR_OT_lookdev_compare")
+PANELS = ("COMPENSATED_PBR_PT_material", "COMPENSATED_PBR_PT_furnace")
+MENU_ENTRIES = {"NODE_MT_category_shader_shader": "draw_add_shader",
+                "MATERIAL_MT_context_menu": "draw_material_specials",
+                "TOPBAR_MT_render": "draw_render_menu"}
 
 
 def draw_functions(menu):
@@ -17,16 +23,18 @@ def draw_functions(menu):
 
 
 def test_disable_and_enable_twice_leaves_nothing_behind(addon):
+    ours = [name for name in dir(bpy.types) if name.startswith("COMPENSATED_PBR_")]
+    assert sorted(ours) == sorted(OPERATORS + PANELS)  # every class the add-on registers
     for _ in range(2):
         bpy.ops.preferences.addon_disable(module=ADDON)
         assert ADDON not in bpy.context.preferences.addons
-        assert not any(hasattr(bpy.types, name) for name in OPERATORS)
-        assert "draw_add_shader" not in draw_functions(bpy.types.NODE_MT_category_shader_shader)
-        assert "draw_material_specials" not in draw_functions(bpy.types.MATERIAL_MT_context_menu)
+        assert not [name for name in dir(bpy.types) if name.startswith("COMPENSATED_PBR_")]
+        for menu, draw in MENU_ENTRIES.items():
+            assert draw not in draw_functions(getattr(bpy.types, menu)), menu
         bpy.ops.preferences.addon_enable(module=ADDON)
-        assert all(hasattr(bpy.types, name) for name in OPERATORS)
-        assert draw_functions(bpy.types.NODE_MT_category_shader_shader).count("draw_add_shader") == 1
-        assert draw_functions(bpy.types.MATERIAL_MT_context_menu).count("draw_material_specials") == 1
+        assert all(hasattr(bpy.types, name) for name in OPERATORS + PANELS)
+        for menu, draw in MENU_ENTRIES.items():
+            assert draw_functions(getattr(bpy.types, menu)).count(draw) == 1, menu
 
 
 def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
@@ -48,11 +56,13 @@ def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
     result = run_blender_without_addon(os.path.join(ROOT, "tools", "render_file.py"),
                                        blend, "Portable", str(tmp_path))
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
+    contents = json.loads((tmp_path / "contents.json").read_text())
+    assert len(contents["converted"]) == 4 and contents["packed_lut"] == ["Compensated PBR LUT"]
     for name, pixels in here.items():
         there = np.load(tmp_path / f"{name}.npy")
         assert pixels[..., :3].mean() > 0.1  # spheres were rendered, not an empty frame
         print(f"{name}: max abs pixel difference without the add-on {np.abs(there - pixels).max():.2e}")
-        assert np.abs(there - pixels).max() <= 2e-3, name
+        assert np.array_equal(there, pixels), name  # bit for bit, as the README says
 
 
 def test_the_zip_carries_the_extension_and_no_dev_files():

@@ -132,3 +132,37 @@ def test_linked_materials_are_skipped(convert, tmp_path):
     assert linked.library is not None
     report = convert.convert([linked])
     assert report.skipped == [("Library material", "linked from a library")]
+
+
+def test_each_scope_converts_exactly_its_materials(addon, convert):
+    import bpy
+    names = ("Selected", "In scene", "Elsewhere", "Orphan")
+    materials = {name: textured_material(name) for name in names}
+    for name in ("Selected", "In scene"):
+        bpy.ops.mesh.primitive_cube_add()
+        bpy.context.active_object.data.materials.append(materials[name])
+    bpy.ops.object.select_all(action="DESELECT")
+    selected = next(o for o in bpy.context.scene.objects if o.material_slots[0].material.name == "Selected")
+    selected.select_set(True)
+    bpy.context.view_layer.objects.active = selected
+    other = bpy.data.scenes.new("Other scene")
+    mesh = bpy.data.meshes.new("elsewhere")
+    mesh.materials.append(materials["Elsewhere"])
+    other.collection.objects.link(bpy.data.objects.new("Elsewhere", mesh))
+    materials["Orphan"].use_fake_user = True
+
+    def converted():
+        return sorted(name for name, m in materials.items()
+                      if m.node_tree.nodes["Principled BSDF"].bl_idname == "ShaderNodeGroup")
+    for scope, expected in (("SELECTED", ["Selected"]), ("SCENE", ["In scene", "Selected"]),
+                            ("ALL", sorted(names))):
+        assert bpy.ops.compensated_pbr.convert_materials(scope=scope) == {"FINISHED"}
+        assert converted() == expected, scope
+        assert bpy.ops.compensated_pbr.restore_materials(scope="ALL") == {"FINISHED"}
+        assert converted() == []
+    with bpy.context.temp_override(material=materials["In scene"]):
+        assert bpy.ops.compensated_pbr.convert_materials(scope="ACTIVE") == {"FINISHED"}
+    assert converted() == ["In scene"]
+    with bpy.context.temp_override(material=materials["In scene"]):
+        bpy.ops.compensated_pbr.restore_materials(scope="ACTIVE")
+    assert converted() == []

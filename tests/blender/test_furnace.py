@@ -135,3 +135,32 @@ def test_selected_materials_the_converter_refuses_are_left_out(addon, user_scene
     labels = {o.data.body for o in furnace.objects if o.type == "FONT"}
     assert "User material | Compensated PBR" in labels
     assert not any(label.startswith("Glass") for label in labels)
+
+
+def test_readout_errors_and_flags_follow_their_expected_values(addon, empty_file, tmp_path):
+    report = importlib.import_module(ADDON + ".scenes.report")
+    assert bpy.ops.compensated_pbr.furnace_scene(steps=2, render="BOTH", cycles_samples=16,
+                                                 directory=str(tmp_path)) == {"FINISHED"}
+    rows = json.loads((tmp_path / "furnace.json").read_text())["spheres"]
+    assert len(rows) == 7 * 3 * 2 * 2 * 2  # presets x modes x engines x bands x roughness
+    cycles_multi = {(r["material"], r["band"], r["roughness"]): r for r in rows
+                    if r["engine"] == "CYCLES" and r["mode"] == "MULTI_GGX"}
+    for row in rows:
+        if row["material"] in ("White metal", "White dielectric"):
+            expected = [1.0, 1.0, 1.0]  # the world's value
+        else:
+            reference = cycles_multi[row["material"], row["band"], row["roughness"]]
+            expected = [reference[c] for c in "RGB"]
+        assert [row[f"expected_{c}"] for c in "RGB"] == pytest.approx(expected, abs=1e-5)
+        errors = [row[c] / row[f"expected_{c}"] - 1.0 for c in "RGB"]
+        rounding = 1e-5 / min(expected) + 1e-5  # the CSV/JSON keep 5 decimals of each value
+        assert [row[f"error_{c}"] for c in "RGB"] == pytest.approx(errors, abs=rounding)
+        worst = max(abs(row[f"error_{c}"]) for c in "RGB")
+        assert row["flagged"] == (worst > report.TOLERANCE)
+    plain = [r for r in rows if r["material"] == "White metal" and r["mode"] == "GGX" and r["roughness"] == 1.0]
+    assert all(r["flagged"] for r in plain)  # plain GGX loses 30-70% at roughness 1
+    node = [r for r in rows if r["material"] == "Gold" and r["mode"] == "NODE" and r["engine"] == "EEVEE"]
+    assert not any(r["flagged"] for r in node)
+    readout = json.loads(bpy.data.scenes["Compensated PBR Furnace"]["cpbr_readout"])
+    worst = {(m, mode): e for m, mode, e in readout["worst"]}
+    assert worst["White metal", "GGX"] > 0.3 and worst["Gold", "NODE"] < report.TOLERANCE

@@ -79,7 +79,11 @@ def test_an_older_group_is_upgraded_in_place(addon, lib):
     material_tree.links.new(value.outputs[0], user.inputs["Roughness"])
     upgraded = lib.ensure_group()
     assert upgraded == group and group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
-    assert user.node_tree == group and not lib.is_edited(group)
+    fresh = bpy.data.node_groups.new("fresh", "ShaderNodeTree")  # what this add-on builds
+    addon.nodes.group.build(fresh, addon.nodes.lut_image.find_image(), addon.nodes.lut_image.shipped_table())
+    assert lib.fingerprint(group) == lib.fingerprint(fresh)  # the removed node is back, all else too
+    bpy.data.node_groups.remove(fresh)
+    assert user.node_tree == group
     assert user.inputs["Roughness"].links[0].from_node == value  # the user's links survive
     assert len([g for g in bpy.data.node_groups if lib.is_ours(g)]) == 1
 
@@ -117,3 +121,58 @@ def test_damaged_lut_is_detected_and_repaired(addon, lib, damage, expected):
     repaired = lut_image.find_image()
     assert lut_image.problem(repaired) is None
     assert all(n.image == repaired for n in group.nodes if n.bl_idname == "ShaderNodeTexImage")
+
+
+def upstream_inputs(socket):
+    """The group-input sockets (by name) that feed ``socket``, through any nodes."""
+    found, stack = set(), [socket]
+    while stack:
+        for link in stack.pop().links:
+            if link.from_node.bl_idname == "NodeGroupInput":
+                found.add(link.from_socket.name)
+            else:
+                stack += [s for s in link.from_node.inputs if s.is_linked]
+    return found
+
+
+@pytest.mark.parametrize("variant", ["KULLA_CONTY", "ARTICLE"])
+def test_cycles_branch_is_principled_on_every_input(addon, lib, variant):
+    group = lib.ensure_group(variant)
+    names = addon.nodes.group.INPUT_NAMES
+    output = next(n for n in group.nodes if n.bl_idname == "NodeGroupOutput")
+    mix = output.inputs["Cycles BSDF"].links[0].from_node
+    assert mix.bl_idname == "ShaderNodeMixShader"
+    assert upstream_inputs(mix.inputs[0]) == {"Compensation"}
+    single, multi = (mix.inputs[i].links[0].from_node for i in (1, 2))
+    assert (single.bl_idname, single.distribution) == ("ShaderNodeBsdfPrincipled", "GGX")
+    assert (multi.bl_idname, multi.distribution) == ("ShaderNodeBsdfPrincipled", "MULTI_GGX")
+    for node in (single, multi):
+        for name in names:
+            assert upstream_inputs(node.inputs[name]) == {name}, (node.name, name)
+            if name not in ("Normal", "Coat Normal"):  # these two fall back to the geometry's
+                assert node.inputs[name].links[0].from_node.bl_idname == "NodeGroupInput", name
+        unlinked = [s.name for s in node.inputs if s.enabled and not s.is_linked and s.name not in names]
+        probe = group.nodes.new("ShaderNodeBsdfPrincipled")
+        for name in unlinked:  # everything the group does not model keeps Principled's default
+            if hasattr(probe.inputs[name], "default_value"):
+                assert np.allclose(np.atleast_1d(node.inputs[name].default_value),
+                                   np.atleast_1d(probe.inputs[name].default_value)), name
+        group.nodes.remove(probe)
+
+
+@pytest.mark.parametrize("variant", ["KULLA_CONTY", "ARTICLE"])
+def test_add_node_places_one_selected_node_and_packs_the_lut(addon, lib, variant):
+    import bpy
+    from importlib import import_module
+    lut_image = import_module(addon.__name__ + ".nodes.lut_image")
+    material = bpy.data.materials.new("Hand made")
+    if material.node_tree is None:
+        material.use_nodes = True
+    tree = material.node_tree
+    assert lut_image.find_image() is None
+    node = lib.add_node(tree, (300.0, -120.0), variant)
+    assert node.node_tree == lib.ensure_group(variant) and node.node_tree["cpbr_variant"] == variant
+    assert tuple(node.location) == (300.0, -120.0) and tree.nodes.active == node
+    assert [n for n in tree.nodes if n.select] == [node]
+    assert lut_image.problem(lut_image.find_image()) is None
+    assert addon.nodes.convert.RESTORE_KEY not in node  # added by hand: nothing to restore

@@ -30,6 +30,9 @@ def zoo(empty_file):
 
 
 def test_lookdev_writes_images_and_statistics_and_changes_nothing(addon, zoo, tmp_path):
+    library = importlib.import_module(ADDON + ".nodes.library")
+    nodes = [n for m in bpy.data.materials for n in library.group_nodes(m)]
+    nodes[0].inputs["Compensation"].default_value = 0.7
     before = user_state()
     indices = {m.name: m.pass_index for m in bpy.data.materials}
     result = bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=1, cycles_samples=4,
@@ -37,6 +40,8 @@ def test_lookdev_writes_images_and_statistics_and_changes_nothing(addon, zoo, tm
     assert result == {"FINISHED"}
     assert user_state() == before and len(bpy.data.scenes) == 1
     assert {m.name: m.pass_index for m in bpy.data.materials} == indices
+    compensation = [n.inputs["Compensation"].default_value for n in nodes]  # put back after the
+    assert compensation == pytest.approx([0.7] + [1.0] * (len(nodes) - 1))   # uncompensated render
     image = bpy.data.images.load(str(tmp_path / "eevee_difference.png"))
     assert tuple(image.size) == (96, 64 + 28)  # the render and its colour bar
     sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
@@ -59,6 +64,27 @@ def test_lookdev_command_judges_the_mean_difference(addon, zoo, tmp_path, capsys
     assert f"overall: mean {mean:.2%}" in capsys.readouterr().out
     assert cli.main(args + ["--fail-above", str(100 * mean * 0.99)]) == 1
     assert "FAIL overall: mean difference above" in capsys.readouterr().out
+
+
+def test_statistics_of_known_differences(addon, tmp_path):
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    rng = np.random.default_rng(1)
+    cycles = (0.2 + rng.random((40, 60, 4))).astype(np.float32)
+    ids = np.zeros((40, 60), dtype=int)
+    ids[:, :20], ids[:, 20:50] = 1, 2  # columns 50+ are background
+    eevee = cycles.copy()
+    eevee[:, :20, :3] *= 1.05          # material A 5% brighter
+    eevee[:, 20:50, :3] *= 0.90        # material B 10% darker
+    eevee[:, 50:, :3] *= 3.0           # the background is not counted
+    eevee[:5, 20:50, :3] *= 0.5 / 0.9  # five rows of B 50% darker: its 95th percentile
+    stats = lookdev._write(str(tmp_path), {"cycles": cycles, "eevee": eevee}, ids, {1: "A", 2: "B"})["eevee"]
+    assert stats["materials"]["A"] == pytest.approx({"pixels": 800, "mean": 0.05, "p95": 0.05}, rel=1e-4)
+    b_mean = (5 * 0.5 + 35 * 0.1) / 40
+    assert stats["materials"]["B"] == pytest.approx({"pixels": 1200, "mean": b_mean, "p95": 0.5}, rel=1e-4)
+    assert stats["overall"]["pixels"] == 2000
+    assert stats["overall"]["mean"] == pytest.approx((800 * 0.05 + 1200 * b_mean) / 2000, rel=1e-4)
+    signed = lookdev.relative_difference(eevee, cycles)
+    assert signed[0, 0] == pytest.approx(0.05, rel=1e-4) and signed[10, 30] == pytest.approx(-0.1, rel=1e-4)
 
 
 def test_identical_renders_give_zero_difference(addon, tmp_path):

@@ -10,18 +10,104 @@ import importlib
 import numpy as np
 import pytest
 
-PARITY = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric"]
-MODES = ["NODE", "MULTI_GGX", "GGX"]
+from conftest import ADDON
+
 ROUGHNESS = [0.0, 0.25, 0.5, 0.75, 1.0]
 BAND_NOV = {"centre": 0.985, "ring": 0.6}  # middle of each readout band
+GOLD = {"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}
+COPPER = {"Base Color": (0.955, 0.638, 0.538, 1.0), "Metallic": 1.0}
+RED = {"Base Color": (0.8, 0.05, 0.05, 1.0), "Metallic": 0.0}
+GREY = {"Base Color": (0.5, 0.5, 0.5, 1.0), "Metallic": 0.0}
+WHITE = {"Base Color": (1.0, 1.0, 1.0, 1.0), "Metallic": 0.0}
+
+
+def tilted_normal(tree, principled):
+    """Normal = normalize(geometry normal + (0.15, 0, 0)): a linked Normal input."""
+    geometry = tree.nodes.new("ShaderNodeNewGeometry")
+    add = tree.nodes.new("ShaderNodeVectorMath")
+    add.inputs[1].default_value = (0.15, 0.0, 0.0)
+    normalize = tree.nodes.new("ShaderNodeVectorMath")
+    normalize.operation = "NORMALIZE"
+    tree.links.new(geometry.outputs["Normal"], add.inputs[0])
+    tree.links.new(add.outputs[0], normalize.inputs[0])
+    tree.links.new(normalize.outputs[0], principled.inputs["Normal"])
+
+
+# Against Cycles' Multiscatter GGX, every input the node models. Each bound sits just above
+# the case's measured max per-channel error over both bands and all roughness (Blender 5.3 and
+# 4.2, Cycles 64 samples; docs/parity.md; what remains is EEVEE's, see README "Accuracy").
+PARITY = {  # name: (Principled inputs, what else the material has, bound)
+    "Gold": (GOLD, None, 0.025),
+    "Copper": (COPPER, None, 0.025),
+    "White metal": ({"Base Color": (1.0, 1.0, 1.0, 1.0), "Metallic": 1.0}, None, 0.02),
+    "White dielectric": (WHITE, None, 0.02),
+    "Grey dielectric": (GREY, None, 0.025),
+    "Red dielectric": (RED, None, 0.035),
+    "Coated red": (dict(RED, **{"Coat Weight": 1.0, "Coat Roughness": 0.1}), None, 0.03),  # 4.2: 2.8%
+    "Grey, IOR 1.33": (dict(GREY, IOR=1.33), None, 0.025),
+    "Red, specular level 0.2": (dict(RED, **{"Specular IOR Level": 0.2}), None, 0.04),
+    "White, blue specular tint": (dict(WHITE, **{"Specular Tint": (0.3, 0.6, 1.0, 1.0)}), None, 0.02),
+    "Grey, emissive": (dict(GREY, **{"Emission Color": (0.3, 0.2, 0.1, 1.0), "Emission Strength": 1.0}),
+                       None, 0.02),
+    "Gold, alpha 0.5": (dict(GOLD, Alpha=0.5), None, 0.01),  # EEVEE's Blended render method
+    "Coated copper, linked normal": (dict(COPPER, **{"Coat Weight": 0.5, "Coat Roughness": 0.2}),
+                                     tilted_normal, 0.025),
+}
+# Against the node's maths in numpy (luts/shading.py), what has no Cycles counterpart
+PREDICTED = {  # name: (Principled inputs, node settings)
+    "Gold, compensation 0.5": (GOLD, {"Compensation": 0.5}),
+    "Gold, fast variant": (GOLD, {"variant": "ARTICLE"}),
+    "Red, fast variant": (RED, {"variant": "ARTICLE"}),
+    "Over-range metal": ({"Base Color": (1.6, 1.2, 1.0, 1.0), "Metallic": 1.0}, {}),  # Favg clamp
+}
+NUMPY_CASES = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric",
+               "Grey, IOR 1.33", "Red, specular level 0.2", "White, blue specular tint", *PREDICTED]
+
+
+def case_material(name, inputs, extra, roughness, mode, settings=None):
+    import bpy
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    settings = dict(settings or {})
+    material = furnace.principled_material(f"{name} {mode} r{roughness}", inputs, roughness,
+                                           "MULTI_GGX" if mode == "NODE" else mode)
+    principled = next(n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
+    if extra:
+        extra(material.node_tree, principled)
+    if mode == "NODE":
+        assert convert.convert([material], settings.pop("variant", "KULLA_CONTY")).converted
+        node = next(n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeGroup")
+        for key, value in settings.items():
+            node.inputs[key].default_value = value
+    if inputs.get("Alpha", 1.0) < 1.0 and hasattr(material, "surface_render_method"):
+        material.surface_render_method = "BLENDED"  # EEVEE: exact, not dithered, transparency
+    bpy.context.view_layer.update()
+    return material
 
 
 @pytest.fixture(scope="module")
 def grid(addon):
     import bpy
     bpy.ops.wm.read_homefile(use_empty=True)
-    measure = importlib.import_module(addon.__name__ + ".scenes.measure")
-    return measure.measure(PARITY, MODES, ROUGHNESS, eevee_samples=4, cycles_samples=64, lambert=True)
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    keys, rows = [], []
+
+    def add(name, mode, builder):
+        keys.append((name, mode))
+        rows.append((f"{name} {mode}", builder))
+    for name, (inputs, extra, _) in PARITY.items():
+        for mode in ("NODE", "MULTI_GGX") + (("GGX",) if name == "White metal" else ()):
+            add(name, mode, (lambda n, i, e, m: lambda r: case_material(n, i, e, r, m))(name, inputs, extra, mode))
+    for name, (inputs, settings) in PREDICTED.items():
+        add(name, "NODE", (lambda n, i, s: lambda r: case_material(n, i, None, r, "NODE", s))(name, inputs, settings))
+    add("Lambert", "DIFFUSE", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse",
+                                                               (1.0, 1.0, 1.0)))
+    scene, layout = furnace.build_scene("Parity grid", rows, ROUGHNESS)
+    try:
+        return measure.render_all(scene, layout, keys, ("EEVEE", "CYCLES"), 4, 64)
+    finally:
+        furnace.remove_scene(scene)
 
 
 @pytest.fixture(scope="module")
@@ -46,9 +132,9 @@ def glossy_floor(grid, band):
     return np.array([np.ones(3) if r == 0.0 else floor(grid, band) for r in ROUGHNESS])
 
 
-def rows_error(grid, engine, mode, reference_engine, reference_mode, band):
-    return np.array([values(grid, engine, p, mode, band) / values(grid, reference_engine, p, reference_mode, band) - 1
-                     for p in PARITY])
+def case_errors(grid, name, mode, band):
+    """EEVEE (``mode``) against Cycles' Multiscatter GGX row of the same case: (roughness, 3)."""
+    return values(grid, "EEVEE", name, mode, band) / values(grid, "CYCLES", name, "MULTI_GGX", band) - 1
 
 
 @pytest.mark.parametrize("band", BAND_NOV)
@@ -59,34 +145,43 @@ def test_eevee_applies_separable_smith_albedo_to_glossy(grid, table, band):
     cycles = values(grid, "CYCLES", "White metal", "GGX", band)
     expected_eevee = np.array([table.eevee_albedo(NoV, r) for r in ROUGHNESS])[:, None]
     expected_cycles = np.array([table.ess(NoV, r) for r in ROUGHNESS])[:, None]
-    assert np.abs(eevee / expected_eevee - 1).max() <= 0.01
-    assert np.abs(cycles / expected_cycles - 1).max() <= 0.01
+    print(f"E_eevee vs EEVEE ({band}): {np.abs(eevee / expected_eevee - 1).max():.4f}; "
+          f"E vs Cycles: {np.abs(cycles / expected_cycles - 1).max():.4f}")
+    assert np.abs(eevee / expected_eevee - 1).max() <= 0.005  # README: within 0.3%
+    assert np.abs(cycles / expected_cycles - 1).max() <= 0.01  # Cycles at 64 samples: its noise
 
 
 @pytest.mark.parametrize("band", BAND_NOV)
-def test_numpy_predicts_the_eevee_render(addon, grid, table, band):
-    """Each pixel predicted from its N.V with the table, as the node computes it."""
-    shading = importlib.import_module(addon.__name__ + ".luts.shading")
-    furnace = importlib.import_module(addon.__name__ + ".scenes.furnace")
-    readout = importlib.import_module(addon.__name__ + ".scenes.readout")
+def test_numpy_predicts_the_eevee_render(grid, table, band):
+    """Each pixel predicted from its N.V with the table, as the node computes it, for every
+    input the prediction covers (IOR, specular level and tint, Compensation, the variants)."""
+    shading = importlib.import_module(ADDON + ".luts.shading")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
     cell, radius = grid.grid.cell_px, grid.grid.radius_px
     mask = readout.band_masks(cell, radius)[band]
     NoV = readout.nov_map(cell, radius)[mask]
-    worst = 0.0
-    for preset in PARITY:
-        inputs = furnace.PRESETS[preset]
-        row = grid.row(preset, "NODE")
+    worst = {}
+    for name in NUMPY_CASES:
+        inputs, settings = (PARITY[name][0], {}) if name in PARITY else PREDICTED[name]
+        row = grid.row(name, "NODE")
         for c, (r, glossy_light) in enumerate(zip(ROUGHNESS, glossy_floor(grid, band))):
             _, glossy, diffuse = shading.principled(
-                table, NoV, np.array(inputs["Base Color"][:3]), np.array(inputs["Metallic"]), r)
+                table, NoV, np.array(inputs["Base Color"][:3]), np.array(inputs["Metallic"]), r,
+                ior=inputs.get("IOR", 1.5), specular_level=inputs.get("Specular IOR Level", 0.5),
+                specular_tint=np.array(inputs.get("Specular Tint", (1.0, 1.0, 1.0))[:3]),
+                compensation=settings.get("Compensation", 1.0),
+                variant=settings.get("variant", "KULLA_CONTY"))
             predicted = glossy * table.eevee_albedo(NoV, r)[:, None] * glossy_light \
                 + diffuse * floor(grid, band)
             pixels = grid.grid.cell(grid.pixels["EEVEE"], row, c)[..., :3][mask]
-            worst = max(worst, np.abs(pixels.mean(axis=0) - predicted.mean(axis=0)).max())
-    print(f"numpy prediction vs EEVEE ({band}): max abs difference of band means {worst:.5f}")
-    # measured 2.1e-3 (5.3) and 1.5e-3 (4.2): dielectrics read up to 1e-3 low (10-bit G-buffer
-    # colours, we think), metals differ where EEVEE's own albedo table differs from ours
-    assert worst <= 3e-3
+            difference = np.abs(pixels.mean(axis=0) - predicted.mean(axis=0)).max()
+            worst[name] = max(worst.get(name, 0.0), difference / max(1.0, predicted.mean(axis=0).max()))
+    print(f"numpy prediction vs EEVEE ({band}), max abs difference of band means: "
+          + ", ".join(f"{k} {v:.5f}" for k, v in worst.items()))
+    # measured up to 2.1e-3 (5.3) and 1.5e-3 (4.2), relative above 1 (the over-range metal):
+    # dielectrics read up to 1e-3 low (10-bit G-buffer colours, we think), metals differ where
+    # EEVEE's own albedo table differs from ours
+    assert max(worst.values()) <= 3e-3
 
 
 def test_white_furnace_metal_spheres_match_the_mirror(grid):
@@ -101,18 +196,47 @@ def test_white_furnace_metal_spheres_match_the_mirror(grid):
         assert np.abs(spheres[1:, 2] / mirror[2] - 1).max() <= 0.02
 
 
-def test_parity_with_cycles_multiscatter_beats_eevee_builtin(grid):
-    ours = np.abs(np.stack([rows_error(grid, "EEVEE", "NODE", "CYCLES", "MULTI_GGX", b) for b in BAND_NOV]))
-    builtin = np.abs(np.stack([rows_error(grid, "EEVEE", "MULTI_GGX", "CYCLES", "MULTI_GGX", b) for b in BAND_NOV]))
-    print(f"parity: ours max {ours.max():.4f} mean {ours.mean():.4f}; "
-          f"built-in max {builtin.max():.4f} mean {builtin.mean():.4f}")
-    # Target 3%: the worst case, a red dielectric's blue channel (value 0.06), also carries
-    # EEVEE's world-lighting floor (-1.6%) and its 10-bit G-buffer colour (about 1%).
-    assert ours.max() <= 0.035
-    assert ours.mean() <= 0.6 * builtin.mean()
+def test_parity_with_cycles_multiscatter_case_by_case(grid):
+    ours = {name: np.abs(np.stack([case_errors(grid, name, "NODE", b) for b in BAND_NOV])) for name in PARITY}
+    builtin = {name: np.abs(np.stack([case_errors(grid, name, "MULTI_GGX", b) for b in BAND_NOV]))
+               for name in PARITY}
+    for name, (_, _, bound) in PARITY.items():
+        print(f"parity {name}: ours max {ours[name].max():.4f} mean {ours[name].mean():.4f}; "
+              f"built-in max {builtin[name].max():.4f} mean {builtin[name].mean():.4f}; "
+              f"worst sphere against the built-in {(ours[name] - builtin[name]).max():+.4f}")
+    failures = [name for name, (_, _, bound) in PARITY.items() if ours[name].max() > bound]
+    assert not failures, failures
+    every = np.stack(list(ours.values()))
+    assert every.mean() <= 0.6 * np.stack(list(builtin.values())).mean()
+    # never worse than the built-in on any sphere by more than half a percent
+    assert max((ours[n] - builtin[n]).max() for n in PARITY) <= 0.005
 
 
 def test_cycles_branch_is_cycles_multiscatter(grid):
-    for band in BAND_NOV:
-        error = rows_error(grid, "CYCLES", "NODE", "CYCLES", "MULTI_GGX", band)
-        assert np.abs(error).max() <= 0.01  # different pixels, same shader: noise only
+    for name in PARITY:
+        for band in BAND_NOV:
+            error = values(grid, "CYCLES", name, "NODE", band) / values(grid, "CYCLES", name, "MULTI_GGX", band) - 1
+            assert np.abs(error).max() <= 0.01, name  # different pixels, same shader: noise only
+
+
+LAMP_PRESETS = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric"]
+
+
+@pytest.fixture(scope="module")
+def lamp_grid(addon):
+    """The same presets under one large area lamp (shadows off) in a black world."""
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    return measure.measure(LAMP_PRESETS, ["NODE", "MULTI_GGX"], [0.2, 0.6, 1.0], eevee_samples=4,
+                           cycles_samples=128, lamp=True)
+
+
+def test_parity_under_an_area_lamp_at_the_sphere_centre(lamp_grid):
+    # each row sees the lamp from its own place: compared with its own Cycles render
+    def errors(mode):
+        return np.array([np.abs(values(lamp_grid, "EEVEE", p, mode, "centre")
+                                / values(lamp_grid, "CYCLES", p, mode, "centre") - 1) for p in LAMP_PRESETS])
+    ours, builtin = errors("NODE"), errors("MULTI_GGX")
+    print(f"area lamp, centre: ours max {ours.max():.4f} mean {ours.mean():.4f}; "
+          f"built-in max {builtin.max():.4f} mean {builtin.mean():.4f}")
+    assert ours.max() <= 0.035  # README: 3.21% (256 samples)
+    assert ours.mean() <= 0.8 * builtin.mean()

@@ -22,19 +22,22 @@ def write_bad(tmp_path, kind):
     exr = importlib.import_module(ADDON + ".luts.exr")
     table = luts.load()
     path = str(tmp_path / f"{kind}.exr")
-    if kind == "truncated":
-        with open(luts.SHIPPED_PATH, "rb") as f:
-            data = f.read()
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        data = f.read()
+    if kind in ("truncated", "version"):  # made from the shipped file's bytes, no writer needed
+        if kind == "truncated":
+            data, message = data[:5000], "truncated"
+        else:
+            attribute = b"cpbr_format\0string\0\x01\0\0\0"
+            assert data.count(attribute + b"1") == 1
+            data, message = data.replace(attribute + b"1", attribute + b"7"), "format version 7 is not supported"
         with open(path, "wb") as f:
-            f.write(data[:5000])
-        return path, "truncated"
+            f.write(data)
+        return path, message
     rgba, meta = table.rgba[::-1].copy(), dict(table.metadata)
     if kind == "nan":
         rgba[0, 0, 0] = np.nan
         message = "values are NaN"
-    elif kind == "version":
-        meta["cpbr_format"] = "7"
-        message = "format version 7 is not supported"
     else:  # a valid table of another size
         rgba, meta["cpbr_resolution"] = rgba[:16 * 16, :16], "16"
         message = "differs from the node group's"
@@ -68,6 +71,18 @@ def test_a_valid_custom_table_is_packed_and_kept(lut_image, tmp_path):
     assert np.array_equal(lut_image.pixels(image), custom.rgba) and lut_image.problem(image) is None
     importlib.import_module(ADDON + ".nodes.library").ensure_group()  # no silent re-upgrade
     assert np.array_equal(lut_image.pixels(lut_image.find_image()), custom.rgba)
+
+
+def test_a_replaced_packed_table_is_detected(lut_image, tmp_path):
+    luts = importlib.import_module(ADDON + ".luts")
+    path = str(tmp_path / "other.exr")
+    luts.save(luts.bake(samples=16), path)
+    with open(path, "rb") as f:
+        data = f.read()
+    image = lut_image.find_image()
+    image.pack(data=data, data_len=len(data))  # a valid table, but not the one it was made from
+    assert lut_image.problem(image) == ("'Compensated PBR LUT' was replaced: its packed data is "
+                                        "not the table it was made from")
 
 
 def test_edited_pixels_are_detected(lut_image):

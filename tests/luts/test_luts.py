@@ -8,22 +8,17 @@ import numpy as np
 import pytest
 
 import luts
-from luts import exr
-from luts.integrals import _Lobe, ndf_sampled_albedo
+from luts import exr, shading
+
+import reference
+from cycles_tables import GGX_E, GGX_EAVG
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TABLE = luts.load()
-
-
-def independent_ess(NoV, roughness, count=1 << 18, seed=1):
-    """E by NDF (not visible-normal) importance sampling with jittered random strata:
-    neither the table's sampling scheme nor its point set."""
-    rng = np.random.default_rng(seed)
-    side = int(np.sqrt(count))
-    i, j = np.meshgrid(np.arange(side), np.arange(side))
-    u1 = ((i + rng.random(i.shape)) / side).ravel()
-    u2 = ((j + rng.random(j.shape)) / side).ravel()
-    return ndf_sampled_albedo(NoV, max(roughness * roughness, 1e-8), u1, u2)
+# What README.md states, and so what these tests hold: E as the node samples it within 1e-3
+# of an independent estimate (measured max 6.8e-4), Eavg within 5e-4 (1.9e-4), Cycles' own
+# tables within 3e-4 (1.6e-4) and 2e-4 (1.0e-4).
+E_BOUND, EAVG_BOUND, CYCLES_E_BOUND, CYCLES_EAVG_BOUND = 1e-3, 5e-4, 3e-4, 2e-4
 
 
 def test_importable_without_blender():
@@ -38,9 +33,16 @@ def test_importable_without_blender():
 @pytest.mark.parametrize("roughness", [0.0, 0.1, 0.25, 0.5, 0.75, 1.0])
 def test_ess_matches_independent_estimate(roughness):
     NoV = np.array([0.02, 0.05, 0.1, 0.3, 0.6, 0.9, 1.0])
-    reference = np.array([independent_ess(mu, roughness) for mu in NoV])
-    error = np.abs(TABLE.ess(NoV, roughness) - reference)
-    assert error.max() <= 2e-3, (roughness, error)
+    expected = np.array([reference.albedo(mu, roughness) for mu in NoV])
+    error = np.abs(TABLE.ess(NoV, roughness) - expected)
+    assert error.max() <= E_BOUND, (roughness, error)
+
+
+def test_table_matches_cycles_precomputed_tables():
+    for (row, column), expected in GGX_E.items():
+        assert TABLE.ess(row / 31, column / 31) == pytest.approx(expected, abs=CYCLES_E_BOUND), (row, column)
+    for column, expected in GGX_EAVG.items():
+        assert TABLE.eavg(column / 31) == pytest.approx(expected, abs=CYCLES_EAVG_BOUND), column
 
 
 def test_ess_known_values():
@@ -53,25 +55,86 @@ def test_ess_known_values():
 
 @pytest.mark.parametrize("roughness", [0.0, 0.3, 0.6, 1.0])
 def test_eavg_matches_quadrature_of_independent_estimate(roughness):
-    x, w = np.polynomial.legendre.leggauss(24)
-    mu, w = 0.5 * (x + 1.0), 0.5 * w
-    E = np.array([independent_ess(m, roughness, count=1 << 16) for m in mu])
-    assert TABLE.eavg(roughness) == pytest.approx(2.0 * np.sum(E * mu * w), abs=2e-3)
+    expected = reference.average(lambda mu: reference.albedo(mu, roughness, count=1 << 16))
+    assert TABLE.eavg(roughness) == pytest.approx(expected, abs=EAVG_BOUND)
 
 
-def test_eevee_albedo_is_separable_smith():
+@pytest.mark.parametrize("roughness", [0.2, 0.6, 1.0])
+def test_eevee_albedo_is_separable_smith(roughness):
     # E_eevee uses G1(V) G1(L): equal to E at normal incidence, darker towards grazing
-    assert TABLE.eevee_albedo(1.0, 1.0) == pytest.approx(TABLE.ess(1.0, 1.0), abs=2e-3)
-    assert TABLE.eevee_albedo(0.6, 1.0) / TABLE.ess(0.6, 1.0) == pytest.approx(0.932, abs=5e-3)
+    for NoV in (0.1, 0.6, 1.0):
+        expected = reference.albedo(NoV, roughness, masking="separable")
+        assert TABLE.eevee_albedo(NoV, roughness) == pytest.approx(expected, abs=E_BOUND), NoV
 
 
-def test_dielectric_albedo_matches_direct_integral():
-    lobe = _Lobe([0.3, 0.8, 1.0], [0.5, 0.2, 1.0], 1 << 16)
-    from luts.integrals import dielectric_albedo
+def test_schlick_moments_split_the_albedo():
+    # B carries Fc = (1 - V.H)^5, A the rest (Karis 2013); checked at the table's own grid nodes
+    for NoV, roughness in ((0.3, 0.5), (0.9, 0.2), (1.0, 1.0)):
+        A, B = TABLE.moments(NoV, roughness)
+        expected_B = reference.albedo(NoV, roughness, fresnel=lambda VoH: (1.0 - VoH) ** 5)
+        assert B == pytest.approx(expected_B, abs=E_BOUND)
+        assert A + B == pytest.approx(reference.albedo(NoV, roughness), abs=E_BOUND)
+
+
+def test_dielectric_albedo_matches_an_independent_integral():
     for ior in (1.33, 1.5, 2.4):
-        direct = dielectric_albedo(lobe, ior)
-        table = TABLE.dielectric_albedo(np.array([0.3, 0.8, 1.0]), np.array([0.5, 0.2, 1.0]), ior)
-        assert np.abs(table - direct).max() <= 2e-3, ior  # the E target; z slices interpolate linearly
+        for NoV, roughness in ((0.3, 0.5), (0.8, 0.2), (1.0, 1.0)):
+            expected = reference.albedo(NoV, roughness, fresnel=lambda c: reference.fresnel_exact(c, ior))
+            table = TABLE.dielectric_albedo(np.array(NoV), np.array(roughness), ior)
+            assert table == pytest.approx(expected, abs=2e-3), (ior, NoV, roughness)  # z slices interpolate
+
+
+def test_closed_forms():
+    for ior in (1.0, 1.33, 1.5, 2.4, 0.75):
+        n = ior if ior >= 1.0 else 1.0 / ior  # Cycles mirrors IOR below 1
+        assert luts.f0_of_ior(ior) == pytest.approx(((n - 1.0) / (n + 1.0)) ** 2, abs=1e-12)
+    for F0 in (0.0, 0.04, 0.5, 1.0):
+        schlick = reference.average(lambda mu: F0 + (1.0 - F0) * (1.0 - mu) ** 5)
+        assert shading.schlick_average(F0) == pytest.approx(schlick, abs=1e-9)
+        assert shading.schlick_average(F0) == pytest.approx(F0 + (1.0 - F0) / 21.0, abs=1e-12)
+    # Kulla-Conty's fit of the dielectric average, as Cycles uses it: 0 at eta = 1 by
+    # construction, and within 6e-3 of the exact average (measured: 5.9e-3 at eta 1.1, 2.3e-3 at 1.5)
+    assert shading.dielectric_average(1.0) == 0.0
+    for eta in (1.1, 1.5, 2.4, 3.0):
+        exact = reference.average(lambda mu: reference.fresnel_exact(mu, eta), nodes=64)
+        assert shading.dielectric_average(eta) == pytest.approx(exact, abs=6e-3)
+
+
+def kulla_conty(single, F_avg, E, E_avg, compensation=1.0):
+    """single x (1 + c Fms (1/E - 1)), Fms = Favg Eavg / (1 - Favg (1 - Eavg)), written out."""
+    F_ms = F_avg * E_avg / (1.0 - F_avg * (1.0 - E_avg))
+    return single * (1.0 + compensation * F_ms * (1.0 / E - 1.0))
+
+
+@pytest.mark.parametrize("F0", [(1.0, 1.0, 1.0), (1.0, 0.766, 0.336), (0.955, 0.638, 0.538)])
+def test_metal_albedo_against_cycles_tables(F0):
+    """The whole metal path (moments, E, Eavg, Favg, Fms), variants and Compensation, against
+    Cycles' E and Eavg and an independent single-scattering Schlick albedo."""
+    F0 = np.array(F0)
+    for row, column in ((10, 31), (19, 23), (31, 15)):
+        NoV, roughness = row / 31, column / 31
+        E, E_avg = GGX_E[row, column], GGX_EAVG[column]
+        single = np.array([reference.albedo(NoV, roughness, fresnel=lambda c: f + (1 - f) * (1 - c) ** 5)
+                           for f in F0])
+        F_avg = F0 + (1.0 - F0) / 21.0
+        for compensation in (1.0, 0.5, 0.0):
+            expected = kulla_conty(single, F_avg, E, E_avg, compensation)
+            ours = shading.metal_albedo(TABLE, F0, np.array(NoV), np.array(roughness), compensation)
+            assert np.abs(ours - expected).max() <= 1.5e-3, (row, column, compensation)
+        article = single * (1.0 + F0 * (1.0 / E - 1.0))  # the source article's 1 + F0 (1/E - 1)
+        ours = shading.metal_albedo(TABLE, F0, np.array(NoV), np.array(roughness), variant="ARTICLE")
+        assert np.abs(ours - article).max() <= 1.5e-3, (row, column)
+    white = shading.metal_albedo(TABLE, np.ones(3), np.array([0.2, 0.7, 1.0]), np.array(0.8))
+    assert white == pytest.approx(1.0, abs=1e-6)  # F = 1: compensation restores exactly 1
+
+
+def test_over_range_metal_colours_stay_positive():
+    # Favg is clamped to 1: Kulla-Conty's 1 - Favg (1 - Eavg) would turn negative
+    clamped = shading.metal_albedo(TABLE, np.array([4.0, 2.0, 1.0]), np.array(0.6), np.array(1.0))
+    A, B = TABLE.moments(0.6, 1.0)
+    E = TABLE.ess(0.6, 1.0)
+    expected = (np.array([4.0, 2.0, 1.0]) * A + B) / E  # Fms = 1 at Favg = 1
+    assert clamped == pytest.approx(expected, rel=1e-6)
 
 
 def test_lookups_beyond_the_domain_clamp():
@@ -84,10 +147,44 @@ def test_lookups_beyond_the_domain_clamp():
     assert TABLE.ess(0.5, 2.0) == TABLE.ess(0.5, 1.0)
 
 
+@pytest.mark.slow  # a full bake, half a minute; ./dev mutate leaves it out
 def test_shipped_table_is_reproducible():
     rebaked = luts.bake()
     assert rebaked.metadata == TABLE.metadata
     assert np.abs(rebaked.rgba - TABLE.rgba).max() <= 1e-6
+
+
+def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
+    """Each channel of each block at the nodes, against the independent references: what
+    the shipped-table comparison above holds too, in a second instead of half a minute."""
+    small = luts.bake(resolution=5, z_slices=3, samples=4096, chunk=4096 * 3)  # 3 texels a chunk
+    assert small.rgba.shape == (15, 5, 4) and small.metadata["cpbr_samples"] == "4096"
+    nodes = np.linspace(0.0, 1.0, 5)
+    z = np.clip(np.linspace(0.0, 1.0, 3), 1e-3, 1.0 - 1e-7)
+    etas = (1.0 + z * z) / (1.0 - z * z)
+    assert small.rgba[0, :, :2].sum(axis=-1) == pytest.approx(1.0, abs=1e-6)  # a mirror, grazing too
+    for j, y in enumerate(nodes):
+        roughness = y * y
+        assert np.abs(small.rgba[j, :, 3] - TABLE.eavg(roughness)).max() <= EAVG_BOUND
+        for i, NoV in enumerate(luts.table.nov_of_x(nodes)):
+            if NoV < 0.05:  # the grazing column: 4096 samples are not enough there
+                continue
+            A, B, E_eevee, _ = small.rgba[j, i]
+            E = reference.albedo(NoV, roughness, count=1 << 16)
+            assert A + B == pytest.approx(E, abs=2e-3), (i, j)
+            assert B == pytest.approx(reference.albedo(NoV, roughness, count=1 << 16,
+                                                       fresnel=lambda c: (1 - c) ** 5), abs=2e-3)
+            assert E_eevee == pytest.approx(reference.albedo(NoV, roughness, count=1 << 16,
+                                                             masking="separable"), abs=2e-3)
+            for k, eta in enumerate(etas[:-1]):
+                F0 = z[k] ** 4
+                D = reference.albedo(NoV, roughness, count=1 << 16,
+                                     fresnel=lambda c: reference.fresnel_exact(c, eta))
+                s_k, s_next = small.rgba[5 * (1 + k) + j, i, :2]
+                assert s_k == pytest.approx((D / E - F0) / (1.0 - F0), abs=5e-3), (i, j, k)
+                if k + 1 < len(etas) - 1:
+                    assert s_next == small.rgba[5 * (2 + k) + j, i, 0]
+            assert small.rgba[5 * 2 + j, i, 1] == 1.0  # the last slice: F = 1 everywhere
 
 
 def test_bake_rejects_degenerate_sizes():
@@ -141,7 +238,7 @@ def test_uncompressed_reader_agrees_with_openexr(tmp_path, parts):
 def test_uncompressed_reader_refuses_compressed_files():
     with open(luts.SHIPPED_PATH, "rb") as f:
         data = f.read()
-    with pytest.raises(exr.EXRFormatError, match="only uncompressed files"):
+    with pytest.raises(exr.EXRFormatError, match="^only uncompressed files are read here$"):
         exr.read_uncompressed(data)
 
 
@@ -191,3 +288,327 @@ def test_node_maths_stays_finite_and_non_negative_for_extreme_inputs():
                                     ((1, 1, 1), 2.0, 100.0), ((1, 1, 1), -1.0, -3.0), ((1, 1, 1), 1.0, 0.0)):
             for part in shading.principled(TABLE, NoV, np.array(base, float), np.array(metallic), roughness, ior):
                 assert np.all(np.isfinite(part)) and np.all(part >= 0.0)
+
+
+def test_hammersley_points_are_the_radical_inverse():
+    from luts.integrals import hammersley
+    u1, u2 = hammersley(8)
+    assert u1.tolist() == [(i + 0.5) / 8 for i in range(8)]
+    assert u2.tolist() == [0.0, 0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875]
+    _, u2 = hammersley(1 << 20)
+    assert u2[(1 << 20) - 1] == 1.0 - 2.0 ** -32 * (1 << 12)  # 0b111...1 (20 ones) reversed over 32 bits
+
+
+def test_axes_map_the_domain_onto_the_grid():
+    x_min = np.sqrt(luts.NOV_MIN)
+    assert luts.table.x_of_nov(np.array([luts.NOV_MIN, 1.0, 0.0, 2.0])).tolist() == [0.0, 1.0, 0.0, 1.0]
+    assert luts.table.x_of_nov(0.25) == pytest.approx((0.5 - x_min) / (1.0 - x_min))
+    assert luts.table.nov_of_x(np.array([0.0, 1.0])) == pytest.approx([luts.NOV_MIN, 1.0])
+    x = np.linspace(0.0, 1.0, 7)
+    assert luts.table.x_of_nov(luts.table.nov_of_x(x)) == pytest.approx(x)
+    assert luts.table.y_of_roughness(np.array([-1.0, 0.25, 4.0])).tolist() == [0.0, 0.5, 1.0]
+
+
+def linear_table(width=5, rows=4, z_slices=3):
+    """A table whose every channel is a known linear function of x, y and the block, which
+    bilinear lookups must reproduce exactly."""
+    x = np.linspace(0.0, 1.0, width)[None, :, None]
+    y = np.tile(np.linspace(0.0, 1.0, rows), z_slices)[:, None, None]
+    block = np.repeat(np.arange(z_slices), rows)[:, None, None]
+    rgba = (0.1 * x + 0.2 * y + 0.05 * block + np.array([0.0, 0.01, 0.02, 0.03])).astype(np.float32)
+    return luts.Table(rgba, {"cpbr_resolution": rows, "cpbr_z_slices": z_slices})
+
+
+def test_lookups_interpolate_bilinearly_between_texels():
+    table = linear_table()
+    for x, y in ((0.3, 0.7), (0.0, 1.0), (0.55, 0.1), (1.0, 0.0)):
+        NoV, roughness = luts.table.nov_of_x(x), y * y
+        expected = 0.1 * x + 0.2 * y + np.array([0.0, 0.01, 0.02, 0.03])
+        assert table.lobe(NoV, roughness) == pytest.approx(expected, abs=1e-6)
+        assert table.eavg(roughness) == pytest.approx(0.1 + 0.2 * y + 0.03, abs=1e-6)
+    # beyond the domain: EXTEND
+    assert table.lobe(-1.0, 9.0) == pytest.approx(table.lobe(luts.NOV_MIN, 1.0))
+
+
+def test_dielectric_slices_interpolate_linearly_in_z():
+    table = linear_table()
+    x, y = 0.4, 0.6
+    NoV, roughness = luts.table.nov_of_x(x), y * y
+    for z in (0.0, 0.25, 0.5, 0.9, 1.0):
+        eta = (1.0 + z * z) / (1.0 - z * z) if z < 1.0 else 1e9
+        k = min(int(np.floor(z * 2)), 1)  # 3 slices -> blocks 1 and 2 hold slices (k, k+1)
+        t = z * 2 - k
+        channels = 0.1 * x + 0.2 * y + 0.05 * (1 + k) + np.array([0.0, 0.01])
+        assert table.dielectric_s(NoV, roughness, eta) == pytest.approx(
+            channels[0] * (1 - t) + channels[1] * t, abs=1e-5), z
+
+
+def test_z_axis_and_f0_of_ior():
+    assert luts.z_of_ior(np.array([1.0, 3.0, 1.0 / 3.0])) == pytest.approx([0.0, np.sqrt(0.5), np.sqrt(0.5)])
+    assert np.isfinite(luts.z_of_ior(-2.0)) and luts.z_of_ior(0.0) == pytest.approx(1.0, abs=1e-5)
+
+
+def test_principled_layers_specular_diffuse_and_metal():
+    NoV, roughness = np.array([0.2, 0.6, 1.0]), 0.5
+    white = np.ones(3)
+    # a white dielectric keeps all its energy: the diffuse receives what the specular leaves
+    total, glossy, diffuse = shading.principled(TABLE, NoV, white, np.array(0.0), roughness)
+    assert total == pytest.approx(1.0, abs=1e-6)
+    dielectric = shading.dielectric_albedo(TABLE, 1.5, NoV, roughness)
+    assert diffuse == pytest.approx(1.0 - dielectric, abs=1e-6)
+    E_eevee = TABLE.eevee_albedo(NoV, roughness)[:, None]
+    assert glossy * E_eevee == pytest.approx(dielectric, abs=1e-6)
+    gold = np.array([1.0, 0.766, 0.336])
+    metal = shading.metal_albedo(TABLE, gold, NoV, roughness)
+    total, glossy, diffuse = shading.principled(TABLE, NoV, gold, np.array(1.0), roughness)
+    assert total == pytest.approx(metal) and diffuse == pytest.approx(0.0)
+    half, _, _ = shading.principled(TABLE, NoV, gold, np.array(0.5), roughness)
+    dielectric = shading.dielectric_albedo(TABLE, 1.5, NoV, roughness)
+    base = gold * (1.0 - dielectric.max(axis=-1, keepdims=True))
+    assert half == pytest.approx(0.5 * metal + 0.5 * (dielectric + base), abs=1e-6)
+    # inputs are clamped as the node clamps them
+    clamped = shading.principled(TABLE, NoV, gold, np.array(3.0), 7.0)
+    assert clamped[0] == pytest.approx(shading.principled(TABLE, NoV, gold, np.array(1.0), 1.0)[0])
+    below = shading.principled(TABLE, np.array([-0.5]), -gold, np.array(-1.0), -1.0)[0]
+    assert below == pytest.approx(shading.principled(TABLE, np.array([luts.NOV_MIN]), 0 * gold,
+                                                      np.array(0.0), 0.0)[0])
+    ior = shading.principled(TABLE, NoV, 0 * gold, np.array(0.0), roughness, ior=1.33,
+                             specular_level=0.25, specular_tint=np.array([0.2, 0.5, 1.0]))
+    assert ior[0] == pytest.approx(shading.dielectric_albedo(TABLE, 1.33, NoV, roughness,
+                                                             np.array([0.2, 0.5, 1.0]), 0.25))
+
+
+@pytest.mark.parametrize("ior, level, tint", [(1.5, 0.5, (1.0, 1.0, 1.0)), (1.33, 0.25, (0.2, 0.5, 1.0)),
+                                              (2.4, 0.8, (1.0, 0.7, 0.3))])
+def test_dielectric_albedo_against_independent_integrals(ior, level, tint):
+    """F = mix(F0 tint, 1, s), s = (F(eta) - F0) / (1 - F0), with F0 = F0(ior) x 2 level and
+    eta the IOR of that F0 (Cycles' Specular IOR Level): single = F0 tint (E - S) + S with
+    S = integral f s, then Kulla-Conty with Cycles' E, Eavg and the dielectric Favg."""
+    tint = np.array(tint)
+    F0 = min(luts.f0_of_ior(ior) * 2.0 * level, shading.F0_MAX)
+    eta = (1.0 + np.sqrt(F0)) / (1.0 - np.sqrt(F0))
+    assert shading.dielectric_f0(ior, level) == pytest.approx(F0)
+    for row, column in ((10, 15), (19, 23), (31, 31)):
+        NoV, roughness = row / 31, column / 31
+        E = reference.albedo(NoV, roughness)
+        D = reference.albedo(NoV, roughness, fresnel=lambda c: reference.fresnel_exact(c, eta))
+        S = (D - F0 * E) / (1.0 - F0)
+        single = F0 * tint * (E - S) + S
+        s_avg = (shading.dielectric_average(eta) - F0) / (1.0 - F0)
+        F_avg = F0 * tint * (1.0 - s_avg) + s_avg
+        for compensation in (0.0, 1.0):
+            expected = kulla_conty(single, F_avg, GGX_E[row, column], GGX_EAVG[column], compensation)
+            ours = shading.dielectric_albedo(TABLE, ior, np.array(NoV), np.array(roughness), tint, level,
+                                             compensation)
+            assert np.abs(ours - expected).max() <= 2.5e-3, (row, column, compensation)
+        article = single * (1.0 + F0 * tint * (1.0 / GGX_E[row, column] - 1.0))
+        ours = shading.dielectric_albedo(TABLE, ior, np.array(NoV), np.array(roughness), tint, level,
+                                         variant="ARTICLE")
+        assert np.abs(ours - article).max() <= 2.5e-3, (row, column)
+    assert shading.dielectric_f0(100.0, 1.0) == shading.F0_MAX  # capped, as Cycles' ior_from_F0
+    assert shading.dielectric_f0(1.5, -1.0) == 0.0
+
+
+def test_albedos_below_the_floor_divide_by_the_floor():
+    # E is floored at E_MIN before 1/E: a table whose E is 0 compensates by 1/E_MIN at most
+    rgba = np.zeros((4, 2, 4), np.float32)
+    rgba[..., 3] = 1.0  # Eavg 1, so that Fms = 1 for a white metal
+    zero = luts.Table(rgba, {"cpbr_resolution": 2, "cpbr_z_slices": 2})
+    factor = shading.compensation_factor(zero, np.ones(3), np.array(0.5), np.array(0.5))
+    assert factor == pytest.approx(1.0 / shading.E_MIN)
+
+
+def test_validate_names_each_problem():
+    rgba, meta = TABLE.rgba, dict(TABLE.metadata)
+    luts.validate(rgba, meta, "t.exr")  # the shipped table is valid
+    cases = [
+        (rgba, {k: v for k, v in meta.items() if k != "cpbr_format"}, "no 'cpbr_format' metadata: not a Compensated PBR table"),
+        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 1)"),
+        (rgba, {k: v for k, v in meta.items() if k != "cpbr_z_slices"}, "resolution metadata missing or not a number"),
+        (rgba, dict(meta, cpbr_resolution="sixty-four"), "resolution metadata missing or not a number"),
+        (rgba.astype(np.float64), meta, "pixels are float64, expected float32"),
+        (rgba[:, :, :3], meta, "size 64x1024 with 3 channels does not match its metadata (64x1024, RGBA)"),
+        (rgba - 0.5, meta, "values outside [0, 1] (min -0.5, max 0.5)"),
+        (rgba + 0.01, meta, "values outside [0, 1] (min 0.01, max 1.01)"),
+    ]
+    for pixels, metadata, message in cases:
+        with pytest.raises(luts.LUTError) as info:
+            luts.validate(pixels, metadata, "t.exr")
+        assert str(info.value) == f"LUT 't.exr': {message}"
+        assert info.value.path == "t.exr" and info.value.problem == message
+    edge = rgba.copy()
+    edge[0, 0, 0], edge[0, 0, 1] = 0.0, 1.0 + 1e-7  # the bounds themselves are fine
+    luts.validate(edge, meta, "t.exr")
+
+
+def test_exr_files_are_zip_compressed_and_written_atomically(tmp_path):
+    import OpenEXR
+    path = str(tmp_path / "t.exr")
+    luts.save(TABLE, path)
+    with OpenEXR.File(path, header_only=True) as f:
+        assert f.header()["compression"] == OpenEXR.ZIP_COMPRESSION
+    assert os.path.getsize(path) < TABLE.rgba.nbytes / 2
+    before = open(path, "rb").read()
+    with pytest.raises(Exception):
+        exr.write(path, np.zeros((4, 4, 3, 2), np.float32), {})  # not an image: nothing replaced
+    assert open(path, "rb").read() == before and os.listdir(tmp_path) == ["t.exr"]
+
+
+def test_exr_reading_refuses_what_it_cannot_read():
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        data = bytearray(f.read())
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(5 bytes\)$"):
+        exr.header(bytes(data[:5]))
+    tiled = bytearray(data)
+    tiled[5] |= 0x02  # the version field's "tiled" bit (0x200)
+    with pytest.raises(exr.EXRFormatError, match="^only scanline EXR files are read here$"):
+        exr.header(bytes(tiled))
+    with pytest.raises(exr.EXRFormatError, match="^truncated header$"):
+        exr.header(bytes(data[:40]))
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged header \("):
+        exr.header(bytes(data[:8]))  # magic and version only
+    unreadable = bytearray(data)
+    at = unreadable.index(b"vndf-hammersley")
+    unreadable[at] = 0xFF  # not UTF-8: shown, not refused
+    assert exr.header(bytes(unreadable))["cpbr_method"] == "\ufffdndf-hammersley"
+    assert exr.header(bytes(data))["cpbr_resolution"] == "64"
+
+
+def test_principled_per_pixel_metallic_and_variants():
+    NoV = np.array([0.3, 0.6, 0.9])
+    gold = np.array([1.0, 0.766, 0.336])
+    metallic = np.array([-1.0, 0.5, 3.0])  # per pixel, clamped to [0, 1] as the node does
+    per_pixel = shading.principled(TABLE, NoV, gold, metallic, 0.4, compensation=0.5, variant="ARTICLE")
+    for i, m in enumerate((0.0, 0.5, 1.0)):
+        alone = shading.principled(TABLE, NoV[i:i + 1], gold, np.array(m), 0.4, compensation=0.5,
+                                   variant="ARTICLE")
+        for part, expected in zip(per_pixel, alone):
+            assert part[i] == pytest.approx(expected[0]), (i, m)
+    article = shading.principled(TABLE, NoV, gold, np.array(1.0), 0.4, variant="ARTICLE")[0]
+    assert article == pytest.approx(shading.metal_albedo(TABLE, gold, NoV, 0.4, variant="ARTICLE"))
+    dielectric = shading.principled(TABLE, NoV, 0 * gold, np.array(0.0), 0.4, variant="ARTICLE")[0]
+    assert dielectric == pytest.approx(shading.dielectric_albedo(TABLE, 1.5, NoV, 0.4, variant="ARTICLE"))
+    assert not np.allclose(article, shading.principled(TABLE, NoV, gold, np.array(1.0), 0.4)[0])
+    # one N.V (no pixel axis) works too
+    total = shading.principled(TABLE, np.array(0.5), gold, np.array(0.0), 0.4)[0]
+    assert total.shape == (3,)
+    # a specular brighter than 1 (an over-range tint) leaves the diffuse nothing, never less
+    bright = shading.principled(TABLE, NoV, gold, np.array(0.0), 1.0, specular_level=1.0,
+                                specular_tint=np.array([40.0, 40.0, 40.0]))
+    assert np.all(bright[2] == 0.0)
+
+
+def test_dielectric_slices_at_the_ends_of_the_ior_axis():
+    table = linear_table()
+    # the last slice at roughness 1 reads the table's last row, with no extrapolation
+    last = 0.1 * 0.3 + 0.2 * 1.0 + 0.05 * 2 + 0.01
+    assert table.dielectric_s(luts.table.nov_of_x(0.3), 1.0, 1e17) == pytest.approx(last, abs=1e-6)
+    step = np.zeros((12, 5, 4), np.float32)
+    step[-1] = 1.0  # only the very last row: a lookup there must not extrapolate from the rows above
+    table = luts.Table(step, {"cpbr_resolution": 4, "cpbr_z_slices": 3})
+    assert table.dielectric_s(0.5, 1.0, 1e17) == pytest.approx(1.0)
+
+
+def test_a_small_bake_is_complete_and_chunked_the_same():
+    small = luts.bake(resolution=5, z_slices=3, samples=64)
+    chunked = luts.bake(resolution=5, z_slices=3, samples=64, chunk=64 * 3)  # texels 3 at a time
+    assert np.array_equal(small.rgba, chunked.rgba)
+    assert small.metadata == {
+        "cpbr_format": "1",
+        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1)",
+        "cpbr_axes": "u=sqrt(NoV) from sqrt(0.001) to 1; v=sqrt(roughness) 0..1 per block; "
+                     "z=sqrt((ior-1)/(ior+1))",
+        "cpbr_resolution": "5", "cpbr_z_slices": "3", "cpbr_samples": "64",
+        "cpbr_method": "vndf-hammersley", "cpbr_nov_min": "0.001"}
+    luts.validate(small.rgba, small.metadata, "small")
+    assert np.all(small.rgba[5:, :, 2:] == [0.0, 1.0])  # IOR blocks: B unused, A opaque
+    assert 0.0 < small.bake_seconds < 60.0
+
+
+def test_load_errors_name_the_file(tmp_path):
+    missing = str(tmp_path / "missing.exr")
+    with pytest.raises(luts.LUTError) as info:
+        luts.load(missing)
+    assert info.value.path == missing and info.value.problem.startswith("cannot be read (")
+    rgba = TABLE.rgba[::-1].copy()
+    rgba[1, 2, 3] = np.inf
+    path = _write(tmp_path, rgba)
+    with pytest.raises(luts.LUTError) as info:
+        luts.load(path)
+    assert info.value.path == path and info.value.problem == "1 values are NaN or infinite"
+
+
+def test_reading_refuses_other_kinds_of_exr(tmp_path):
+    import OpenEXR
+    for name, channels, message in (
+            ("half", {"RGBA": TABLE.rgba[:4, :4].astype(np.float16)}, "expected float channels R, G, B, A"),
+            ("rgb", {"RGB": TABLE.rgba[:4, :4, :3]}, "expected float channels R, G, B, A, found ['RGB']")):
+        path = str(tmp_path / f"{name}.exr")
+        with OpenEXR.File({}, channels) as f:
+            f.write(path)
+        with pytest.raises(exr.EXRFormatError) as info:
+            exr.read(path)
+        assert str(info.value).startswith(message)
+
+
+def uncompressed(tmp_path, channels, parts=1):
+    import OpenEXR
+    path = str(tmp_path / "passes.exr")
+    header = {"compression": OpenEXR.NO_COMPRESSION}
+    with OpenEXR.File([OpenEXR.Part(dict(header, name=f"p{i}"), {f"{i}.{k}": v for k, v in channels.items()})
+                       for i in range(parts)]) as f:
+        f.write(path)
+    return bytearray(open(path, "rb").read())
+
+
+def test_uncompressed_reader_names_damage(tmp_path):
+    plane = np.arange(12, dtype=np.float32).reshape(3, 4)
+    data = uncompressed(tmp_path, {"X": plane}, parts=2)
+    good = exr.read_uncompressed(bytes(data))
+    assert np.array_equal(good["0.X"], plane) and np.array_equal(good["1.X"], plane)
+    # a chunk: part number, line y, byte count, the line; part 0's first line is 0, 1, 2, 3
+    first_chunk = data.index(plane[0].tobytes()) - 12
+    wrong_part = bytearray(data)
+    wrong_part[first_chunk:first_chunk + 4] = (1).to_bytes(4, "little")
+    with pytest.raises(exr.EXRFormatError, match="^chunk of another part in this part's offset table$"):
+        exr.read_uncompressed(bytes(wrong_part))
+    wrong_size = bytearray(data)
+    wrong_size[first_chunk + 8:first_chunk + 12] = (15).to_bytes(4, "little")
+    with pytest.raises(exr.EXRFormatError, match="^pixel data of the wrong size$"):
+        exr.read_uncompressed(bytes(wrong_size))
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged \("):
+        exr.read_uncompressed(bytes(data[:len(data) - 20]))
+    with pytest.raises(exr.EXRFormatError, match="^only half and float channels are read here$"):
+        exr.read_uncompressed(bytes(uncompressed(tmp_path, {"I": plane.astype(np.uint32)})))
+    with pytest.raises(exr.EXRFormatError, match="^not an EXR file \\(bad magic number\\)$"):
+        exr.read_uncompressed(b"x" + bytes(data))
+    import OpenEXR
+    window = (np.array([-2, -5], dtype=np.int32), np.array([1, -3], dtype=np.int32))
+    header = {"compression": OpenEXR.NO_COMPRESSION, "dataWindow": window,
+              "displayWindow": (np.zeros(2, np.int32), np.array([9, 9], np.int32))}
+    with OpenEXR.File(header, {"X": plane}) as f:  # a data window that does not start at (0, 0)
+        f.write(str(tmp_path / "window.exr"))
+    lines = exr.read_uncompressed((tmp_path / "window.exr").read_bytes())["X"]
+    assert np.array_equal(lines, plane)  # y = -5..-3 stored as rows 0..2
+
+
+@pytest.mark.parametrize("ior", [1.5, 10.0])
+def test_dielectric_compensation_on_a_constant_table(ior):
+    """Every term of the dielectric's Kulla-Conty factor, on a table of known values where 1/E
+    is large enough to show the dielectric Favg (Cycles: mix(F0 tint, 1, s) averaged, with s
+    of Favg = (Fss - F0) / (1 - F0) clamped at 0, which IOR 10's fit below F0 needs)."""
+    rgba = np.zeros((3 * 4, 4, 4), np.float32)
+    rgba[:4] = [0.06, 0.04, 0.08, 0.5]  # A, B, E_eevee, Eavg
+    rgba[4:, :, :2] = 0.3               # s in every IOR slice
+    rgba[4:, :, 3] = 1.0
+    table = luts.Table(rgba, {"cpbr_resolution": 4, "cpbr_z_slices": 3})
+    tint = np.array([1.0, 0.5, 0.2])
+    F0 = ((ior - 1.0) / (ior + 1.0)) ** 2
+    single = 0.1 * (F0 * tint * 0.7 + 0.3)
+    Fss = (ior - 1.0) / (4.08567 + 1.00071 * ior)
+    s_avg = max((Fss - F0) / (1.0 - F0), 0.0)
+    assert (s_avg == 0.0) == (ior == 10.0)
+    F_avg = F0 * tint * (1.0 - s_avg) + s_avg
+    expected = kulla_conty(single, F_avg, 0.1, 0.5)
+    ours = shading.dielectric_albedo(table, ior, np.array(0.5), np.array(0.5), tint, 0.5)
+    assert ours == pytest.approx(expected, rel=1e-6)
