@@ -53,14 +53,20 @@ def disable_eevee_effects(eevee):
 
 
 
-def action_fcurves(animation_data):
-    """The F-curves animating an ID: layered actions (4.4 and later) keep them per slot in
-    channel bags; older actions list them directly."""
-    action = animation_data.action
+def action_fcurves(action, slot):
+    """The F-curves of ``action`` for ``slot``: layered actions (4.4 and later) keep them per
+    slot in channel bags; older actions list them directly (and have no slots)."""
     if action is None:
         return []
     if getattr(action, "layers", None):
-        slot = animation_data.action_slot
         return [fcurve for layer in action.layers for strip in layer.strips
                 for fcurve in (strip.channelbag(slot).fcurves if slot and strip.channelbag(slot) else [])]
     return list(getattr(action, "fcurves", ()))
+
+
+def animation_actions(animation_data):
+    """(action, slot) of the active action and of every NLA strip; no slot before 4.4."""
+    pairs = [(animation_data.action, getattr(animation_data, "action_slot", None))]
+    pairs += [(strip.action, getattr(strip, "action_slot", None))
+              for track in animation_data.nla_tracks for strip in track.strips]
+    return [(action, slot) for action, slot in pairs if action is not None]

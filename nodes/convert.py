@@ -2,14 +2,15 @@
 
 Converting replaces each Principled BSDF node with the group, moves every link and value
 across, and stores on the group node everything needed to put the Principled node back
-exactly (its name, settings, every input value, links into inputs the group lacks).
+exactly (its name, settings, every input value, links into inputs the group lacks). Then
+``engine_paths`` gives Cycles its own path through whatever combines the shaders.
 """
 
 import json
 
 import bpy
 
-from . import compat, group, library
+from . import animation, engine_paths, group, library
 
 RESTORE_KEY = "cpbr_restore"
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
@@ -52,15 +53,19 @@ def materials_in_scope(context, scope):
     return seen
 
 
-def why_not_convertible(material, principled_nodes):
+def principled_nodes(material):
+    tree = material.node_tree
+    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"] if tree else []
+
+
+def why_not_convertible(material, nodes):
     if material.library is not None:
         return "linked from a library"
     if material.node_tree is None:
         return "no node tree"
-    if not principled_nodes:
+    if not nodes:
         return "no Principled BSDF"
-    animated = _animated_paths(material.node_tree)
-    for node in principled_nodes:
+    for node in nodes:
         if node.distribution not in CONVERTIBLE:
             return f"'{node.name}' uses {node.distribution}"
         for name in UNMODELLED:
@@ -72,8 +77,9 @@ def why_not_convertible(material, principled_nodes):
         if (metallic.is_linked or metallic.default_value > 0.0) and (
                 tint.is_linked or tuple(tint.default_value)[:3] != (1.0, 1.0, 1.0)):
             return f"'{node.name}' tints a metal (F82 edge tint is not modelled)"
-        if any(path.startswith(f'nodes["{node.name}"]') for path in animated):
-            return f"'{node.name}' has animated or driven inputs"
+        reason = animation.why_not_movable(material.node_tree, node, group.INPUT_NAMES)
+        if reason:
+            return reason
     return None
 
 
@@ -91,19 +97,11 @@ def _groups_with_principled(tree):
     return sorted(names)
 
 
-def _animated_paths(tree):
-    data = tree.animation_data
-    if data is None:
-        return []
-    return [d.data_path for d in data.drivers] + [fc.data_path for fc in compat.action_fcurves(data)]
-
-
 def convert(materials, variant="KULLA_CONTY"):
     report = Report()
     tree_group = None
     for material in materials:
-        nodes = [n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"] \
-            if material.node_tree else []
+        nodes = principled_nodes(material)
         reason = why_not_convertible(material, nodes)
         if reason == "no Principled BSDF" and material.node_tree is not None:
             inside = _groups_with_principled(material.node_tree)
@@ -116,9 +114,14 @@ def convert(materials, variant="KULLA_CONTY"):
             continue
         tree_group = tree_group or library.ensure_group(variant)
         for node in nodes:
-            _replace(material.node_tree, node, tree_group, report, material)
+            _replace(material.node_tree, node, tree_group)
+        engine_paths.split(material.node_tree, _is_group_node)
         report.converted.append(material.name)
     return report
+
+
+def _is_group_node(node):
+    return node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and library.is_ours(node.node_tree)
 
 
 def _socket_value(socket):
@@ -131,7 +134,7 @@ def _socket_value(socket):
         return value
 
 
-def _replace(tree, principled, group_tree, report, material):
+def _replace(tree, principled, group_tree):
     node = tree.nodes.new("ShaderNodeGroup")
     node.node_tree = group_tree
     node.location, node.parent = principled.location, principled.parent
@@ -150,30 +153,12 @@ def _replace(tree, principled, group_tree, report, material):
             target.default_value = socket.default_value
         for link in socket.links:
             tree.links.new(link.from_socket, target)
-    state["outputs"] = []
     for link in list(principled.outputs[0].links):
-        target = link.to_node
         tree.links.new(node.outputs["BSDF"], link.to_socket)
-        if target.bl_idname == "ShaderNodeOutputMaterial" and target.target == "ALL":
-            state["outputs"].append(_split_output(tree, node, target))
-        elif target.bl_idname != "ShaderNodeOutputMaterial":
-            report.notes.append(f"{material.name}: '{principled.name}' feeds '{target.name}', "
-                                "so Cycles also renders the EEVEE branch there")
+    animation.move(tree, principled.name, node.name, animation.input_map(principled, node))
     tree.nodes.remove(principled)
     node.name = state["name"]
     node[RESTORE_KEY] = json.dumps(state)
-
-
-def _split_output(tree, node, output):
-    """The output the Principled fed now serves EEVEE; a new one beside it serves Cycles."""
-    output.target = "EEVEE"
-    cycles = tree.nodes.new("ShaderNodeOutputMaterial")
-    cycles.target = "CYCLES"
-    cycles.parent = output.parent
-    cycles.location = (output.location[0], output.location[1] - 160)
-    cycles.label = "Cycles (Compensated PBR)"
-    tree.links.new(node.outputs["Cycles BSDF"], cycles.inputs["Surface"])
-    return {"output": output.name, "added": cycles.name}
 
 
 def restore(materials):
@@ -186,6 +171,7 @@ def restore(materials):
         if tree is None:
             continue
         nodes = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and RESTORE_KEY in n]
+        engine_paths.join(tree)
         for node in nodes:
             _restore_node(tree, node)
         if nodes:
@@ -215,12 +201,13 @@ def _restore_node(tree, node):
                 tree.links.new(out, by_id[to_socket])
     for link in node.outputs["BSDF"].links:
         tree.links.new(principled.outputs[0], link.to_socket)
-    for entry in state["outputs"]:
+    for entry in state.get("outputs", ()):  # 0.1.0 split outputs per node
         added = tree.nodes.get(entry["added"])
         if added is not None:
             tree.nodes.remove(added)
         output = tree.nodes.get(entry["output"])
         if output is not None:
             output.target = "ALL"
+    animation.move(tree, node.name, principled.name, animation.input_map(node, principled))
     tree.nodes.remove(node)
     principled.name = state["name"]

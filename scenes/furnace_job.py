@@ -23,9 +23,7 @@ def measurable(materials):
         if any(convert.RESTORE_KEY in node for node in library.group_nodes(material)):
             chosen.append(material)
             continue
-        nodes = [n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"] \
-            if material.node_tree else []
-        reason = convert.why_not_convertible(material, nodes)
+        reason = convert.why_not_convertible(material, convert.principled_nodes(material))
         if reason:
             skipped.append((material.name, reason))
         else:

@@ -166,3 +166,83 @@ def test_each_scope_converts_exactly_its_materials(addon, convert):
     with bpy.context.temp_override(material=materials["In scene"]):
         bpy.ops.compensated_pbr.restore_materials(scope="ACTIVE")
     assert converted() == []
+
+
+def layered_material(name, roughness=0.5):
+    """Shader-combining graphs as artists build them: a texture-driven Mix of gold and a red
+    dielectric, added to a dim emission through a reroute, inside a frame, mixed again with a
+    grey Principled (nested), with displacement on the output."""
+    import bpy
+    material = bpy.data.materials.new(name)
+    if material.node_tree is None:
+        material.use_nodes = True
+    tree = material.node_tree
+    output = tree.nodes["Material Output"]
+    gold = tree.nodes["Principled BSDF"]
+    gold.name = "Gold"
+    gold.inputs["Base Color"].default_value = (1.0, 0.766, 0.336, 1.0)
+    gold.inputs["Metallic"].default_value = 1.0
+    red, grey = (tree.nodes.new("ShaderNodeBsdfPrincipled") for _ in range(2))
+    red.name, grey.name = "Red", "Grey"
+    red.inputs["Base Color"].default_value = (0.8, 0.05, 0.05, 1.0)
+    grey.inputs["Base Color"].default_value = (0.5, 0.5, 0.5, 1.0)
+    for node in (gold, red, grey):
+        node.inputs["Roughness"].default_value = roughness
+    noise = tree.nodes.new("ShaderNodeTexNoise")
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(noise.outputs["Fac"], mix.inputs["Fac"])
+    tree.links.new(gold.outputs[0], mix.inputs[1])
+    tree.links.new(red.outputs[0], mix.inputs[2])
+    frame = tree.nodes.new("NodeFrame")
+    mix.parent = frame
+    emission = tree.nodes.new("ShaderNodeEmission")
+    emission.inputs["Strength"].default_value = 0.05
+    reroute = tree.nodes.new("NodeReroute")
+    tree.links.new(mix.outputs[0], reroute.inputs[0])
+    add = tree.nodes.new("ShaderNodeAddShader")
+    tree.links.new(reroute.outputs[0], add.inputs[0])
+    tree.links.new(emission.outputs[0], add.inputs[1])
+    outer = tree.nodes.new("ShaderNodeMixShader")
+    outer.inputs["Fac"].default_value = 0.3
+    tree.links.new(add.outputs[0], outer.inputs[1])
+    tree.links.new(grey.outputs[0], outer.inputs[2])
+    tree.links.new(outer.outputs[0], output.inputs["Surface"])
+    displacement = tree.nodes.new("ShaderNodeDisplacement")
+    tree.links.new(noise.outputs["Fac"], displacement.inputs["Height"])
+    tree.links.new(displacement.outputs[0], output.inputs["Displacement"])
+    return material
+
+
+def shader_source(socket):
+    """(node name, output identifier) feeding ``socket``, through reroutes."""
+    link = socket.links[0]
+    while link.from_node.bl_idname == "NodeReroute":
+        link = link.from_node.inputs[0].links[0]
+    return link.from_node, link.from_socket.identifier
+
+
+def test_shader_chains_get_one_path_per_engine_and_restore_exactly(convert):
+    material = layered_material("Layered")
+    tree = material.node_tree
+    before = snapshot(tree)
+    report = convert.convert([material])
+    assert report.converted == ["Layered"] and not report.notes
+    outputs = {n.target: n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"}
+    assert set(outputs) == {"EEVEE", "CYCLES"}
+    for target, socket_name in (("EEVEE", "BSDF"), ("CYCLES", "Cycles BSDF")):
+        outer, _ = shader_source(outputs[target].inputs["Surface"])
+        assert outer.bl_idname == "ShaderNodeMixShader" and outer.inputs["Fac"].default_value == pytest.approx(0.3)
+        grey, socket = shader_source(outer.inputs[2])
+        assert grey.name == "Grey" and next(s for s in grey.outputs if s.identifier == socket).name == socket_name
+        add, _ = shader_source(outer.inputs[1])
+        assert add.bl_idname == "ShaderNodeAddShader"
+        assert shader_source(add.inputs[1])[0].bl_idname == "ShaderNodeEmission"  # shared
+        mix, _ = shader_source(add.inputs[0])
+        assert mix.inputs["Fac"].links[0].from_node.bl_idname == "ShaderNodeTexNoise"  # the texture kept
+        assert mix.parent is not None and mix.parent.bl_idname == "NodeFrame"
+        for index, name in ((1, "Gold"), (2, "Red")):
+            node, socket = shader_source(mix.inputs[index])
+            assert node.name == name and next(s for s in node.outputs if s.identifier == socket).name == socket_name
+        assert outputs[target].inputs["Displacement"].links[0].from_node.bl_idname == "ShaderNodeDisplacement"
+    convert.restore([material])
+    assert snapshot(tree) == before and "cpbr_engine_paths" not in tree

@@ -124,22 +124,70 @@ def test_several_principled_in_frames_with_reroutes_round_trip(convert):
     assert report.converted == ["Busy"]
     assert tree.nodes["Principled BSDF"].parent == frame
     assert tree.nodes["Principled BSDF.001"].inputs["Base Color"].links[0].from_node == reroute
-    assert any("feeds 'Mix Shader'" in note for note in report.notes)
+    cycles = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target == "CYCLES")
+    mix_copy = cycles.inputs["Surface"].links[0].from_node  # Cycles reads a copy of the Mix...
+    assert mix_copy.bl_idname == "ShaderNodeMixShader" and mix_copy != mix
+    assert {link.from_socket.name for s in mix_copy.inputs[1:] for link in s.links} == {"Cycles BSDF"}
     convert.restore([material])
     assert snapshot(tree) == before
 
 
-@pytest.mark.parametrize("animation", ["driver", "keyframe"])
-def test_animated_inputs_are_skipped_with_a_report(convert, animation):
+def input_paths(tree):
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    data = tree.animation_data
+    curves = [c for action, slot in compat.animation_actions(data) for c in compat.action_fcurves(action, slot)]
+    return sorted(c.data_path for c in curves + list(data.drivers))
+
+
+@pytest.mark.parametrize("where", ["action", "nla"])
+def test_keyframes_and_drivers_follow_the_inputs_and_come_back(convert, where):
     material = textured_material("Animated")
-    socket = material.node_tree.nodes["Principled BSDF"].inputs["Coat Weight"]
-    if animation == "driver":
-        socket.driver_add("default_value").driver.expression = "0.5"
-    else:
-        socket.keyframe_insert("default_value", frame=1)
+    bpy.ops.mesh.primitive_cube_add()  # in the scene, so that its animation is evaluated
+    bpy.context.active_object.data.materials.append(material)
+    tree = material.node_tree
+    principled = tree.nodes["Principled BSDF"]
+    coat = principled.inputs["Coat Weight"]
+    coat.default_value = 0.1
+    coat.keyframe_insert("default_value", frame=1)
+    coat.default_value = 0.9
+    coat.keyframe_insert("default_value", frame=10)
+    driver = principled.inputs["IOR"].driver_add("default_value").driver
+    driver.expression = "1.25 + frame / 100"
+    if where == "nla":  # the keyframes pushed down into an NLA strip
+        data = tree.animation_data
+        track = data.nla_tracks.new()
+        track.strips.new("coat", 1, data.action)
+        data.action = None
+    bpy.context.scene.frame_set(2)
+    bpy.context.scene.frame_set(1)  # animated values as frame 1 has them, for the snapshot
+    before, paths = snapshot(tree), input_paths(tree)
+    report = convert.convert([material])
+    assert report.converted == ["Animated"]
+    node = tree.nodes["Principled BSDF"]
+    assert node.bl_idname == "ShaderNodeGroup"
+    index = {name: i for i, name in enumerate(s.name for s in node.inputs)}
+    assert input_paths(tree) == sorted(f'nodes["Principled BSDF"].inputs[{index[name]}].default_value'
+                                       for name in ("Coat Weight", "IOR"))
+    for frame, coat_value in ((10, 0.9), (1, 0.1)):
+        bpy.context.scene.frame_set(frame)
+        assert node.inputs["Coat Weight"].default_value == pytest.approx(coat_value)
+        assert node.inputs["IOR"].default_value == pytest.approx(1.25 + frame / 100)
+    convert.restore([material])
+    assert input_paths(tree) == paths
+    bpy.context.scene.frame_set(2)
+    bpy.context.scene.frame_set(1)
+    assert snapshot(tree) == before
+
+
+def test_animation_the_group_cannot_take_is_refused(convert):
+    material = textured_material("Animated subsurface")
+    socket = material.node_tree.nodes["Principled BSDF"].inputs["Subsurface Weight"]
+    socket.keyframe_insert("default_value", frame=1)
     before = snapshot(material.node_tree)
     report = convert.convert([material])
-    assert report.skipped == [("Animated", "'Principled BSDF' has animated or driven inputs")]
+    index = list(material.node_tree.nodes["Principled BSDF"].inputs).index(socket)
+    assert report.skipped == [("Animated subsurface", f"'Principled BSDF' animates inputs[{index}].default_value, "
+                                                      "which Compensated PBR lacks")]
     assert snapshot(material.node_tree) == before
 
 
