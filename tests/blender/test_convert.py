@@ -168,10 +168,11 @@ def test_each_scope_converts_exactly_its_materials(addon, convert):
     assert converted() == []
 
 
-def layered_material(name, roughness=0.5):
+def layered_material(name, roughness=0.5, displacement=True):
     """Shader-combining graphs as artists build them: a texture-driven Mix of gold and a red
     dielectric, added to a dim emission through a reroute, inside a frame, mixed again with a
-    grey Principled (nested), with displacement on the output."""
+    grey Principled (nested), with displacement on the output (optional: EEVEE 4.2 bumps
+    differently from Cycles, which is not what a render of the material should measure)."""
     import bpy
     material = bpy.data.materials.new(name)
     if material.node_tree is None:
@@ -207,9 +208,10 @@ def layered_material(name, roughness=0.5):
     tree.links.new(add.outputs[0], outer.inputs[1])
     tree.links.new(grey.outputs[0], outer.inputs[2])
     tree.links.new(outer.outputs[0], output.inputs["Surface"])
-    displacement = tree.nodes.new("ShaderNodeDisplacement")
-    tree.links.new(noise.outputs["Fac"], displacement.inputs["Height"])
-    tree.links.new(displacement.outputs[0], output.inputs["Displacement"])
+    if displacement:
+        bump = tree.nodes.new("ShaderNodeDisplacement")
+        tree.links.new(noise.outputs["Fac"], bump.inputs["Height"])
+        tree.links.new(bump.outputs[0], output.inputs["Displacement"])
     return material
 
 

@@ -1,0 +1,162 @@
+"""Property-based: random material graphs (Principled BSDFs with random values and links,
+Mix and Add Shader chains, reroutes, frames, keyframes) convert and restore as the identity,
+and the converted graph's Cycles path is the original graph.
+
+CI draws ``GRAPH_EXAMPLES`` graphs (default 200); the bench draws thousands. A graph that ever
+failed is kept below as a regular test.
+"""
+
+import importlib
+import json
+import os
+
+import bpy
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from conftest import ADDON
+from test_convert import snapshot
+from test_robustness import input_paths
+
+EXAMPLES = int(os.environ.get("GRAPH_EXAMPLES", "200"))
+MODELLED = ("Base Color", "Metallic", "Roughness", "IOR", "Alpha", "Specular IOR Level",
+            "Specular Tint", "Coat Weight", "Coat Roughness", "Coat IOR", "Coat Tint",
+            "Emission Color", "Emission Strength")
+COLOURS = {"Base Color", "Specular Tint", "Coat Tint", "Emission Color"}
+SHADED = MODELLED + ("Normal", "Coat Normal")  # what a Principled's Cycles render reads here
+
+unit = st.floats(0.0, 1.0, allow_nan=False, width=32)
+principled = st.fixed_dictionaries({
+    "values": st.dictionaries(st.sampled_from(MODELLED), unit, max_size=6),
+    "linked": st.lists(st.sampled_from(MODELLED), max_size=3, unique=True),
+    "distribution": st.sampled_from(["GGX", "MULTI_GGX"]),
+    "keyframed": st.one_of(st.none(), st.sampled_from(MODELLED)),
+    "framed": st.booleans(),
+})
+shader_tree = st.recursive(
+    principled.map(lambda p: ("principled", p)),
+    lambda children: st.one_of(
+        st.tuples(st.just("mix"), st.one_of(unit, st.just("linked")), children, children),
+        st.tuples(st.just("add"), children, children),
+        st.tuples(st.just("reroute"), children)),
+    max_leaves=4)
+
+
+def build(material, spec):
+    """Build ``spec`` (a shader_tree draw) into ``material`` and feed its output."""
+    tree = material.node_tree
+    tree.nodes.clear()
+    output = tree.nodes.new("ShaderNodeOutputMaterial")
+    frame = tree.nodes.new("NodeFrame")
+
+    def make(spec):
+        kind = spec[0]
+        if kind == "principled":
+            p = spec[1]
+            node = tree.nodes.new("ShaderNodeBsdfPrincipled")
+            node.distribution = p["distribution"]
+            for name, value in p["values"].items():
+                node.inputs[name].default_value = (value, value * 0.5, 1.0 - value, 1.0) \
+                    if name in COLOURS else value
+            tinted = "Specular Tint" in p["values"] or "Specular Tint" in p["linked"]
+            if tinted:  # a tinted metal is not modelled (F82): keep tinted ones dielectric
+                node.inputs["Metallic"].default_value = 0.0
+            for name in p["linked"]:
+                if tinted and name == "Metallic":
+                    continue
+                source = tree.nodes.new("ShaderNodeRGB" if name in COLOURS else "ShaderNodeValue")
+                tree.links.new(source.outputs[0], node.inputs[name])
+            if p["keyframed"]:
+                socket = node.inputs[p["keyframed"]]
+                if not socket.is_linked:
+                    socket.keyframe_insert("default_value", frame=1)
+            if p["framed"]:
+                node.parent = frame
+            return node.outputs[0]
+        if kind == "reroute":
+            node = tree.nodes.new("NodeReroute")
+            tree.links.new(make(spec[1]), node.inputs[0])
+            return node.outputs[0]
+        if kind == "add":
+            node = tree.nodes.new("ShaderNodeAddShader")
+            tree.links.new(make(spec[1]), node.inputs[0])
+            tree.links.new(make(spec[2]), node.inputs[1])
+            return node.outputs[0]
+        node = tree.nodes.new("ShaderNodeMixShader")
+        fac = spec[1]
+        if fac == "linked":
+            texture = tree.nodes.new("ShaderNodeTexNoise")
+            tree.links.new(texture.outputs["Fac"], node.inputs["Fac"])
+        else:
+            node.inputs["Fac"].default_value = fac
+        tree.links.new(make(spec[2]), node.inputs[1])
+        tree.links.new(make(spec[3]), node.inputs[2])
+        return node.outputs[0]
+    tree.links.new(make(spec), output.inputs["Surface"])
+
+
+def expression(socket, principled_of):
+    """What feeds ``socket``, as a nested tuple: node types, settings that shade, values and
+    what feeds each input, through reroutes. ``principled_of(node, socket)`` names the
+    Principled BSDF a Compensated PBR node stands for on that output, or None."""
+    if not socket.is_linked:
+        value = getattr(socket, "default_value", None)
+        return ("value", tuple(round(v, 5) for v in value) if hasattr(value, "__len__") else
+                (round(value, 5) if isinstance(value, float) else value))
+    link = socket.links[0]
+    node = link.from_node
+    if node.bl_idname == "NodeReroute":
+        return expression(node.inputs[0], principled_of)
+    stands_for = principled_of(node, link.from_socket)
+    if stands_for is not None:
+        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of)) for name in stands_for)
+    if node.bl_idname == "ShaderNodeBsdfPrincipled":
+        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of)) for name in SHADED)
+    return (node.bl_idname, link.from_socket.identifier) + tuple(
+        expression(s, principled_of) for s in node.inputs if s.enabled)
+
+
+def cycles_surface(tree):
+    outputs = {n.target: n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"}
+    return (outputs.get("CYCLES") or outputs["ALL"]).inputs["Surface"]
+
+
+@pytest.fixture(scope="module")
+def convert(addon):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    return importlib.import_module(ADDON + ".nodes.convert")
+
+
+def check(convert, spec):
+    material = bpy.data.materials.new("Random graph")
+    if material.node_tree is None:
+        material.use_nodes = True
+    try:
+        build(material, spec)
+        tree = material.node_tree
+        before, paths = snapshot(tree), input_paths(tree) if tree.animation_data else []
+        original = expression(cycles_surface(tree), lambda node, socket: None)
+        report = convert.convert([material])
+        assert report.converted == ["Random graph"], report.summary("Converted")
+
+        def group_stands_for(node, socket):
+            if node.bl_idname == "ShaderNodeGroup" and convert.RESTORE_KEY in node:
+                assert socket.name == "Cycles BSDF", "Cycles reads the EEVEE network"
+                state = json.loads(node[convert.RESTORE_KEY])
+                assert state["name"] == node.name
+                return SHADED
+            return None
+        assert expression(cycles_surface(tree), group_stands_for) == original
+        convert.restore([material])
+        assert snapshot(tree) == before
+        assert (input_paths(tree) if tree.animation_data else []) == paths
+    finally:
+        bpy.data.materials.remove(material)
+
+
+@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow],
+          database=None)
+@given(shader_tree)
+def test_random_graphs_convert_restore_and_keep_cycles(convert, spec):
+    check(convert, spec)
