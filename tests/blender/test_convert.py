@@ -248,3 +248,31 @@ def test_shader_chains_get_one_path_per_engine_and_restore_exactly(convert):
         assert outputs[target].inputs["Displacement"].links[0].from_node.bl_idname == "ShaderNodeDisplacement"
     convert.restore([material])
     assert snapshot(tree) == before and "cpbr_engine_paths" not in tree
+
+
+def test_a_shader_group_between_principled_and_output_is_copied_for_cycles(convert):
+    import bpy
+    layer = bpy.data.node_groups.new("Two layers", "ShaderNodeTree")
+    for name in ("Under", "Over"):
+        layer.interface.new_socket(name, in_out="INPUT", socket_type="NodeSocketShader")
+    layer.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
+    inside = layer.nodes.new("NodeGroupInput"), layer.nodes.new("ShaderNodeMixShader"), layer.nodes.new("NodeGroupOutput")
+    layer.links.new(inside[0].outputs["Under"], inside[1].inputs[1])
+    layer.links.new(inside[0].outputs["Over"], inside[1].inputs[2])
+    layer.links.new(inside[1].outputs[0], inside[2].inputs["Shader"])
+    material = layered_material("Grouped layers")
+    tree = material.node_tree
+    group = tree.nodes.new("ShaderNodeGroup")
+    group.node_tree = layer
+    tree.links.new(tree.nodes["Gold"].outputs[0], group.inputs["Under"])
+    tree.links.new(tree.nodes["Red"].outputs[0], group.inputs["Over"])
+    tree.links.new(group.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    before = snapshot(tree)
+    assert convert.convert([material]).converted == ["Grouped layers"]
+    cycles = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target == "CYCLES")
+    copy = cycles.inputs["Surface"].links[0].from_node
+    assert copy.bl_idname == "ShaderNodeGroup" and copy.node_tree == layer and copy != group
+    assert [l.from_socket.name for s in copy.inputs for l in s.links] == ["Cycles BSDF", "Cycles BSDF"]
+    assert [l.from_socket.name for s in group.inputs for l in s.links] == ["BSDF", "BSDF"]
+    convert.restore([material])
+    assert snapshot(tree) == before
