@@ -248,7 +248,6 @@ def layered(addon):
     """Shader-combining materials (test_convert.layered_material, and the 50/50 gold and red
     dielectric Mix that once moved Cycles' render) rendered before and after conversion, in
     the same scene, so Cycles draws the same samples both times."""
-    import bpy
     from test_convert import layered_material
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     measure = importlib.import_module(ADDON + ".scenes.measure")
