@@ -76,6 +76,35 @@ def header(data):
             for name, (kind, value) in attributes.items() if kind == "string"}
 
 
+# scanlines per chunk of each compression (OpenEXR file layout): NONE, RLE, ZIPS, ZIP, PIZ,
+# PXR24, B44, B44A, DWAA, DWAB
+_LINES_PER_CHUNK = {0: 1, 1: 1, 2: 1, 3: 16, 4: 32, 5: 16, 6: 32, 7: 32, 8: 32, 9: 256}
+
+
+def check_complete(data):
+    """Raise EXRFormatError unless every pixel chunk of single-part scanline EXR ``data`` lies
+    inside it: Blender 5.0 crashes reading the size of an image it failed to load from a
+    truncated file, so nothing truncated is handed to it."""
+    try:
+        pos, multipart = _check_magic(data)
+        attributes, pos = _header(memoryview(data), pos)
+        if multipart:
+            raise EXRFormatError("only single-part EXR files are tables")
+        lines = _LINES_PER_CHUNK.get(attributes["compression"][1][0])
+        if lines is None:
+            raise EXRFormatError(f"unknown compression {attributes['compression'][1][0]}")
+        _, y0, _, y1 = struct.unpack("<iiii", attributes["dataWindow"][1])
+        chunks = (y1 - y0 + lines) // lines
+        for index, offset in enumerate(struct.unpack_from(f"<{chunks}Q", data, pos)):
+            (size,) = struct.unpack_from("<i", data, offset + 4)
+            if offset + 8 + size > len(data):
+                raise EXRFormatError(f"truncated (pixel chunk {index} of {chunks} ends past the file)")
+    except (struct.error, IndexError, KeyError, ValueError) as exc:
+        if isinstance(exc, EXRFormatError):
+            raise
+        raise EXRFormatError(f"truncated or damaged ({exc})") from None
+
+
 def read_uncompressed(data):
     """{channel name: H x W array, top row first} of an uncompressed scanline EXR, single-
     or multi-part (``data``: bytes); half channels come back as float16, float as float32."""

@@ -30,6 +30,7 @@ def _decode(path, data):
     Blender: LUTError naming the file and the problem when it is not a valid table."""
     try:
         header = exr.header(data)
+        exr.check_complete(data)
     except exr.EXRFormatError as exc:
         raise luts.LUTError(path, str(exc)) from None
     image = bpy.data.images.load(path, check_existing=False)
@@ -139,7 +140,8 @@ def cached_problem(image):
     if image is None:
         return problem(None)
     packed = image.packed_file
-    key = (image.name, packed.size if packed else None, image.get("cpbr_sha256"), image.size[:])
+    # not image.size: reading it after Blender failed to decode a truncated file crashes 5.0
+    key = (image.name, packed.size if packed else None, image.get("cpbr_sha256"))
     if key not in _problems:
         _problems[key] = problem(image)
     return _problems[key]

@@ -612,3 +612,16 @@ def test_dielectric_compensation_on_a_constant_table(ior):
     expected = kulla_conty(single, F_avg, 0.1, 0.5)
     ours = shading.dielectric_albedo(table, ior, np.array(0.5), np.array(0.5), tint, 0.5)
     assert ours == pytest.approx(expected, rel=1e-6)
+
+
+def test_complete_files_are_told_from_truncated_ones():
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        data = f.read()
+    exr.check_complete(data)  # 1024 lines, ZIP: 64 chunks of 16, all inside
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 63 of 64 ends past the file\)$"):
+        exr.check_complete(data[:-1])
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 7 of 64 ends past the file\)$"):
+        exr.check_complete(data[:5000])
+    offsets = data.index(b"\0", data.index(b"cpbr_z_slices")) + 1  # inside the last attribute
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged \("):
+        exr.check_complete(data[:offsets + 100])  # the header or its offset table cut short
