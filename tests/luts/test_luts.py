@@ -625,3 +625,15 @@ def test_complete_files_are_told_from_truncated_ones():
     offsets = data.index(b"\0", data.index(b"cpbr_z_slices")) + 1  # inside the last attribute
     with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged \("):
         exr.check_complete(data[:offsets + 100])  # the header or its offset table cut short
+
+
+def test_completeness_check_refuses_what_is_no_table(tmp_path):
+    plane = np.zeros((3, 4), np.float32)
+    with pytest.raises(exr.EXRFormatError, match="^only single-part EXR files are tables$"):
+        exr.check_complete(bytes(uncompressed(tmp_path, {"X": plane}, parts=2)))
+    with open(luts.SHIPPED_PATH, "rb") as f:
+        data = bytearray(f.read())
+    at = data.index(b"compression\0compression\0") + len("compression\0compression\0") + 4
+    data[at] = 10  # a compression OpenEXR does not have
+    with pytest.raises(exr.EXRFormatError, match="^unknown compression 10$"):
+        exr.check_complete(bytes(data))
