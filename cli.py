@@ -175,7 +175,7 @@ def _check(args):
 
 
 def _furnace(args):
-    from .scenes import furnace_job, operators
+    from .scenes import furnace_job, operators, report
     materials, skipped = None, []
     if args.materials == "file":
         materials, skipped = furnace_job.measurable(
@@ -206,18 +206,14 @@ def _furnace(args):
     if not judged:
         raise UsageError("--fail-above: nothing to judge; coloured materials are judged against "
                          "Cycles' render, so render both engines (--engine BOTH)")
-    failed = sorted((row for row in judged if _error(row) > args.fail_above / 100),
-                    key=_error, reverse=True)
+    failed = sorted((row for row in judged if report.row_error(row) > args.fail_above / 100),
+                    key=report.row_error, reverse=True)
     for row in failed[:10]:
         print(f"FAIL {row['material']} ({row['engine']}, roughness {row['roughness']}, "
-              f"{row['band']}): {_error(row):.2%} > {args.fail_above}%")
+              f"{row['band']}): {report.row_error(row):.2%} > {args.fail_above}%")
     print(f"{len(failed)} of {len(judged)} Compensated PBR readings above {args.fail_above}%")
     result["failed"] = failed
     return (CHECK_FAILED if failed else SUCCESS), result
-
-
-def _error(row):
-    return max(abs(row[f"error_{ch}"]) for ch in "RGB")
 
 
 def _worst(rows, engines):

@@ -115,13 +115,9 @@ def convert(materials, variant="KULLA_CONTY"):
         tree_group = tree_group or library.ensure_group(variant)
         for node in nodes:
             _replace(material.node_tree, node, tree_group)
-        engine_paths.split(material.node_tree, _is_group_node)
+        engine_paths.split(material.node_tree, library.is_group_node)
         report.converted.append(material.name)
     return report
-
-
-def _is_group_node(node):
-    return node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and library.is_ours(node.node_tree)
 
 
 def _socket_value(socket):

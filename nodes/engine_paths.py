@@ -69,7 +69,7 @@ def join(tree):
             tree.links.new(socket, output.inputs["Surface"])
 
 
-def _chain(node, is_group_node, seen=None):
+def _chain(node, is_group_node):
     """Names of the nodes between group nodes and ``node`` (``node`` included) along shader
     links, in an order where each comes after what feeds it; None when no group node is
     upstream."""

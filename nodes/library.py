@@ -41,13 +41,15 @@ def is_ours(tree):
     return "cpbr_version" in tree and tree.library is None
 
 
+def is_group_node(node):
+    """Whether ``node`` is a Compensated PBR group node."""
+    return node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and is_ours(node.node_tree)
+
+
 def group_nodes(material):
     """The Compensated PBR group nodes in ``material``'s node tree."""
     tree = material.node_tree
-    if tree is None:
-        return []
-    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree is not None
-            and is_ours(n.node_tree)]
+    return [n for n in tree.nodes if is_group_node(n)] if tree is not None else []
 
 
 def is_edited(tree):

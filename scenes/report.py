@@ -52,12 +52,16 @@ def write_json(path, data, meta, key="spheres"):
     atomic_write(path, json.dumps({"meta": meta, key: data}, indent=1))
 
 
+def row_error(row):
+    """A readout row's largest |error| over its channels."""
+    return max(abs(row[f"error_{ch}"]) for ch in "RGB")
+
+
 def worst_errors(rows, engine="EEVEE"):
     """{(material, mode): max |error| over roughness, bands and channels} for ``engine``."""
     worst = {}
     for row in rows:
         if row["engine"] == engine and row["error_R"] is not None:
             key = (row["material"], row["mode"])
-            error = max(abs(row[f"error_{ch}"]) for ch in "RGB")
-            worst[key] = max(worst.get(key, 0.0), error)
+            worst[key] = max(worst.get(key, 0.0), row_error(row))
     return worst
