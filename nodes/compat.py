@@ -70,3 +70,18 @@ def animation_actions(animation_data):
     pairs += [(strip.action, getattr(strip, "action_slot", None))
               for track in animation_data.nla_tracks for strip in track.strips]
     return [(action, slot) for action, slot in pairs if action is not None]
+
+
+def copy_actions(animation_data):
+    """Give a copied ID its own actions (active and NLA strips', keeping their slots on 4.4+),
+    so that re-pointing its curves leaves the original's animation as it was."""
+    if animation_data is None:
+        return
+    holders = [animation_data] + [strip for track in animation_data.nla_tracks for strip in track.strips]
+    for holder in holders:
+        if holder.action is None:
+            continue
+        slot = getattr(holder, "action_slot", None)
+        holder.action = holder.action.copy()
+        if slot is not None:
+            holder.action_slot = next(s for s in holder.action.slots if s.identifier == slot.identifier)

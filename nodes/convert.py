@@ -10,7 +10,7 @@ import json
 
 import bpy
 
-from . import animation, engine_paths, group, library
+from . import animation, engine_paths, group, library, user_groups
 
 RESTORE_KEY = "cpbr_restore"
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
@@ -18,6 +18,7 @@ CONVERTIBLE = {"GGX", "MULTI_GGX"}
 # value or a link) is left as it is.
 UNMODELLED = ("Subsurface Weight", "Transmission Weight", "Sheen Weight", "Anisotropic",
               "Thin Film Thickness", "Diffuse Roughness")
+NOTHING_TO_CONVERT = "no Principled BSDF"
 NODE_SETTINGS = ("name", "label", "width", "hide", "mute", "distribution", "subsurface_method")
 
 
@@ -53,70 +54,77 @@ def materials_in_scope(context, scope):
     return seen
 
 
-def principled_nodes(material):
-    tree = material.node_tree
-    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"] if tree else []
+def principled_nodes(tree):
+    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"]
 
 
-def why_not_convertible(material, nodes):
+def holds_principled(tree):
+    return bool(principled_nodes(tree)) or any(map(holds_principled, user_groups.used_groups(tree)))
+
+
+def holds_converted(tree):
+    return engine_paths.PATHS_KEY in tree or any(RESTORE_KEY in n for n in tree.nodes) or \
+        any(map(holds_converted, user_groups.used_groups(tree)))
+
+
+def why_not_convertible(material):
+    """Why ``material`` (its own Principled BSDFs and those in the groups it uses) cannot be
+    converted, NOTHING_TO_CONVERT when it holds no Principled, or None."""
     if material.library is not None:
         return "linked from a library"
     if material.node_tree is None:
         return "no node tree"
-    if not nodes:
-        return "no Principled BSDF"
-    for node in nodes:
-        if node.distribution not in CONVERTIBLE:
-            return f"'{node.name}' uses {node.distribution}"
-        for name in UNMODELLED:
-            socket = node.inputs.get(name)
-            if socket is not None and (socket.is_linked or socket.default_value != 0.0):
-                return f"'{node.name}' uses {name}"
-        tint = node.inputs["Specular Tint"]
-        metallic = node.inputs["Metallic"]
-        if (metallic.is_linked or metallic.default_value > 0.0) and (
-                tint.is_linked or tuple(tint.default_value)[:3] != (1.0, 1.0, 1.0)):
-            return f"'{node.name}' tints a metal (F82 edge tint is not modelled)"
-        reason = animation.why_not_movable(material.node_tree, node, group.INPUT_NAMES)
-        if reason:
-            return reason
+    trees = [material.node_tree] + user_groups.reachable(material.node_tree)
+    if not any(principled_nodes(tree) for tree in trees):
+        return NOTHING_TO_CONVERT
+    for tree in trees:
+        where = "" if tree == material.node_tree else f"in group '{tree.name}': "
+        if tree.library is not None and principled_nodes(tree):
+            return f"group '{tree.name}' is linked from a library"
+        for node in principled_nodes(tree):
+            reason = _why_not_node(tree, node)
+            if reason:
+                return where + reason
     return None
 
 
-def _groups_with_principled(tree):
-    names, seen = [], set()
-    stack = [n.node_tree for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree]
-    while stack:
-        group = stack.pop()
-        if group.name in seen or "cpbr_version" in group:
-            continue
-        seen.add(group.name)
-        if any(n.bl_idname == "ShaderNodeBsdfPrincipled" for n in group.nodes):
-            names.append(group.name)
-        stack += [n.node_tree for n in group.nodes if n.bl_idname == "ShaderNodeGroup" and n.node_tree]
-    return sorted(names)
+def _why_not_node(tree, node):
+    if node.distribution not in CONVERTIBLE:
+        return f"'{node.name}' uses {node.distribution}"
+    for name in UNMODELLED:
+        socket = node.inputs.get(name)
+        if socket is not None and (socket.is_linked or socket.default_value != 0.0):
+            return f"'{node.name}' uses {name}"
+    tint = node.inputs["Specular Tint"]
+    metallic = node.inputs["Metallic"]
+    if (metallic.is_linked or metallic.default_value > 0.0) and (
+            tint.is_linked or tuple(tint.default_value)[:3] != (1.0, 1.0, 1.0)):
+        return f"'{node.name}' tints a metal (F82 edge tint is not modelled)"
+    return animation.why_not_movable(tree, node, group.INPUT_NAMES)
 
 
 def convert(materials, variant="KULLA_CONTY"):
     report = Report()
-    tree_group = None
+    ready = []
     for material in materials:
-        nodes = principled_nodes(material)
-        reason = why_not_convertible(material, nodes)
-        if reason == "no Principled BSDF" and material.node_tree is not None:
-            inside = _groups_with_principled(material.node_tree)
-            if inside:
-                report.skip(material, "Principled BSDF inside node group " +
-                            ", ".join(f"'{name}'" for name in inside) + " (not converted)")
-            continue
-        if reason:
+        reason = why_not_convertible(material)
+        if reason not in (None, NOTHING_TO_CONVERT):
             report.skip(material, reason)
-            continue
-        tree_group = tree_group or library.ensure_group(variant)
-        for node in nodes:
-            _replace(material.node_tree, node, tree_group)
-        engine_paths.split(material.node_tree, library.is_group_node)
+        elif reason is None:
+            ready.append(material)
+    if not ready:
+        return report
+    compensated = library.ensure_group(variant)
+
+    def change(tree):
+        for node in principled_nodes(tree):
+            _replace(tree, node, compensated)
+        engine_paths.split(tree)
+    plan = user_groups.Plan(ready, holds_principled, change, "convert")
+    for material in ready:
+        plan.take(material.node_tree)
         report.converted.append(material.name)
+    report.notes += plan.notes()
     return report
 
 
@@ -159,19 +167,23 @@ def _replace(tree, principled, group_tree):
 
 def restore(materials):
     report = Report()
+    ready = []
     for material in materials:
-        tree = material.node_tree
         if material.library is not None:
             report.skip(material, "linked from a library")
-            continue
-        if tree is None:
-            continue
-        nodes = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and RESTORE_KEY in n]
+        elif material.node_tree is not None and holds_converted(material.node_tree):
+            ready.append(material)
+
+    def change(tree):
         engine_paths.join(tree)
-        for node in nodes:
+        for node in [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and RESTORE_KEY in n]:
             _restore_node(tree, node)
-        if nodes:
-            report.restored.append(material.name)
+    plan = user_groups.Plan(ready, holds_converted, change, "restore")
+    for material in ready:
+        plan.take(material.node_tree)
+        report.restored.append(material.name)
+    plan.finish()
+    report.notes += plan.notes()
     return report
 
 

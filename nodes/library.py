@@ -13,8 +13,9 @@ import bpy
 from . import group, lut_image
 
 
-def fingerprint(tree):
-    """A digest of what the group computes: nodes, their settings and values, links."""
+def fingerprint(tree, animated=()):
+    """A digest of what the group computes: nodes, their settings and values (but those of the
+    sockets whose paths are in ``animated``), links."""
     nodes = []
     for node in sorted(tree.nodes, key=lambda n: n.name):
         settings = {key: str(getattr(node, key)) for key in
@@ -22,7 +23,8 @@ def fingerprint(tree):
                      "interpolation", "extension") if hasattr(node, key)}
         if getattr(node, "image", None) is not None:
             settings["image"] = node.image.name
-        values = [_value(s) for s in node.inputs if not s.is_linked and hasattr(s, "default_value")]
+        values = [_value(s) for s in node.inputs if not s.is_linked and hasattr(s, "default_value")
+                  and (not animated or s.path_from_id() not in animated)]
         nodes.append([node.bl_idname, node.name, settings, values])
     links = sorted([link.from_node.name, link.from_socket.identifier,
                     link.to_node.name, link.to_socket.identifier] for link in tree.links)

@@ -5,7 +5,7 @@ import os
 
 import bpy
 
-from ..nodes import convert, library
+from ..nodes import convert, library, user_groups
 from . import furnace, measure, picture, readout, report
 
 SCENE_NAME = "Compensated PBR Furnace"
@@ -20,10 +20,15 @@ def measurable(materials):
     converted ones, and ones the converter would convert."""
     chosen, skipped = [], []
     for material in materials:
+        groups = user_groups.used_groups(material.node_tree) if material.node_tree else []
+        if any(convert.holds_principled(g) or convert.holds_converted(g) for g in groups):
+            skipped.append((material.name, "its Principled BSDF is inside a node group: the furnace "
+                                           "sweeps the roughness of a material's own Principled"))
+            continue
         if any(convert.RESTORE_KEY in node for node in library.group_nodes(material)):
             chosen.append(material)
             continue
-        reason = convert.why_not_convertible(material, convert.principled_nodes(material))
+        reason = convert.why_not_convertible(material)
         if reason:
             skipped.append((material.name, reason))
         else:

@@ -1,6 +1,7 @@
 """Property-based: random material graphs (Principled BSDFs with random values and links,
-Mix and Add Shader chains, reroutes, frames, keyframes) convert and restore as the identity,
-and the converted graph's Cycles path is the original graph.
+Mix and Add Shader chains, reroutes, frames, keyframes, node groups nested and with shader
+inputs passed through) convert and restore as the identity, and the converted graph's Cycles
+path is the original graph.
 
 CI draws ``GRAPH_EXAMPLES`` graphs (default 200); the bench draws thousands. A graph that ever
 failed is kept below as a regular test.
@@ -39,7 +40,8 @@ shader_tree = st.recursive(
     lambda children: st.one_of(
         st.tuples(st.just("mix"), st.one_of(unit, st.just("linked")), children, children),
         st.tuples(st.just("add"), children, children),
-        st.tuples(st.just("reroute"), children)),
+        st.tuples(st.just("reroute"), children),
+        st.tuples(st.just("group"), children, st.one_of(st.none(), children))),
     max_leaves=4)
 
 
@@ -48,57 +50,86 @@ def build(material, spec):
     tree = material.node_tree
     tree.nodes.clear()
     output = tree.nodes.new("ShaderNodeOutputMaterial")
-    frame = tree.nodes.new("NodeFrame")
+    tree.links.new(make(tree, spec), output.inputs["Surface"])
 
-    def make(spec):
-        kind = spec[0]
-        if kind == "principled":
-            p = spec[1]
-            node = tree.nodes.new("ShaderNodeBsdfPrincipled")
-            node.distribution = p["distribution"]
-            for name, value in p["values"].items():
-                node.inputs[name].default_value = (value, value * 0.5, 1.0 - value, 1.0) \
-                    if name in COLOURS else value
-            tinted = "Specular Tint" in p["values"] or "Specular Tint" in p["linked"]
-            if tinted:  # a tinted metal is not modelled (F82): keep tinted ones dielectric
-                node.inputs["Metallic"].default_value = 0.0
-            for name in p["linked"]:
-                if tinted and name == "Metallic":
-                    continue
-                source = tree.nodes.new("ShaderNodeRGB" if name in COLOURS else "ShaderNodeValue")
-                tree.links.new(source.outputs[0], node.inputs[name])
-            if p["keyframed"]:
-                socket = node.inputs[p["keyframed"]]
-                if not socket.is_linked:
-                    socket.keyframe_insert("default_value", frame=1)
-            if p["framed"]:
-                node.parent = frame
-            return node.outputs[0]
-        if kind == "reroute":
-            node = tree.nodes.new("NodeReroute")
-            tree.links.new(make(spec[1]), node.inputs[0])
-            return node.outputs[0]
-        if kind == "add":
-            node = tree.nodes.new("ShaderNodeAddShader")
-            tree.links.new(make(spec[1]), node.inputs[0])
-            tree.links.new(make(spec[2]), node.inputs[1])
-            return node.outputs[0]
-        node = tree.nodes.new("ShaderNodeMixShader")
-        fac = spec[1]
-        if fac == "linked":
-            texture = tree.nodes.new("ShaderNodeTexNoise")
-            tree.links.new(texture.outputs["Fac"], node.inputs["Fac"])
-        else:
-            node.inputs["Fac"].default_value = fac
-        tree.links.new(make(spec[2]), node.inputs[1])
-        tree.links.new(make(spec[3]), node.inputs[2])
+
+def make(tree, spec):
+    """The output socket of ``spec`` built into ``tree``."""
+    kind = spec[0]
+    if kind == "principled":
+        return make_principled(tree, spec[1])
+    if kind == "reroute":
+        node = tree.nodes.new("NodeReroute")
+        tree.links.new(make(tree, spec[1]), node.inputs[0])
         return node.outputs[0]
-    tree.links.new(make(spec), output.inputs["Surface"])
+    if kind == "add":
+        node = tree.nodes.new("ShaderNodeAddShader")
+        tree.links.new(make(tree, spec[1]), node.inputs[0])
+        tree.links.new(make(tree, spec[2]), node.inputs[1])
+        return node.outputs[0]
+    if kind == "group":
+        return make_group(tree, spec[1], spec[2])
+    node = tree.nodes.new("ShaderNodeMixShader")
+    fac = spec[1]
+    if fac == "linked":
+        texture = tree.nodes.new("ShaderNodeTexNoise")
+        tree.links.new(texture.outputs["Fac"], node.inputs["Fac"])
+    else:
+        node.inputs["Fac"].default_value = fac
+    tree.links.new(make(tree, spec[2]), node.inputs[1])
+    tree.links.new(make(tree, spec[3]), node.inputs[2])
+    return node.outputs[0]
 
 
-def expression(socket, principled_of):
+def make_principled(tree, p):
+    node = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    node.distribution = p["distribution"]
+    for name, value in p["values"].items():
+        node.inputs[name].default_value = (value, value * 0.5, 1.0 - value, 1.0) \
+            if name in COLOURS else value
+    tinted = "Specular Tint" in p["values"] or "Specular Tint" in p["linked"]
+    if tinted:  # a tinted metal is not modelled (F82): keep tinted ones dielectric
+        node.inputs["Metallic"].default_value = 0.0
+    for name in p["linked"]:
+        if tinted and name == "Metallic":
+            continue
+        source = tree.nodes.new("ShaderNodeRGB" if name in COLOURS else "ShaderNodeValue")
+        tree.links.new(source.outputs[0], node.inputs[name])
+    if p["keyframed"]:
+        socket = node.inputs[p["keyframed"]]
+        if not socket.is_linked:
+            socket.keyframe_insert("default_value", frame=1)
+    if p["framed"]:
+        frame = tree.nodes.get("Frame") or tree.nodes.new("NodeFrame")
+        node.parent = frame
+    return node.outputs[0]
+
+
+def make_group(tree, inner, passed):
+    """A node group holding ``inner``; with ``passed``, the group also takes a shader input
+    (fed by ``passed`` built outside) and mixes it with ``inner`` inside."""
+    group = bpy.data.node_groups.new("Random group", "ShaderNodeTree")
+    group.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
+    shader = make(group, inner)
+    if passed is not None:
+        group.interface.new_socket("Layer", in_out="INPUT", socket_type="NodeSocketShader")
+        mix = group.nodes.new("ShaderNodeMixShader")
+        mix.inputs["Fac"].default_value = 0.3
+        group.links.new(shader, mix.inputs[1])
+        group.links.new(group.nodes.new("NodeGroupInput").outputs[0], mix.inputs[2])
+        shader = mix.outputs[0]
+    group.links.new(shader, group.nodes.new("NodeGroupOutput").inputs[0])
+    node = tree.nodes.new("ShaderNodeGroup")
+    node.node_tree = group
+    if passed is not None:
+        tree.links.new(make(tree, passed), node.inputs[0])
+    return node.outputs[0]
+
+
+def expression(socket, principled_of, outside=()):
     """What feeds ``socket``, as a nested tuple: node types, settings that shade, values and
-    what feeds each input, through reroutes. ``principled_of(node, socket)`` names the
+    what feeds each input, through reroutes and into node groups (``outside``: the group nodes
+    around ``socket``'s tree, innermost last). ``principled_of(node, socket)`` names the
     Principled BSDF a Compensated PBR node stands for on that output, or None."""
     if not socket.is_linked:
         value = getattr(socket, "default_value", None)
@@ -107,14 +138,35 @@ def expression(socket, principled_of):
     link = socket.links[0]
     node = link.from_node
     if node.bl_idname == "NodeReroute":
-        return expression(node.inputs[0], principled_of)
+        return expression(node.inputs[0], principled_of, outside)
+    if node.bl_idname == "NodeGroupInput":
+        around = outside[-1]
+        return expression(by_identifier(around.inputs, link.from_socket.identifier), principled_of, outside[:-1])
     stands_for = principled_of(node, link.from_socket)
     if stands_for is not None:
-        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of)) for name in stands_for)
+        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of, outside))
+                                       for name in stands_for)
     if node.bl_idname == "ShaderNodeBsdfPrincipled":
-        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of)) for name in SHADED)
+        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of, outside))
+                                       for name in SHADED)
+    if node.bl_idname == "ShaderNodeGroup" and "cpbr_version" not in node.node_tree:
+        inside = next(n for n in node.node_tree.nodes if n.bl_idname == "NodeGroupOutput" and n.is_active_output)
+        return ("group", link.from_socket.name.removesuffix(" (Cycles)"), expression(
+            by_identifier(inside.inputs, link.from_socket.identifier), principled_of, outside + (node,)))
     return (node.bl_idname, link.from_socket.identifier) + tuple(
-        expression(s, principled_of) for s in node.inputs if s.enabled)
+        expression(s, principled_of, outside) for s in node.inputs if s.enabled)
+
+
+def by_identifier(sockets, identifier):
+    return next(s for s in sockets if s.identifier == identifier)
+
+
+def group_snapshots():
+    """snapshot() of every user node group, with its interface and animation paths."""
+    return {group.name: (snapshot(group), [(i.item_type, i.name, getattr(i, "in_out", None))
+                                           for i in group.interface.items_tree],
+                         input_paths(group) if group.animation_data else [])
+            for group in bpy.data.node_groups if "cpbr_version" not in group}
 
 
 def cycles_surface(tree):
@@ -136,6 +188,7 @@ def check(convert, spec):
         build(material, spec)
         tree = material.node_tree
         before, paths = snapshot(tree), input_paths(tree) if tree.animation_data else []
+        groups = group_snapshots()
         original = expression(cycles_surface(tree), lambda node, socket: None)
         report = convert.convert([material])
         assert report.converted == ["Random graph"], report.summary("Converted")
@@ -151,8 +204,11 @@ def check(convert, spec):
         convert.restore([material])
         assert snapshot(tree) == before
         assert (input_paths(tree) if tree.animation_data else []) == paths
+        assert group_snapshots() == groups
     finally:
         bpy.data.materials.remove(material)
+        for group in [g for g in bpy.data.node_groups if "cpbr_version" not in g]:
+            bpy.data.node_groups.remove(group)
 
 
 @settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow],

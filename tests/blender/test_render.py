@@ -245,10 +245,12 @@ def test_parity_under_an_area_lamp_at_the_sphere_centre(lamp_grid):
 
 @pytest.fixture(scope="module")
 def layered(addon):
-    """Shader-combining materials (test_convert.layered_material, and the 50/50 gold and red
-    dielectric Mix that once moved Cycles' render) rendered before and after conversion, in
+    """Shader-combining materials (test_convert.layered_material, the 50/50 gold and red
+    dielectric Mix that once moved Cycles' render, and test_groups' library groups: a shared
+    group nested in another that takes a shader) rendered before and after conversion, in
     the same scene, so Cycles draws the same samples both times."""
     from test_convert import layered_material
+    from test_groups import group_material, studio_layer
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     convert = importlib.import_module(ADDON + ".nodes.convert")
@@ -261,14 +263,16 @@ def layered(addon):
         mix.inputs["Fac"].default_value = 0.5
         tree.links.new(mix.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
         return material
+    def library_group(r):  # nested shared groups, a shader passed into one, roughness an input
+        return group_material(f"Library {r}", r, studio_layer(), {"Base Color": (0.5, 0.5, 0.5, 1.0)})
     rows = [("Layered", lambda r: layered_material(f"Layered {r}", r, displacement=False)),
-            ("Half gold, half red", half_and_half)]
+            ("Half gold, half red", half_and_half), ("Library group", library_group)]
     keys = [(name, "ANY") for name, _ in rows]
     scene, grid = furnace.build_scene("Layered", rows, [0.2, 0.6, 1.0])
     materials = {slot.material for obj in scene.objects for slot in obj.material_slots if slot.material}
     before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 4, 64)
     report = convert.convert(sorted(materials, key=lambda m: m.name))
-    assert len(report.converted) == 6 and not report.skipped
+    assert len(report.converted) == 9 and not report.skipped and not report.notes
     after = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 4, 64)
     furnace.remove_scene(scene)
     return before, after

@@ -191,17 +191,6 @@ def test_animation_the_group_cannot_take_is_refused(convert):
     assert snapshot(material.node_tree) == before
 
 
-def test_principled_inside_a_group_is_reported(convert):
-    material = textured_material("Grouped")
-    tree = material.node_tree
-    inner = bpy.data.node_groups.new("Inner shader", "ShaderNodeTree")
-    inner.nodes.new("ShaderNodeBsdfPrincipled")
-    tree.nodes.remove(tree.nodes["Principled BSDF"])
-    tree.nodes.new("ShaderNodeGroup").node_tree = inner
-    report = convert.convert([material])
-    assert report.skipped == [("Grouped", "Principled BSDF inside node group 'Inner shader' (not converted)")]
-
-
 def test_a_material_without_a_node_tree_is_reported(convert):
     material = bpy.data.materials.new("Bare")
     report = convert.convert([material])
