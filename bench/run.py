@@ -186,6 +186,19 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
               "| engine | samples | render s | max error |", "|---|---|---|---|"]
     lines += [f"| {e['engine']} | {e['samples']} | {e['seconds']:.2f} | {100 * e['error']:.2f}% |"
               for e in blender_rows["engines"]]
+    c = blender_rows["conversion"]
+    lines += ["", "## 5. Converting", "",
+              f"A file of {c['materials']} materials ({c['nodes']} nodes; a quarter each: a textured Principled, "
+              "a Mix/Add chain of three Principled, a shared library group of two, that group nested in another "
+              "taking a shader from a Principled), all converted in one call, then all restored:", "",
+              "| step | seconds | per material |", "|---|---|---|",
+              f"| convert ({c['converted']} converted) | {c['convert']:.2f} | {1000 * c['convert'] / c['materials']:.1f} ms |",
+              f"| restore (identical trees: {'yes' if c['identical'] else 'NO'}) | {c['restore']:.2f} | "
+              f"{1000 * c['restore'] / c['materials']:.1f} ms |", "",
+              f"Property-based graphs (tests/blender/test_graphs.py, Hypothesis): {c['examples']} random graphs "
+              f"converted, checked and restored in {c['graphs']:.0f} s, "
+              f"{'none failed' if c['graphs_passed'] else 'FAILURES: see the bench output'} "
+              "(CI draws 200)."]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -260,6 +273,40 @@ def blender_study(quick):
             "reference_samples": ref_samples}
 
 
+def conversion_study(quick):
+    """Convert and restore on a file of many materials (a quarter each: a textured Principled,
+    a Mix/Add chain, a shared library group, that group nested in another taking a shader),
+    then the property-based graph test drawn thousands of times."""
+    import bpy
+    import pytest
+    examples = 500 if quick else 5000
+    os.environ["GRAPH_EXAMPLES"] = str(examples)  # read when test_graphs is first imported
+    sys.path.insert(0, os.path.join(ROOT, "tests", "blender"))
+    from test_convert import layered_material, snapshot, textured_material
+    from test_groups import group_material, studio_layer
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    bpy.ops.wm.read_homefile(use_empty=True)
+    count = 100 if quick else 500
+    makers = (lambda i: textured_material(f"Textured {i}"), lambda i: layered_material(f"Layered {i}", 0.5),
+              lambda i: group_material(f"Library {i}", 0.5),
+              lambda i: group_material(f"Nested {i}", 0.5, studio_layer(), {"Base Color": (0.5, 0.5, 0.5, 1.0)}))
+    materials = [makers[i % 4](i) for i in range(count)]
+    before = {m.name: snapshot(m.node_tree) for m in materials}
+    nodes = sum(len(m.node_tree.nodes) for m in materials)
+    start = time.perf_counter()
+    report = convert.convert(materials)
+    convert_s = time.perf_counter() - start
+    start = time.perf_counter()
+    convert.restore(materials)
+    restore_s = time.perf_counter() - start
+    identical = all(snapshot(m.node_tree) == before[m.name] for m in materials)
+    start = time.perf_counter()
+    status = pytest.main(["-q", "-p", "no:cacheprovider", os.path.join(ROOT, "tests", "blender", "test_graphs.py")])
+    return {"materials": count, "nodes": nodes, "converted": len(report.converted), "convert": convert_s,
+            "restore": restore_s, "identical": identical, "examples": examples,
+            "graphs": time.perf_counter() - start, "graphs_passed": status == 0}
+
+
 def main():
     parser = argparse.ArgumentParser(prog="./dev bench")
     parser.add_argument("--quick", action="store_true")
@@ -273,6 +320,7 @@ def main():
     storage = storage_study(tempfile.mkdtemp())
     full = full_table_study(args.quick)
     blender_rows = blender_study(args.quick)
+    blender_rows["conversion"] = conversion_study(args.quick)
     pareto_plot(os.path.join(args.out, "images", "bench_pareto.png"), bake_rows)
     write_report(os.path.join(args.out, "accuracy-vs-time.md"), bake_rows, ref, storage, blender_rows,
                  args.quick, full)
