@@ -85,3 +85,12 @@ def copy_actions(animation_data):
         holder.action = holder.action.copy()
         if slot is not None:
             holder.action_slot = next(s for s in holder.action.slots if s.identifier == slot.identifier)
+
+
+def set_equirectangular(camera):
+    """A panoramic camera's projection: on the camera from 4.x's Cycles settings on, kept in
+    ``camera.cycles`` by older releases."""
+    if hasattr(camera, "panorama_type"):
+        camera.panorama_type = "EQUIRECTANGULAR"
+    else:
+        camera.cycles.panorama_type = "EQUIRECTANGULAR"

@@ -1,4 +1,4 @@
-"""The furnace-scene operator."""
+"""The furnace-scene, lookdev and matched-lighting operators."""
 
 import os
 
@@ -112,4 +112,28 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare)
+class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
+    """Set EEVEE's world and scene lighting up from this scene's own world and objects, so that
+    EEVEE lights the scene as Cycles does (sun extraction, world probe, clamp, shadows, ray
+    tracing); Cycles' settings are not touched"""
+
+    bl_idname = "compensated_pbr.match_cycles_lighting"
+    bl_label = "Match Cycles Lighting"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        from . import lighting
+        try:
+            rows = lighting.match(context.scene)
+        except lighting.LightingError as error:
+            self.report({"ERROR"}, iface_("Nothing changed: {}").format(error))
+            return {"CANCELLED"}
+        changed = [row for row in rows if row[1] != row[2]]
+        for label, old, new, why in rows:
+            self.report({"INFO"}, f"{label}: {old} -> {new} ({why})" if old != new else f"{label}: {new} ({why})")
+        self.report({"INFO"}, iface_("Matched Cycles lighting: {} setting(s) changed").format(len(changed)))
+        return {"FINISHED"}
+
+
+CLASSES = (COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare,
+           COMPENSATED_PBR_OT_match_cycles_lighting)

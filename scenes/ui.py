@@ -5,7 +5,8 @@ import json
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare
+from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare, \
+    COMPENSATED_PBR_OT_match_cycles_lighting
 
 
 def draw_render_menu(self, context):
@@ -14,6 +15,7 @@ def draw_render_menu(self, context):
                               text=iface_("Compensated PBR Furnace Test"), icon="SHADING_RENDERED")
     op.render = "BOTH"
     self.layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
+    self.layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
 
 
 class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
@@ -26,6 +28,7 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
         layout = self.layout
         layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
         layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
+        layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
         readout = context.scene.get("cpbr_readout")
         if not readout:
             return

@@ -1,0 +1,94 @@
+"""What a world's light is made of, read from its equirectangular radiance (numpy only): its
+energy, and whether a compact bright region holds enough of it for EEVEE to extract as a sun.
+
+EEVEE keeps world radiance up to ``sun_threshold`` in its world probe and turns the excess
+into one sun of angular diameter ``sun_angle``, aimed where the excess is. That stands in
+well for what Cycles integrates when the excess is one disc-like region; a region spread over
+the sky (a bright overcast, a row of windows) is better left in the probe. So:
+
+- for a threshold ``t``, the excess is ``sum(max(Y - t, 0) dw)``, ``Y`` the luminance, ``dw``
+  each pixel's solid angle;
+- the region above ``t`` covers ``Omega = sum(dw)``; a disc of that solid angle has the
+  angular diameter ``alpha = 2 acos(1 - Omega / 2 pi)``, the sun angle to give EEVEE;
+- the region is compact when the excess-weighted RMS angle of its pixels from their mean
+  direction is at most ``COMPACT`` times that of a uniform disc of diameter ``alpha``
+  (``alpha / (2 sqrt 2)``).
+
+The lowest threshold, from EEVEE's default up, whose region is compact, no wider than
+``MAX_ANGLE`` (a wider region is a bright sky around a sun, as a Sky Texture's at strength 1:
+55 deg above 10, 4.2 deg above 50) and carries at least ``MIN_SHARE`` of the world's energy is
+used; none: nothing is extracted.
+"""
+
+import numpy as np
+
+LUMINANCE = np.array([0.2126, 0.7152, 0.0722])  # Rec. 709 weights, Blender's scene-linear default
+THRESHOLDS = (10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0)  # 10 is EEVEE's default
+COMPACT = 1.5
+MIN_SHARE = 0.01
+MAX_ANGLE = np.radians(20.0)
+
+
+class Sun:
+    def __init__(self, threshold, angle, share, direction):
+        self.threshold, self.angle, self.share, self.direction = threshold, angle, share, direction
+
+
+class WorldLight:
+    """``energy``: the integral of luminance over the sphere; ``peak``: the brightest
+    luminance; ``sun``: the Sun to extract, or None; ``reason``: why (not)."""
+
+    def __init__(self, energy, peak, sun, reason):
+        self.energy, self.peak, self.sun, self.reason = energy, peak, sun, reason
+
+
+def pixel_geometry(height, width):
+    """Unit direction (H, W, 3) and exact solid angle (H, W) of each pixel of an
+    equirectangular image, top row towards +Z."""
+    top, bottom = np.arange(height) / height * np.pi, (np.arange(height) + 1) / height * np.pi
+    solid_angle = (np.cos(top) - np.cos(bottom)) * 2.0 * np.pi / width
+    theta = (np.arange(height) + 0.5) / height * np.pi
+    phi = (np.arange(width) + 0.5) / width * 2.0 * np.pi
+    T, P = np.meshgrid(theta, phi, indexing="ij")
+    directions = np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1)
+    return directions, np.broadcast_to(solid_angle[:, None], (height, width))
+
+
+def analyse(radiance):
+    """A WorldLight from ``radiance`` (H, W, >= 3), equirectangular, top row first. Raises
+    ValueError for an image with no light or with non-finite pixels."""
+    rgb = np.asarray(radiance, dtype=np.float64)[..., :3]
+    if rgb.ndim != 3 or rgb.shape[0] < 2 or rgb.shape[1] < 2:
+        raise ValueError(f"the world image has no pixels to read (shape {rgb.shape})")
+    if not np.isfinite(rgb).all():
+        raise ValueError(f"the world image has {int((~np.isfinite(rgb)).sum())} NaN or infinite values")
+    Y = np.maximum(rgb @ LUMINANCE, 0.0)
+    directions, dw = pixel_geometry(*Y.shape)
+    energy = float((Y * dw).sum())
+    if energy <= 0.0:
+        raise ValueError("the world is black: it gives no light")
+    peak = float(Y.max())
+    for threshold in THRESHOLDS:
+        if threshold >= peak:
+            break
+        above = Y > threshold
+        excess = (Y - threshold) * dw * above
+        share = float(excess.sum()) / energy
+        if share < MIN_SHARE:
+            break
+        mean = (excess[..., None] * directions).sum(axis=(0, 1))
+        mean /= np.linalg.norm(mean)
+        alpha = 2.0 * np.arccos(1.0 - dw[above].sum() / (2.0 * np.pi))
+        if alpha > MAX_ANGLE:
+            continue
+        angles = np.arccos(np.clip(directions[above] @ mean, -1.0, 1.0))
+        rms = np.sqrt((excess[above] * angles ** 2).sum() / excess[above].sum())
+        if rms <= COMPACT * alpha / (2.0 * np.sqrt(2.0)):
+            return WorldLight(energy, peak, Sun(threshold, alpha, share, mean),
+                              f"{np.degrees(alpha):.1f} deg above {threshold:g}, "
+                              f"{100 * share:.0f}% of the world's energy")
+    if peak <= THRESHOLDS[0]:
+        reason = f"no pixel above {THRESHOLDS[0]:g} (brightest {peak:.3g})"
+    else:
+        reason = "no compact bright region holds 1% or more of the world's energy"
+    return WorldLight(energy, peak, None, reason)

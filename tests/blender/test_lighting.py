@@ -1,0 +1,194 @@
+"""Match Cycles lighting: the world's light read and analysed, EEVEE's settings chosen from it
+with their reasons, Cycles' settings untouched, bad worlds refused with nothing changed."""
+
+import importlib
+import math
+import os
+import re
+
+import bpy
+import numpy as np
+import pytest
+
+from conftest import ADDON
+from test_convert import snapshot
+
+FOLDER = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
+
+
+@pytest.fixture
+def lighting(addon, empty_file):
+    return importlib.import_module(ADDON + ".scenes.lighting")
+
+
+@pytest.fixture(scope="module")
+def world_light(addon):
+    return importlib.import_module(ADDON + ".scenes.world_light")
+
+
+def hdri_world(name, path=None):
+    world = bpy.data.worlds.new(name)
+    if world.node_tree is None:
+        world.use_nodes = True
+    tree = world.node_tree
+    texture = tree.nodes.new("ShaderNodeTexEnvironment")
+    texture.image = bpy.data.images.load(path or os.path.join(FOLDER, f"{name}.exr"), check_existing=True)
+    tree.links.new(texture.outputs["Color"], tree.nodes["Background"].inputs["Color"])
+    bpy.context.scene.world = world
+    return world
+
+
+def image_world(name, pixels):
+    """A world of an equirectangular image made of ``pixels`` (H, W, 4), generated in memory."""
+    height, width = pixels.shape[:2]
+    image = bpy.data.images.new(name, width, height, float_buffer=True, alpha=True)
+    image.pixels.foreach_set(np.ascontiguousarray(pixels[::-1], dtype=np.float32).ravel())
+    world = hdri_world("Made", os.path.join(FOLDER, "city.exr"))
+    world.node_tree.nodes["Environment Texture"].image = image
+    return world
+
+
+def eevee_state(scene):
+    """Every setting EEVEE and Cycles read that the operator might touch, and Cycles' own."""
+    world = scene.world
+    keep = ("sun_threshold", "sun_angle", "use_sun_shadow", "probe_resolution")
+    return ({key: getattr(world, key) for key in keep if world is not None and hasattr(world, key)},
+            {p.identifier: getattr(scene.eevee, p.identifier) for p in scene.eevee.bl_rna.properties
+             if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM"} and not getattr(p, "is_array", False)},
+            cycles_state(scene))
+
+
+def cycles_state(scene):
+    settings = [scene.cycles] + ([scene.world.cycles] if scene.world is not None else [])
+    state = [{p.identifier: getattr(s, p.identifier) for p in s.bl_rna.properties
+              if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM"}
+              and not getattr(p, "is_array", False)} for s in settings]
+    if scene.world is not None and scene.world.node_tree is not None:
+        state.append(snapshot(scene.world.node_tree))
+    return state
+
+
+def exr_pixels(name):
+    """The shipped HDRI as its file holds it (OpenEXR), the same in every Blender version."""
+    import OpenEXR
+    with OpenEXR.File(os.path.join(FOLDER, f"{name}.exr")) as file:
+        return np.asarray(next(iter(file.channels().values())).pixels, dtype=np.float64)
+
+
+@pytest.mark.parametrize("name, angle, share", [("city", 4.39, 0.223), ("forest", 18.61, 0.164)])
+def test_a_compact_sun_is_found_with_its_size_and_share(world_light, name, angle, share):
+    # the figures are 5.3.0's files; Blender 4.2 ships other pixels (city 4.2 deg, forest 14.7 deg)
+    light = world_light.analyse(exr_pixels(name))
+    assert light.sun is not None and light.sun.threshold == 10.0
+    degrees = math.degrees(light.sun.angle)
+    assert light.reason == f"{degrees:.1f} deg above 10, {100 * light.sun.share:.0f}% of the world's energy"
+    if bpy.app.version >= (5, 3, 0):
+        assert degrees == pytest.approx(angle, abs=0.02) and light.sun.share == pytest.approx(share, abs=0.002)
+    else:
+        assert degrees == pytest.approx(angle, rel=0.25) and light.sun.share == pytest.approx(share, rel=0.25)
+
+
+def test_a_spread_bright_region_is_not_extracted(world_light):
+    light = world_light.analyse(exr_pixels("courtyard"))
+    assert light.sun is None  # 10% of the energy above 10, spread over 150 degrees
+    assert light.reason == "no compact bright region holds 1% or more of the world's energy"
+
+
+def test_uniform_black_and_nan_worlds(world_light):
+    uniform = world_light.analyse(np.full((64, 128, 3), 0.8))
+    assert uniform.sun is None and uniform.reason == "no pixel above 10 (brightest 0.8)"
+    assert uniform.energy == pytest.approx(0.8 * 4 * np.pi, rel=1e-9)  # the solid angles sum to 4 pi
+    with pytest.raises(ValueError, match="the world is black"):
+        world_light.analyse(np.zeros((64, 128, 3)))
+    broken = np.full((64, 128, 3), 0.5)
+    broken[3, 4, 1] = np.nan
+    with pytest.raises(ValueError, match="1 NaN or infinite values"):
+        world_light.analyse(broken)
+
+
+def test_one_bright_disc_is_extracted_at_its_own_size(world_light):
+    directions, _ = world_light.pixel_geometry(512, 1024)
+    sun = np.array([0.3, 0.4, np.sqrt(0.75)])
+    radiance = np.where((directions @ sun > np.cos(np.radians(1.5)))[..., None], 5000.0, 0.5)
+    light = world_light.analyse(np.repeat(radiance, 3, axis=-1))
+    assert light.sun is not None and math.degrees(light.sun.angle) == pytest.approx(3.0, abs=0.15)
+    assert light.sun.direction @ sun == pytest.approx(1.0, abs=1e-4)
+
+
+def test_match_sets_eevee_from_the_world_and_leaves_cycles(lighting):
+    scene = bpy.context.scene
+    world = hdri_world("city")
+    bpy.ops.mesh.primitive_uv_sphere_add()  # one object: it casts shadows, nothing else to see
+    cycles = cycles_state(scene)
+    radiance, source = lighting.world_radiance(world)
+    sun = importlib.import_module(ADDON + ".scenes.world_light").analyse(radiance).sun
+    rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene)}
+    assert source == "image 'city.exr'" and rows["world.sun_threshold"][1] == sun.threshold
+    assert rows["world.sun_threshold"][2].startswith("sun extracted: ")
+    assert rows["world.sun_threshold"][2].endswith(" of the world's energy (image 'city.exr')")
+    assert world.sun_angle == pytest.approx(sun.angle) and math.degrees(sun.angle) == pytest.approx(4.3, abs=0.2)
+    assert world.use_sun_shadow and rows["world.use_sun_shadow"][2] == "1 object(s) cast shadows"
+    assert world.probe_resolution == "2048"
+    assert scene.eevee.clamp_surface_indirect == 0.0
+    assert scene.eevee.use_shadows  # a caster and the extracted sun
+    assert not scene.eevee.use_raytracing  # nothing else for it to reflect
+    assert cycles_state(scene) == cycles
+    again = lighting.match(scene)
+    assert all(old == new for _, old, new, _ in again), "a second run changes nothing"
+
+
+def test_a_procedural_sky_is_rendered_then_analysed(lighting):
+    scene = bpy.context.scene
+    world = bpy.data.worlds.new("Sky")
+    if world.node_tree is None:
+        world.use_nodes = True
+    sky = world.node_tree.nodes.new("ShaderNodeTexSky")
+    kinds = [i.identifier for i in sky.bl_rna.properties["sky_type"].enum_items]
+    sky.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
+    sky.sun_elevation = math.radians(20.0)
+    world.node_tree.links.new(sky.outputs["Color"], world.node_tree.nodes["Background"].inputs["Color"])
+    scene.world = world
+    scenes, objects = len(bpy.data.scenes), len(bpy.data.objects)
+    rows = {label: why for label, _, _, why in lighting.match(scene)}
+    assert rows["world.sun_threshold"].startswith("sun extracted: ")
+    assert rows["world.sun_threshold"].endswith("(rendered by Cycles)")
+    assert (len(bpy.data.scenes), len(bpy.data.objects)) == (scenes, objects)  # the bake scene is gone
+
+
+@pytest.mark.parametrize("case", ["no world", "no output", "no image", "missing file", "black", "nan"])
+def test_bad_worlds_are_refused_and_nothing_changes(lighting, case, tmp_path):
+    scene = bpy.context.scene
+    if case == "no world":
+        scene.world = None
+        expected = "the scene has no world"
+    elif case == "no output":
+        world = hdri_world("city")
+        world.node_tree.nodes.remove(world.node_tree.nodes["World Output"])
+        expected = "world 'city' has no World Output with a surface"
+    elif case == "no image":
+        hdri_world("city").node_tree.nodes["Environment Texture"].image = None
+        expected = "world 'city': its Environment Texture has no image"
+    elif case == "missing file":
+        path = str(tmp_path / "gone.exr")
+        with open(os.path.join(FOLDER, "city.exr"), "rb") as source, open(path, "wb") as copy:
+            copy.write(source.read())
+        hdri_world("gone", path)
+        os.remove(path)
+        bpy.data.images["gone.exr"].reload()
+        expected = f"world 'gone': image file '{path}' is missing"
+    elif case == "black":
+        image_world("Black", np.zeros((32, 64, 4)))
+        expected = "world 'Made' (image 'Black'): the world is black: it gives no light"
+    else:
+        pixels = np.full((32, 64, 4), 0.5)
+        pixels[1, 2, 0] = np.nan
+        image_world("Broken", pixels)
+        expected = "world 'Made' (image 'Broken'): the world image has 1 NaN or infinite values"
+    before = eevee_state(scene)
+    with pytest.raises(lighting.LightingError) as error:
+        lighting.match(scene)
+    assert str(error.value) == expected
+    assert eevee_state(scene) == before
+    with pytest.raises(RuntimeError, match="Nothing changed: " + re.escape(expected)):
+        bpy.ops.compensated_pbr.match_cycles_lighting()
+    assert eevee_state(scene) == before

@@ -1,0 +1,128 @@
+"""EEVEE against Cycles under real worlds, with EEVEE's defaults and with matched lighting.
+
+    ./dev run tools/lighting_parity.py [--worlds city forest courtyard sky] [--out DIR]
+        [--cycles-samples 256] [--eevee-samples 16]
+
+Six materials x six roughness values, built-in Multiscatter GGX and Compensated PBR rows,
+spheres that see only the world; each sphere's light averaged over its disc. Prints one
+table per world and writes lighting.json into --out.
+"""
+
+import argparse
+import importlib
+import json
+import os
+import sys
+import time
+
+import bpy
+import numpy as np
+
+ADDON = "bl_ext.user_default.compensated_pbr"
+PRESETS = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric"]
+ROUGHNESS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+
+
+def studio_world(name):
+    world = bpy.data.worlds.new(f"{name} world")
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    compat.enable_node_tree(world)
+    tree = world.node_tree
+    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    if name == "sky":
+        texture = tree.nodes.new("ShaderNodeTexSky")
+        kinds = [i.identifier for i in texture.bl_rna.properties["sky_type"].enum_items]
+        texture.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
+        texture.sun_elevation = np.radians(20.0)
+    else:
+        texture = tree.nodes.new("ShaderNodeTexEnvironment")
+        folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
+        texture.image = bpy.data.images.load(os.path.join(folder, f"{name}.exr"), check_existing=True)
+    tree.links.new(texture.outputs["Color"], background.inputs["Color"])
+    return world
+
+
+def disc_means(pixels, grid):
+    readout = importlib.import_module(ADDON + ".scenes.readout")
+    nov = readout.nov_map(grid.cell_px, grid.radius_px)
+    inside = nov > np.sqrt(1.0 - ((grid.radius_px - 1.5) / grid.radius_px) ** 2)
+    return np.array([[grid.cell(pixels, r, c)[..., :3][inside].mean(axis=0) for c in range(len(grid.roughness))]
+                     for r in range(len(grid.rows))])
+
+
+def render_eevee(scene, furnace, pixels, samples):
+    start = time.perf_counter()
+    result = pixels.render_pixels(scene)
+    first = time.perf_counter() - start
+    start = time.perf_counter()
+    pixels.render_pixels(scene)
+    return result, first, time.perf_counter() - start
+
+
+def study(name, cycles_samples, eevee_samples):
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    lighting = importlib.import_module(ADDON + ".scenes.lighting")
+    pixels = importlib.import_module(ADDON + ".scenes.pixels")
+    keys, builders = measure.preset_rows(PRESETS, ["MULTI_GGX", "NODE"])
+    world = studio_world(name)
+    scene, grid = furnace.build_scene(f"lighting {name}", builders, ROUGHNESS, world=world)
+    furnace.configure(scene, "CYCLES", cycles_samples)
+    start = time.perf_counter()
+    cycles = disc_means(pixels.render_pixels(scene), grid)
+    cycles_s = time.perf_counter() - start
+    furnace.configure(scene, "EEVEE", eevee_samples)
+    default_px, default_first, default_s = render_eevee(scene, furnace, pixels, eevee_samples)
+    changes = lighting.match(scene)
+    cycles_after = None
+    matched_px, matched_first, matched_s = render_eevee(scene, furnace, pixels, eevee_samples)
+    furnace.configure(scene, "CYCLES", cycles_samples)
+    cycles_after = disc_means(pixels.render_pixels(scene), grid)
+    reference = cycles[[keys.index((p, "MULTI_GGX")) for p in PRESETS]]
+
+    def errors(px, mode):
+        means = disc_means(px, grid)[[keys.index((p, mode)) for p in PRESETS]]
+        return means / np.maximum(reference, 1e-6) - 1.0
+    result = {"world": name, "changes": [[label, str(old), str(new), why] for label, old, new, why in changes],
+              "seconds": {"cycles": cycles_s, "default_first": default_first, "default": default_s,
+                          "matched_first": matched_first, "matched": matched_s},
+              "cycles_unchanged": float(np.abs(cycles_after / np.maximum(cycles, 1e-6) - 1).max())}
+    for label, px in (("default", default_px), ("matched", matched_px)):
+        for mode in ("NODE", "MULTI_GGX"):
+            e = np.abs(errors(px, mode))
+            worst = np.unravel_index(np.argmax(e), e.shape)
+            result[f"{label} {mode}"] = {"mean": float(e.mean()), "max": float(e.max()),
+                                         "worst": [PRESETS[worst[0]], ROUGHNESS[worst[1]], "RGB"[worst[2]]],
+                                         "signed": errors(px, mode).mean(axis=2).round(4).tolist()}
+    furnace.remove_scene(scene)
+    bpy.data.worlds.remove(world)
+    return result
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(prog="tools/lighting_parity.py")
+    parser.add_argument("--worlds", nargs="+", default=["city", "forest", "courtyard", "sky"])
+    parser.add_argument("--out", default="out/lighting")
+    parser.add_argument("--cycles-samples", type=int, default=256)
+    parser.add_argument("--eevee-samples", type=int, default=16)
+    args = parser.parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    results = []
+    for name in args.worlds:
+        r = study(name, args.cycles_samples, args.eevee_samples)
+        results.append(r)
+        print(f"\n{name} (Blender {bpy.app.version_string}, Cycles {args.cycles_samples} spp, EEVEE {args.eevee_samples})")
+        for label, old, new, why in r["changes"]:
+            print(f"  {label}: {old} -> {new}  ({why})")
+        for key in ("default MULTI_GGX", "default NODE", "matched MULTI_GGX", "matched NODE"):
+            print(f"  {key:18s} mean {100 * r[key]['mean']:5.2f}%  max {100 * r[key]['max']:6.2f}%  worst {r[key]['worst']}")
+        s = r["seconds"]
+        print(f"  EEVEE render s: defaults {s['default']:.2f} (first {s['default_first']:.2f}), matched "
+              f"{s['matched']:.2f} (first {s['matched_first']:.2f}), ratio {s['matched'] / s['default']:.2f}; "
+              f"Cycles after the operator vs before: max {100 * r['cycles_unchanged']:.3f}%")
+    with open(os.path.join(args.out, "lighting.json"), "w") as f:
+        json.dump({"blender": bpy.app.version_string, "results": results}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:])
