@@ -50,7 +50,8 @@ def disc_means(pixels, grid):
                      for r in range(len(grid.rows))])
 
 
-def render_eevee(scene, furnace, pixels, samples):
+def render_eevee(scene, pixels):
+    """The first render (world probe and sun extraction, shaders) and a second, timed apart."""
     start = time.perf_counter()
     result = pixels.render_pixels(scene)
     first = time.perf_counter() - start
@@ -72,10 +73,9 @@ def study(name, cycles_samples, eevee_samples):
     cycles = disc_means(pixels.render_pixels(scene), grid)
     cycles_s = time.perf_counter() - start
     furnace.configure(scene, "EEVEE", eevee_samples)
-    default_px, default_first, default_s = render_eevee(scene, furnace, pixels, eevee_samples)
+    default_px, default_first, default_s = render_eevee(scene, pixels)
     changes = lighting.match(scene)
-    cycles_after = None
-    matched_px, matched_first, matched_s = render_eevee(scene, furnace, pixels, eevee_samples)
+    matched_px, matched_first, matched_s = render_eevee(scene, pixels)
     furnace.configure(scene, "CYCLES", cycles_samples)
     cycles_after = disc_means(pixels.render_pixels(scene), grid)
     reference = cycles[[keys.index((p, "MULTI_GGX")) for p in PRESETS]]
