@@ -89,6 +89,10 @@ def _parser():
                                                   "(default: a lookdev/ folder next to the .blend)")
     sub.add_argument("--samples", type=int, default=128, help="Cycles samples (default 128)")
     sub.add_argument("--eevee-samples", type=int, default=16)
+    sub.add_argument("--match-lighting", action="store_true",
+                     help="set EEVEE's lighting up from the scene first (on the comparison's copy)")
+    sub.add_argument("--split", action="store_true",
+                     help="also give the material's and the lighting's share of the difference")
     _fail_above(sub, "the mean relative luminance difference, overall or of any material")
     return parser
 
@@ -226,7 +230,7 @@ def _worst(rows, engines):
 
 
 def _lookdev(args):
-    from .scenes import lookdev, operators
+    from .scenes import lighting, lookdev, operators
     scene = bpy.context.scene
     if scene.camera is None:
         raise UsageError(f"scene '{scene.name}' has no active camera to compare from")
@@ -234,13 +238,20 @@ def _lookdev(args):
         operators.default_directory().replace("furnace", "lookdev")
     _progress(f"rendering '{scene.name}' in EEVEE ({args.eevee_samples} samples) and Cycles "
               f"({args.samples} samples)")
-    stats = lookdev.compare(scene, directory, args.eevee_samples, args.samples)["eevee"]
+    try:
+        everything = lookdev.compare(scene, directory, args.eevee_samples, args.samples,
+                                     match_lighting=args.match_lighting, split=args.split)
+    except lighting.LightingError as error:
+        raise UsageError(f"lighting not matched, nothing rendered: {error}") from None
+    stats = everything["eevee"]
     rows = [("overall", stats["overall"])] + list(stats["materials"].items())
     for name, values in rows:
         if values["mean"] is not None:
             print(f"{name}: mean {values['mean']:.2%}, 95th percentile {values['p95']:.2%}")
+    for share, values in everything.get("split", {}).items():
+        print(f"{share} share: mean {values['overall']['mean']:.2%}")
     print(f"wrote {directory}")
-    result = {"directory": directory, "eevee": stats}
+    result = {"directory": directory, "eevee": stats, "split": everything.get("split")}
     if args.fail_above is None:
         return SUCCESS, result
     failed = [name for name, values in rows

@@ -199,6 +199,20 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
               f"converted, checked and restored in {c['graphs']:.0f} s, "
               f"{'none failed' if c['graphs_passed'] else 'FAILURES: see the bench output'} "
               "(CI draws 200)."]
+    lines += ["", "## 6. Matched lighting", "",
+              "`Match Cycles Lighting` under Blender's shipped HDRIs and a Sky Texture (multiple scattering, sun "
+              "20 deg up): six materials x six roughness values, spheres that see only the world, each sphere's "
+              "light averaged over its disc, against Cycles' Multiscatter GGX (EEVEE 16 samples). Render time: "
+              "the second EEVEE render of the grid (the first extracts the sun and fills the probe).", "",
+              "| world | defaults, node: mean / max | matched, node | matched, built-in | render s defaults | "
+              "render s matched | ratio | Cycles changed |", "|---|---|---|---|---|---|---|---|"]
+    for r in blender_rows["lighting"]:
+        s = r["seconds"]
+        lines.append(f"| {r['world']} | {100 * r['default NODE']['mean']:.2f}% / {100 * r['default NODE']['max']:.1f}% | "
+                     f"{100 * r['matched NODE']['mean']:.2f}% / {100 * r['matched NODE']['max']:.1f}% | "
+                     f"{100 * r['matched MULTI_GGX']['mean']:.2f}% / {100 * r['matched MULTI_GGX']['max']:.1f}% | "
+                     f"{s['default']:.2f} | {s['matched']:.2f} | {s['matched'] / s['default']:.2f} | "
+                     f"{100 * r['cycles_unchanged']:.3f}% |")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -307,6 +321,15 @@ def conversion_study(quick):
             "graphs": time.perf_counter() - start, "graphs_passed": status == 0}
 
 
+def lighting_study(quick):
+    """Match Cycles Lighting under Blender's HDRIs and a Sky Texture: accuracy and what the
+    matched settings cost in EEVEE render time (tools/lighting_parity.py)."""
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    import lighting_parity
+    worlds = ["city", "courtyard"] if quick else ["city", "forest", "courtyard", "sky"]
+    return [lighting_parity.study(name, 64 if quick else 128, 16) for name in worlds]
+
+
 def main():
     parser = argparse.ArgumentParser(prog="./dev bench")
     parser.add_argument("--quick", action="store_true")
@@ -320,6 +343,7 @@ def main():
     storage = storage_study(tempfile.mkdtemp())
     full = full_table_study(args.quick)
     blender_rows = blender_study(args.quick)
+    blender_rows["lighting"] = lighting_study(args.quick)
     blender_rows["conversion"] = conversion_study(args.quick)
     pareto_plot(os.path.join(args.out, "images", "bench_pareto.png"), bake_rows)
     write_report(os.path.join(args.out, "accuracy-vs-time.md"), bake_rows, ref, storage, blender_rows,

@@ -19,6 +19,12 @@ from . import pixels, world_light
 BAKE_SIZE = (1024, 512)
 BAKE_SAMPLES = 16
 PROBE_RESOLUTION = "2048"
+# Measured (tools/lighting_parity.py, 5.3.0, Sky Texture multiple scattering, sun 20 deg up,
+# against Cycles at 1024 samples): with its sun extracted (any threshold from 10 to 1000, any
+# angle from 0.55 to 4.2 deg) EEVEE lights metals of roughness 0.4 to 0.6 +70% to +85%; left in
+# the world probe with the clamp off, +270% at roughness 1; the defaults are the closest found.
+SKY_SUN = ("EEVEE lights a Sky Texture's sun too brightly under every setting tried, so the "
+           "world's settings and the clamp are left as they are")
 
 
 class LightingError(Exception):
@@ -132,7 +138,11 @@ def choices(scene):
     seen_by_glossy = [o for o in objects if o.visible_glossy]
     lamps = [o for o in scene.objects if o.type == "LIGHT" and not o.hide_render and o.data.use_shadow]
     found = []
-    if light.sun is None:
+    sky = any(n.bl_idname == "ShaderNodeTexSky" for n in world.node_tree.nodes)
+    if sky:
+        found.append(Choice(world, "sun_threshold", world.sun_threshold,
+                            f"{SKY_SUN} (the world's sun: {light.reason}, {source})"))
+    elif light.sun is None:
         found.append(Choice(world, "sun_threshold", 0.0, f"sun not extracted: {light.reason} ({source})"))
     else:
         found.append(Choice(world, "sun_threshold", light.sun.threshold, f"sun extracted: {light.reason} ({source})"))
@@ -141,13 +151,15 @@ def choices(scene):
         found.append(Choice(world, "use_sun_shadow", bool(occluders),
                             f"{len(occluders)} object(s) cast shadows" if occluders else
                             "no object casts shadows"))
-    found.append(Choice(world, "probe_resolution", PROBE_RESOLUTION,
-                        "the world probe at its finest, as Cycles samples the world itself"))
-    found.append(Choice(scene.eevee, "clamp_surface_indirect", float(scene.cycles.sample_clamp_direct),
-                        "as Cycles clamps the world's light on surfaces (Cycles' direct clamp)"))
-    found.append(Choice(scene.eevee, "use_shadows", bool(occluders) and (bool(lamps) or light.sun is not None),
+    if not sky:
+        found.append(Choice(world, "probe_resolution", PROBE_RESOLUTION,
+                            "the world probe at its finest, as Cycles samples the world itself"))
+        found.append(Choice(scene.eevee, "clamp_surface_indirect", float(scene.cycles.sample_clamp_direct),
+                            "as Cycles clamps the world's light on surfaces (Cycles' direct clamp)"))
+    sun = world.sun_threshold > 0.0 if sky else light.sun is not None
+    found.append(Choice(scene.eevee, "use_shadows", bool(occluders) and (bool(lamps) or sun),
                         f"{len(occluders)} shadow caster(s), {len(lamps)} lamp(s) with shadows"
-                        + (", an extracted sun" if light.sun else "")))
+                        + (", an extracted sun" if sun else "")))
     found.append(Choice(scene.eevee, "use_raytracing", len(seen_by_glossy) > 0 and len(objects) > 1,
                         f"{len(seen_by_glossy)} object(s) seen in reflections" if seen_by_glossy else
                         "no object is seen in reflections"))

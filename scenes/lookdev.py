@@ -123,14 +123,28 @@ def material_index(scene):
     return ids, {number: m.name for number, m in enumerate(materials, start=1)}
 
 
-def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompensated=False):
+VISIBILITY = ("visible_diffuse", "visible_glossy", "visible_transmission", "visible_volume_scatter",
+              "visible_shadow")
+
+
+def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompensated=False,
+            match_lighting=False, split=False):
     """Render ``scene``'s camera view in both engines and write images and statistics into
-    ``directory``. Returns the statistics."""
+    ``directory``. ``match_lighting`` sets EEVEE's lighting up from the scene first (on the
+    copy and a copy of its world); ``split`` renders both engines again with every object
+    seeing only lamps and the world, which gives the material's share of the difference (the
+    rest is lighting: inter-reflection, shadows). Returns the statistics."""
     if scene.camera is None:
         raise ValueError(f"scene '{scene.name}' has no camera")
     temp = scene.copy()
     temp.name = f"{scene.name} (lookdev)"
+    world = temp.world.copy() if match_lighting and temp.world is not None else None
+    matched = []
     try:
+        if match_lighting:
+            from . import lighting
+            temp.world = world
+            matched = lighting.match(temp)
         images = {"cycles": render_engine(temp, "CYCLES", cycles_samples),
                   "eevee": render_engine(temp, "EEVEE", eevee_samples)}
         if with_uncompensated:
@@ -144,27 +158,73 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
             finally:
                 for node, value in zip(nodes, saved):
                     node.inputs["Compensation"].default_value = value
+        if split:
+            images.update(_isolated_renders(temp, eevee_samples, cycles_samples))
         ids, names = material_index(temp)
     finally:
         bpy.data.scenes.remove(temp)
-    return _write(directory, images, ids, names)
+        if world is not None:
+            bpy.data.worlds.remove(world)
+    return _write(directory, images, ids, names, matched)
 
 
-def _write(directory, images, ids, names):
+def _isolated_renders(scene, eevee_samples, cycles_samples):
+    """Both engines with every object seen by the camera only (furnace-style ray visibility):
+    each surface lit by lamps and the world alone. The objects are shared with the user's
+    scene, so their visibility is put back afterwards."""
+    objects = list(scene.objects)
+    saved = [[getattr(obj, key) for key in VISIBILITY] for obj in objects]
+    try:
+        for obj in objects:
+            for key in VISIBILITY:
+                setattr(obj, key, False)
+        return {"cycles_isolated": render_engine(scene, "CYCLES", cycles_samples),
+                "eevee_isolated": render_engine(scene, "EEVEE", eevee_samples)}
+    finally:
+        for obj, values in zip(objects, saved):
+            for key, value in zip(VISIBILITY, values):
+                setattr(obj, key, value)
+
+
+def _write(directory, images, ids, names, matched=()):
     os.makedirs(directory, exist_ok=True)
     stats = {}
-    for key in [k for k in images if k.startswith("eevee")]:
+    covered = ids > 0
+    by_material = {names[i]: ids == i for i in sorted(set(np.unique(ids)) - {0})}
+
+    def summary(difference):
+        return {"overall": statistics(difference, covered),
+                "materials": {name: statistics(difference, mask) for name, mask in by_material.items()}}
+    for key in [k for k in images if k.startswith("eevee") and not k.endswith("_isolated")]:
         difference = relative_difference(images[key], images["cycles"])
-        covered = ids > 0
-        stats[key] = {"overall": statistics(difference, covered),
-                      "materials": {names[i]: statistics(difference, ids == i)
-                                    for i in sorted(set(np.unique(ids)) - {0})}}
+        stats[key] = summary(difference)
         picture.write_png(os.path.join(directory, f"{key}_difference.png"), heatmap(difference))
+    if "eevee_isolated" in images:
+        material = relative_difference(images["eevee_isolated"], images["cycles_isolated"])
+        lighting = relative_difference(images["eevee"], images["cycles"]) - material
+        stats["split"] = {"material": summary(material), "lighting": summary(lighting)}
+        picture.write_png(os.path.join(directory, "material_difference.png"), heatmap(material))
+        picture.write_png(os.path.join(directory, "lighting_difference.png"), heatmap(lighting))
     for key, image in images.items():
         picture.write_png(os.path.join(directory, f"{key}.png"), picture.to_srgb8(image))
     order = [k for k in ("eevee", "cycles", "eevee_uncompensated") if k in images]
-    sheet = picture.side_by_side([picture.to_srgb8(images[k]) for k in order], gap=16)
-    picture.write_png(os.path.join(directory, "contact_sheet.png"), sheet)
+    sheet = [picture.to_srgb8(images[k]) for k in order]
+    if "eevee_isolated" in images:
+        sheet += [heatmap(material), heatmap(lighting)]  # the material's share, then the lighting's
+    picture.write_png(os.path.join(directory, "contact_sheet.png"), picture.side_by_side(sheet, gap=16))
     report.write_json(os.path.join(directory, "lookdev.json"), stats,
-                      {"heatmap_scale": SCALE, "blender": bpy.app.version_string}, key="renders")
+                      {"heatmap_scale": SCALE, "blender": bpy.app.version_string,
+                       "matched_lighting": [[label, str(old), str(new), why] for label, old, new, why in matched]},
+                      key="renders")
     return stats
+
+
+def summary(stats):
+    """What the panel and the operator's report show: [(label, mean)] overall and per material."""
+    rows = [(key.replace("_", " "), value) for key, value in stats.items() if key != "split"]
+    rows += [(f"{share} share", value) for share, value in stats.get("split", {}).items()]
+    materials = sorted({name for _, value in rows for name in value["materials"]})
+    return {"overall": [(label, value["overall"]["mean"] or 0.0) for label, value in rows],
+            "materials": [[name] + [(value["materials"].get(name) or {}).get("mean") or 0.0 for _, value in rows]
+                          for name in materials],
+            "labels": [label for label, _ in rows]}

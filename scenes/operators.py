@@ -1,5 +1,6 @@
 """The furnace-scene, lookdev and matched-lighting operators."""
 
+import json
 import os
 
 import bpy
@@ -93,22 +94,33 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
     with_uncompensated: bpy.props.BoolProperty(
         name="Also Uncompensated", default=False,
         description="Render EEVEE a second time with Compensation 0, so the gain is a number")
+    match_lighting: bpy.props.BoolProperty(
+        name="Match Cycles Lighting", default=False,
+        description="Compare with EEVEE's lighting set up from the scene (Match Cycles Lighting), "
+                    "on the comparison's own copy: your scene and world stay as they are")
+    split: bpy.props.BoolProperty(
+        name="Split Material and Lighting", default=False,
+        description="Render both engines again with every object lit only by lamps and the world: "
+                    "that difference is the material's, the rest is lighting (inter-reflection, shadows)")
     directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="")
 
     def execute(self, context):
-        from . import lookdev
+        from . import lighting, lookdev
         scene = context.scene
         if scene.camera is None:
             self.report({"ERROR"}, iface_("The scene has no camera to compare from"))
             return {"CANCELLED"}
         directory = bpy.path.abspath(self.directory) if self.directory else \
             default_directory().replace("furnace", "lookdev")
-        stats = lookdev.compare(scene, directory, self.eevee_samples, self.cycles_samples,
-                                self.with_uncompensated)
-        parts = [iface_("{}: mean {:.1%}, 95th percentile {:.1%}").format(
-            key, value["overall"]["mean"] or 0.0, value["overall"]["p95"] or 0.0)
-            for key, value in stats.items()]
-        self.report({"INFO"}, "; ".join(parts) + iface_("; wrote {}").format(directory))
+        try:
+            stats = lookdev.compare(scene, directory, self.eevee_samples, self.cycles_samples,
+                                    self.with_uncompensated, self.match_lighting, self.split)
+        except lighting.LightingError as error:
+            self.report({"ERROR"}, iface_("Lighting not matched, nothing rendered: {}").format(error))
+            return {"CANCELLED"}
+        context.window_manager["cpbr_lookdev"] = json.dumps(lookdev.summary(stats))
+        self.report({"INFO"}, "; ".join(f"{label}: mean {mean:.1%}" for label, mean in lookdev.summary(stats)["overall"])
+                    + iface_("; wrote {}").format(directory))
         return {"FINISHED"}
 
 

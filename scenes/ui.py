@@ -29,6 +29,21 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
         layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
         layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
         layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
+        lookdev = context.window_manager.get("cpbr_lookdev")
+        if lookdev:
+            data = json.loads(lookdev)
+            layout.label(text=iface_("Lookdev, mean difference from Cycles"))
+            grid = layout.grid_flow(row_major=True, columns=len(data["labels"]) + 1, even_columns=False)
+            grid.label(text="")
+            for label in data["labels"]:
+                grid.label(text=label)
+            grid.label(text=iface_("overall"))
+            for _, mean in data["overall"]:
+                grid.label(text=f"{100 * mean:.1f}%")
+            for name, *means in data["materials"]:
+                grid.label(text=name)
+                for mean in means:
+                    grid.label(text=f"{100 * mean:.1f}%")
         readout = context.scene.get("cpbr_readout")
         if not readout:
             return

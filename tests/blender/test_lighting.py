@@ -137,7 +137,7 @@ def test_match_sets_eevee_from_the_world_and_leaves_cycles(lighting):
     assert all(old == new for _, old, new, _ in again), "a second run changes nothing"
 
 
-def test_a_procedural_sky_is_rendered_then_analysed(lighting):
+def test_a_procedural_sky_is_rendered_then_analysed_and_left_as_it_is(lighting):
     scene = bpy.context.scene
     world = bpy.data.worlds.new("Sky")
     if world.node_tree is None:
@@ -149,9 +149,13 @@ def test_a_procedural_sky_is_rendered_then_analysed(lighting):
     world.node_tree.links.new(sky.outputs["Color"], world.node_tree.nodes["Background"].inputs["Color"])
     scene.world = world
     scenes, objects = len(bpy.data.scenes), len(bpy.data.objects)
-    rows = {label: why for label, _, _, why in lighting.match(scene)}
-    assert rows["world.sun_threshold"].startswith("sun extracted: ")
-    assert rows["world.sun_threshold"].endswith("(rendered by Cycles)")
+    before = (world.sun_threshold, world.sun_angle, world.probe_resolution, scene.eevee.clamp_surface_indirect)
+    rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene)}
+    # EEVEE over-lights a Sky Texture's sun whatever is set: its world settings stay
+    assert (world.sun_threshold, world.sun_angle, world.probe_resolution, scene.eevee.clamp_surface_indirect) == before
+    assert set(rows) == {"world.sun_threshold", "eevee.use_shadows", "eevee.use_raytracing"}
+    assert rows["world.sun_threshold"][2].startswith(f"{lighting.SKY_SUN} (the world's sun: ")
+    assert rows["world.sun_threshold"][2].endswith(" of the world's energy, rendered by Cycles)")
     assert (len(bpy.data.scenes), len(bpy.data.objects)) == (scenes, objects)  # the bake scene is gone
 
 

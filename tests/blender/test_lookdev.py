@@ -99,3 +99,51 @@ def test_identical_renders_give_zero_difference(addon, tmp_path):
 def test_no_camera_is_refused(addon, empty_file):
     with pytest.raises(RuntimeError, match="no camera"):
         bpy.ops.compensated_pbr.lookdev_compare()
+
+
+def test_the_split_gives_the_material_share_and_the_rest_to_lighting(addon, tmp_path):
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    rng = np.random.default_rng(2)
+    cycles, isolated = ((0.2 + rng.random((40, 60, 4))).astype(np.float32) for _ in range(2))
+    ids = np.ones((40, 60), dtype=int)
+    images = {"cycles": cycles, "eevee": cycles * np.float32(1.05),  # 5% apart in all
+              "cycles_isolated": isolated, "eevee_isolated": isolated * np.float32(1.02)}  # 2% of it the material's
+    stats = lookdev._write(str(tmp_path), images, ids, {1: "M"})
+    assert set(stats) == {"eevee", "split"}
+    assert stats["split"]["material"]["overall"]["mean"] == pytest.approx(0.02, rel=1e-4)
+    assert stats["split"]["lighting"]["overall"]["mean"] == pytest.approx(0.03, rel=1e-3)
+    assert stats["split"]["lighting"]["materials"]["M"]["mean"] == pytest.approx(0.03, rel=1e-3)
+    sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
+    assert tuple(sheet.size) == (4 * 60 + 3 * 16, 40 + 28)  # EEVEE, Cycles, material, lighting heatmaps
+    summary = lookdev.summary(stats)
+    assert summary["labels"] == ["eevee", "material share", "lighting share"]
+    assert summary["materials"][0][0] == "M" and summary["materials"][0][2] == pytest.approx(0.02, rel=1e-4)
+
+
+def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo, tmp_path):
+    import os
+    folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
+    tree = zoo.world.node_tree if zoo.world.node_tree else None
+    if tree is None:
+        zoo.world.use_nodes = True
+        tree = zoo.world.node_tree
+    texture = tree.nodes.new("ShaderNodeTexEnvironment")
+    texture.image = bpy.data.images.load(os.path.join(folder, "city.exr"))
+    tree.links.new(texture.outputs["Color"], tree.nodes["Background"].inputs["Color"])
+    world = zoo.world
+    settings = (world.sun_threshold, world.sun_angle, world.probe_resolution, zoo.eevee.clamp_surface_indirect)
+    visibility = [(o.visible_glossy, o.visible_shadow, o.visible_diffuse) for o in zoo.objects]
+    before = user_state()
+    worlds = len(bpy.data.worlds)
+    assert bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=1, cycles_samples=4, match_lighting=True,
+                                                   split=True, directory=str(tmp_path)) == {"FINISHED"}
+    assert user_state() == before and len(bpy.data.worlds) == worlds
+    assert (world.sun_threshold, world.sun_angle, world.probe_resolution,
+            zoo.eevee.clamp_surface_indirect) == settings  # matched on the comparison's copy only
+    assert [(o.visible_glossy, o.visible_shadow, o.visible_diffuse) for o in zoo.objects] == visibility
+    document = json.loads((tmp_path / "lookdev.json").read_text())
+    assert set(document["renders"]["split"]) == {"material", "lighting"}
+    assert set(document["renders"]["split"]["material"]["materials"]) == {"Zoo A", "Zoo B"}
+    assert any(label == "world.sun_angle" for label, *_ in document["meta"]["matched_lighting"])
+    panel = json.loads(bpy.context.window_manager["cpbr_lookdev"])
+    assert panel["labels"] == ["eevee", "material share", "lighting share"]
