@@ -270,10 +270,12 @@ def layered(addon):
     keys = [(name, "ANY") for name, _ in rows]
     scene, grid = furnace.build_scene("Layered", rows, [0.2, 0.6, 1.0])
     materials = {slot.material for obj in scene.objects for slot in obj.material_slots if slot.material}
-    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 4, 64)
+    # EEVEE at 16 samples: at 4, 4.2's render of the texture-driven mix is noisy enough to put one
+    # sphere 1.24% further from Cycles than the built-in (0.14% at 16, -0.1% at 64)
+    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
     report = convert.convert(sorted(materials, key=lambda m: m.name))
     assert len(report.converted) == 9 and not report.skipped and not report.notes
-    after = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 4, 64)
+    after = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
     furnace.remove_scene(scene)
     return before, after
 
@@ -294,6 +296,4 @@ def test_eevee_layered_materials_move_towards_cycles(layered):
           f"mean {builtin.mean():.4f}; worst sphere against the built-in {(ours - builtin).max():+.4f} "
           f"(band, row, roughness, channel {np.unravel_index(np.argmax(ours - builtin), ours.shape)})")
     assert ours.mean() < builtin.mean()
-    # measured +0.21% on 5.3 but +1.24% on 4.2 (the textured mix at roughness 0.6, sphere centre,
-    # green), where the built-in happens to land closer: not yet explained, so held where it is
-    assert (ours - builtin).max() <= 0.015
+    assert (ours - builtin).max() <= 0.005  # the issue's bound: never worse than the built-in by 0.5%
