@@ -44,15 +44,22 @@ def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
     bpy.ops.wm.read_homefile(use_empty=True)
     convert = importlib.import_module(ADDON + ".nodes.convert")
     from test_convert import layered_material
+    from test_groups import group_material, studio_layer
 
     def layered(r):  # shader chains, with one path per engine
         material = layered_material(f"Layered {r}", r)
         assert convert.convert([material]).converted
         return material
+
+    def grouped(r):  # the Principled inside shared, nested node groups
+        return group_material(f"Library {r}", r, studio_layer(), {"Base Color": (0.5, 0.5, 0.5, 1.0)})
     rows = [(name, (lambda preset: lambda r: furnace.principled_material(
         f"{preset} {r}", furnace.PRESETS[preset], r, "NODE"))(name))
-        for name in ("Gold", "Red dielectric")] + [("Layered", layered)]
+        for name in ("Gold", "Red dielectric")] + [("Layered", layered), ("Library group", grouped)]
     scene, _ = furnace.build_scene("Portable", rows, [0.3, 0.8], cell_px=32)
+    library = [m for m in bpy.data.materials if m.name.startswith("Library")]
+    report = convert.convert(library)  # together: the shared groups are converted in place
+    assert len(report.converted) == 2 and not report.notes
     scene["cpbr_eevee_engine"] = compat.EEVEE_ENGINE
     furnace.configure(scene, "CYCLES", 8)
     furnace.configure(scene, "EEVEE", 1)
@@ -65,7 +72,7 @@ def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
                                        blend, "Portable", str(tmp_path))
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     contents = json.loads((tmp_path / "contents.json").read_text())
-    assert len(contents["converted"]) == 6 and contents["packed_lut"] == ["Compensated PBR LUT"]
+    assert len(contents["converted"]) == 8 and contents["packed_lut"] == ["Compensated PBR LUT"]
     for name, pixels in here.items():
         there = np.load(tmp_path / f"{name}.npy")
         assert pixels[..., :3].mean() > 0.1  # spheres were rendered, not an empty frame

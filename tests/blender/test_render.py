@@ -7,6 +7,7 @@ white Lambertian spheres reads what EEVEE's world lighting delivers (its "floor"
 
 import importlib
 
+import bpy
 import numpy as np
 import pytest
 
@@ -297,3 +298,40 @@ def test_eevee_layered_materials_move_towards_cycles(layered):
           f"(band, row, roughness, channel {np.unravel_index(np.argmax(ours - builtin), ours.shape)})")
     assert ours.mean() < builtin.mean()
     assert (ours - builtin).max() <= 0.005  # the issue's bound: never worse than the built-in by 0.5%
+
+
+def test_animated_and_driven_inputs_render_the_same_at_two_frames(addon):
+    """Keyframed roughness and a driven coat, in the material and inside its group: Cycles
+    renders frames 1 and 10 exactly as before conversion, and EEVEE's node plays them."""
+    from test_convert import layered_material
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+
+    def animated(r):
+        material = layered_material(f"Animated {r}", r, displacement=False)
+        tree = material.node_tree
+        roughness = tree.nodes["Gold"].inputs["Roughness"]
+        for frame, value in ((1, 0.2), (10, 0.9)):
+            roughness.default_value = value
+            roughness.keyframe_insert("default_value", frame=frame)
+        tree.nodes["Grey"].inputs["Coat Weight"].driver_add("default_value").driver.expression = "frame * 0.08"
+        return material
+    scene, grid = furnace.build_scene("Animated", [("Animated", animated)], [0.5], cell_px=48)
+    materials = [slot.material for obj in scene.objects for slot in obj.material_slots if slot.material]
+    window = bpy.context.window
+    previous, window.scene = window.scene, scene  # animation is evaluated in the window's scene
+
+    def frames(engine, samples):
+        out = []
+        for frame in (1, 10):
+            scene.frame_set(frame)
+            out.append(furnace.render(scene, engine, samples))
+        return out
+    cycles = frames("CYCLES", 16)
+    assert convert.convert(materials).converted == ["Animated 0.5"]
+    assert all(np.array_equal(a, b) for a, b in zip(frames("CYCLES", 16), cycles))
+    eevee = frames("EEVEE", 4)
+    assert np.abs(eevee[0] - eevee[1]).max() > 0.01  # the keyframes and the driver play on the node
+    assert np.abs(cycles[0] - cycles[1]).max() > 0.01
+    window.scene = previous
+    furnace.remove_scene(scene)
