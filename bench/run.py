@@ -205,14 +205,14 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
               "light averaged over its disc, against Cycles' Multiscatter GGX (EEVEE 16 samples). Render time: "
               "the second EEVEE render of the grid (the first extracts the sun and fills the probe).", "",
               "| world | defaults, node: mean / max | matched, node | matched, built-in | render s defaults | "
-              "render s matched | ratio | Cycles changed |", "|---|---|---|---|---|---|---|---|"]
+              "render s matched | ratio | Cycles: max pixel change |", "|---|---|---|---|---|---|---|---|"]
     for r in blender_rows["lighting"]:
         s = r["seconds"]
         lines.append(f"| {r['world']} | {100 * r['default NODE']['mean']:.2f}% / {100 * r['default NODE']['max']:.1f}% | "
                      f"{100 * r['matched NODE']['mean']:.2f}% / {100 * r['matched NODE']['max']:.1f}% | "
                      f"{100 * r['matched MULTI_GGX']['mean']:.2f}% / {100 * r['matched MULTI_GGX']['max']:.1f}% | "
                      f"{s['default']:.2f} | {s['matched']:.2f} | {s['matched'] / s['default']:.2f} | "
-                     f"{100 * r['cycles_unchanged']:.3f}% |")
+                     f"{r['cycles_unchanged']:.1e} |")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 

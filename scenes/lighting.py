@@ -151,7 +151,7 @@ def choices(scene):
         found.append(Choice(world, "use_sun_shadow", bool(occluders),
                             f"{len(occluders)} object(s) cast shadows" if occluders else
                             "no object casts shadows"))
-    if not sky:
+    if not sky and not light.uniform:
         found.append(Choice(world, "probe_resolution", PROBE_RESOLUTION,
                             "the world probe at its finest, as Cycles samples the world itself"))
         found.append(Choice(scene.eevee, "clamp_surface_indirect", float(scene.cycles.sample_clamp_direct),

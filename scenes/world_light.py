@@ -35,11 +35,16 @@ class Sun:
 
 
 class WorldLight:
-    """``energy``: the integral of luminance over the sphere; ``peak``: the brightest
-    luminance; ``sun``: the Sun to extract, or None; ``reason``: why (not)."""
+    """``energy``: the integral of luminance over the sphere; ``peak``, ``floor``: the
+    brightest and darkest luminance; ``sun``: the Sun to extract, or None; ``reason``: why (not)."""
 
-    def __init__(self, energy, peak, sun, reason):
-        self.energy, self.peak, self.sun, self.reason = energy, peak, sun, reason
+    def __init__(self, energy, peak, floor, sun, reason):
+        self.energy, self.peak, self.floor, self.sun, self.reason = energy, peak, floor, sun, reason
+
+    @property
+    def uniform(self):
+        """Within 1% everywhere: a world probe of any resolution holds it exactly."""
+        return self.peak <= 1.01 * self.floor
 
 
 def pixel_geometry(height, width):
@@ -67,7 +72,7 @@ def analyse(radiance):
     energy = float((Y * dw).sum())
     if energy <= 0.0:
         raise ValueError("the world is black: it gives no light")
-    peak = float(Y.max())
+    peak, floor = float(Y.max()), float(Y.min())
     for threshold in THRESHOLDS:
         if threshold >= peak:
             break
@@ -84,11 +89,11 @@ def analyse(radiance):
         angles = np.arccos(np.clip(directions[above] @ mean, -1.0, 1.0))
         rms = np.sqrt((excess[above] * angles ** 2).sum() / excess[above].sum())
         if rms <= COMPACT * alpha / (2.0 * np.sqrt(2.0)):
-            return WorldLight(energy, peak, Sun(threshold, alpha, share, mean),
+            return WorldLight(energy, peak, floor, Sun(threshold, alpha, share, mean),
                               f"{np.degrees(alpha):.1f} deg above {threshold:g}, "
                               f"{100 * share:.0f}% of the world's energy")
     if peak <= THRESHOLDS[0]:
         reason = f"no pixel above {THRESHOLDS[0]:g} (brightest {peak:.3g})"
     else:
         reason = "no compact bright region holds 1% or more of the world's energy"
-    return WorldLight(energy, peak, None, reason)
+    return WorldLight(energy, peak, floor, None, reason)

@@ -1,11 +1,14 @@
 """EEVEE against Cycles under real worlds, with EEVEE's defaults and with matched lighting.
 
     ./dev run tools/lighting_parity.py [--worlds city forest courtyard sky] [--out DIR]
-        [--cycles-samples 256] [--eevee-samples 16]
+        [--cycles-samples 256] [--eevee-samples 16] [--cell 64]
 
 Six materials x six roughness values, built-in Multiscatter GGX and Compensated PBR rows,
 spheres that see only the world; each sphere's light averaged over its disc. Prints one
-table per world and writes lighting.json into --out.
+table per world and writes lighting.json into --out. A mirror sphere reflects a sun into a
+spot of a few pixels: the roughness-0 column needs large cells (--cell 128) to be measured
+rather than aliased (at 64 px and 128 Cycles samples it read up to 23% off, at 128 px and 512
+samples under 2.5%).
 """
 
 import argparse
@@ -60,24 +63,29 @@ def render_eevee(scene, pixels):
     return result, first, time.perf_counter() - start
 
 
-def study(name, cycles_samples, eevee_samples):
+CHECK_SAMPLES = 16  # Cycles before and after the operator, same seed: equal or not at any count
+
+
+def study(name, cycles_samples, eevee_samples, cell_px=64):
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     lighting = importlib.import_module(ADDON + ".scenes.lighting")
     pixels = importlib.import_module(ADDON + ".scenes.pixels")
     keys, builders = measure.preset_rows(PRESETS, ["MULTI_GGX", "NODE"])
     world = studio_world(name)
-    scene, grid = furnace.build_scene(f"lighting {name}", builders, ROUGHNESS, world=world)
+    scene, grid = furnace.build_scene(f"lighting {name}", builders, ROUGHNESS, world=world, cell_px=cell_px)
     furnace.configure(scene, "CYCLES", cycles_samples)
     start = time.perf_counter()
     cycles = disc_means(pixels.render_pixels(scene), grid)
     cycles_s = time.perf_counter() - start
+    furnace.configure(scene, "CYCLES", CHECK_SAMPLES)
+    cycles_before = pixels.render_pixels(scene)
     furnace.configure(scene, "EEVEE", eevee_samples)
     default_px, default_first, default_s = render_eevee(scene, pixels)
     changes = lighting.match(scene)
     matched_px, matched_first, matched_s = render_eevee(scene, pixels)
-    furnace.configure(scene, "CYCLES", cycles_samples)
-    cycles_after = disc_means(pixels.render_pixels(scene), grid)
+    furnace.configure(scene, "CYCLES", CHECK_SAMPLES)
+    cycles_after = pixels.render_pixels(scene)
     reference = cycles[[keys.index((p, "MULTI_GGX")) for p in PRESETS]]
 
     def errors(px, mode):
@@ -86,7 +94,7 @@ def study(name, cycles_samples, eevee_samples):
     result = {"world": name, "changes": [[label, str(old), str(new), why] for label, old, new, why in changes],
               "seconds": {"cycles": cycles_s, "default_first": default_first, "default": default_s,
                           "matched_first": matched_first, "matched": matched_s},
-              "cycles_unchanged": float(np.abs(cycles_after / np.maximum(cycles, 1e-6) - 1).max())}
+              "cycles_unchanged": float(np.abs(cycles_after - cycles_before).max()), "cell_px": cell_px}
     for label, px in (("default", default_px), ("matched", matched_px)):
         for mode in ("NODE", "MULTI_GGX"):
             e = np.abs(errors(px, mode))
@@ -105,11 +113,12 @@ def main(argv):
     parser.add_argument("--out", default="out/lighting")
     parser.add_argument("--cycles-samples", type=int, default=256)
     parser.add_argument("--eevee-samples", type=int, default=16)
+    parser.add_argument("--cell", type=int, default=64, help="pixels per sphere cell")
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     results = []
     for name in args.worlds:
-        r = study(name, args.cycles_samples, args.eevee_samples)
+        r = study(name, args.cycles_samples, args.eevee_samples, args.cell)
         results.append(r)
         print(f"\n{name} (Blender {bpy.app.version_string}, Cycles {args.cycles_samples} spp, EEVEE {args.eevee_samples})")
         for label, old, new, why in r["changes"]:
@@ -119,7 +128,7 @@ def main(argv):
         s = r["seconds"]
         print(f"  EEVEE render s: defaults {s['default']:.2f} (first {s['default_first']:.2f}), matched "
               f"{s['matched']:.2f} (first {s['matched_first']:.2f}), ratio {s['matched'] / s['default']:.2f}; "
-              f"Cycles after the operator vs before: max {100 * r['cycles_unchanged']:.3f}%")
+              f"Cycles after the operator vs before: max pixel difference {r['cycles_unchanged']:.1e}")
     with open(os.path.join(args.out, "lighting.json"), "w") as f:
         json.dump({"blender": bpy.app.version_string, "results": results}, f, indent=1)
 

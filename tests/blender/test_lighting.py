@@ -196,3 +196,12 @@ def test_bad_worlds_are_refused_and_nothing_changes(lighting, case, tmp_path):
     with pytest.raises(RuntimeError, match="Nothing changed: " + re.escape(expected)):
         bpy.ops.compensated_pbr.match_cycles_lighting()
     assert eevee_state(scene) == before
+
+
+def test_a_uniform_world_extracts_nothing_and_keeps_the_probe(lighting):
+    scene = bpy.context.scene
+    world = image_world("Grey", np.full((32, 64, 4), 0.5))
+    probe = world.probe_resolution
+    rows = {label: (new, why) for label, _, new, why in lighting.match(scene)}
+    assert rows["world.sun_threshold"] == (0.0, "sun not extracted: no pixel above 10 (brightest 0.5) (image 'Grey')")
+    assert "world.probe_resolution" not in rows and world.probe_resolution == probe  # nothing to resolve: no dearer
