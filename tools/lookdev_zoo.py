@@ -1,14 +1,18 @@
-"""A lookdev comparison on a scene not built for it: ./dev run tools/lookdev_zoo.py [--out DIR]
+"""A lookdev comparison on a scene not built for it:
+
+    ./dev run tools/lookdev_zoo.py [--out DIR] [--world gradient|city|forest|...] [--match-lighting] [--split]
 
 A "material zoo": eight textured Principled BSDF materials (noise-driven colour and
 roughness, metals and dielectrics, one coated) on spheres and a ground plane, lit by a
-sky gradient world and one area lamp with shadows, seen by a perspective camera. The
-materials are converted with the add-on's operator, then compared with Cycles, with and
-without compensation.
+sky gradient world (or one of Blender's shipped HDRIs) and one area lamp with shadows, seen
+by a perspective camera. The materials are converted with the add-on's operator, then
+compared with Cycles, with and without compensation; optionally on matched lighting and with
+the difference split into the material's and the lighting's share.
 """
 
 import argparse
 import json
+import os
 
 import bpy
 import numpy as np
@@ -48,7 +52,7 @@ def textured(name, color, metallic, roughness, coat):
     return material
 
 
-def build_zoo():
+def build_zoo(world_name="gradient"):
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     scene.render.resolution_x, scene.render.resolution_y = 480, 270
@@ -57,6 +61,12 @@ def build_zoo():
         world.use_nodes = True
     scene.world = world
     tree = world.node_tree
+    if world_name != "gradient":
+        texture = tree.nodes.new("ShaderNodeTexEnvironment")
+        folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
+        texture.image = bpy.data.images.load(os.path.join(folder, f"{world_name}.exr"))
+        tree.links.new(texture.outputs["Color"], tree.nodes["Background"].inputs["Color"])
+        return _objects(scene)
     gradient = tree.nodes.new("ShaderNodeTexGradient")
     coords = tree.nodes.new("ShaderNodeTexCoord")
     mapping = tree.nodes.new("ShaderNodeMapping")
@@ -68,6 +78,10 @@ def build_zoo():
     tree.links.new(mapping.outputs["Vector"], gradient.inputs["Vector"])
     tree.links.new(gradient.outputs["Fac"], ramp.inputs["Fac"])
     tree.links.new(ramp.outputs["Color"], tree.nodes["Background"].inputs["Color"])
+    return _objects(scene)
+
+
+def _objects(scene):
     for i, entry in enumerate(ZOO):
         bpy.ops.mesh.primitive_uv_sphere_add(segments=64, ring_count=32, radius=0.9,
                                              location=((i % 4) * 2.1 - 3.15, (i // 4) * 2.1, 0.9))
@@ -88,11 +102,15 @@ def main():
     parser = argparse.ArgumentParser(prog="tools/lookdev_zoo.py")
     parser.add_argument("--out", default="out/lookdev_zoo")
     parser.add_argument("--cycles-samples", type=int, default=256)
+    parser.add_argument("--world", default="gradient")
+    parser.add_argument("--match-lighting", action="store_true")
+    parser.add_argument("--split", action="store_true")
     args = parser.parse_args()
-    build_zoo()
+    build_zoo(args.world)
     print(bpy.ops.compensated_pbr.convert_materials(scope="ALL"))
     bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=16, cycles_samples=args.cycles_samples,
-                                            with_uncompensated=True, directory=args.out)
+                                            with_uncompensated=True, match_lighting=args.match_lighting,
+                                            split=args.split, directory=args.out)
     with open(f"{args.out}/lookdev.json") as f:
         stats = json.load(f)["renders"]
     print(f"Blender {bpy.app.version_string}, Cycles {args.cycles_samples} samples, EEVEE 16")
@@ -103,6 +121,9 @@ def main():
     for name, ours, plain in rows:
         print(f"{name:22s}{100 * ours['mean']:17.1f}%{100 * ours['p95']:7.1f}%"
               f"{100 * plain['mean']:19.1f}%{100 * plain['p95']:7.1f}%")
+    for share, value in stats.get("split", {}).items():
+        print(f"{share} share: overall {100 * value['overall']['mean']:.1f}%; " + ", ".join(
+            f"{name} {100 * v['mean']:.1f}%" for name, v in value["materials"].items()))
 
 
 if __name__ == "__main__":
