@@ -21,16 +21,22 @@ def convert(addon, empty_file):
     return importlib.import_module(ADDON + ".nodes.convert")
 
 
+def new_group(name, inputs):
+    """A shader group with ``inputs`` ([(name, socket type)]) and one shader output, and its
+    Group Input and Group Output nodes."""
+    group = bpy.data.node_groups.new(name, "ShaderNodeTree")
+    for socket, kind in inputs:
+        group.interface.new_socket(socket, in_out="INPUT", socket_type=kind)
+    group.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
+    return group, group.nodes.new("NodeGroupInput"), group.nodes.new("NodeGroupOutput")
+
+
 def studio_gold():
     """A library-style group: Roughness in, a gold metal over a texture-masked red dielectric
     out."""
-    group = bpy.data.node_groups.get("Studio gold")
-    if group is not None:
-        return group
-    group = bpy.data.node_groups.new("Studio gold", "ShaderNodeTree")
-    group.interface.new_socket("Roughness", in_out="INPUT", socket_type="NodeSocketFloat")
-    group.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
-    inputs, output = group.nodes.new("NodeGroupInput"), group.nodes.new("NodeGroupOutput")
+    if "Studio gold" in bpy.data.node_groups:
+        return bpy.data.node_groups["Studio gold"]
+    group, inputs, output = new_group("Studio gold", [("Roughness", "NodeSocketFloat")])
     gold, red = (group.nodes.new("ShaderNodeBsdfPrincipled") for _ in range(2))
     gold.name, red.name = "Gold", "Red"
     gold.inputs["Base Color"].default_value = GOLD
@@ -49,14 +55,10 @@ def studio_gold():
 def studio_layer():
     """A group around a group: takes a shader ("Under"), mixes it half and half with the
     Studio gold group inside."""
-    group = bpy.data.node_groups.get("Studio layer")
-    if group is not None:
-        return group
-    group = bpy.data.node_groups.new("Studio layer", "ShaderNodeTree")
-    group.interface.new_socket("Under", in_out="INPUT", socket_type="NodeSocketShader")
-    group.interface.new_socket("Roughness", in_out="INPUT", socket_type="NodeSocketFloat")
-    group.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
-    inputs, output = group.nodes.new("NodeGroupInput"), group.nodes.new("NodeGroupOutput")
+    if "Studio layer" in bpy.data.node_groups:
+        return bpy.data.node_groups["Studio layer"]
+    group, inputs, output = new_group("Studio layer", [("Under", "NodeSocketShader"),
+                                                       ("Roughness", "NodeSocketFloat")])
     gold = group.nodes.new("ShaderNodeGroup")
     gold.node_tree = studio_gold()
     group.links.new(inputs.outputs["Roughness"], gold.inputs["Roughness"])
