@@ -66,14 +66,14 @@ def render_eevee(scene, pixels):
 CHECK_SAMPLES = 16  # Cycles before and after the operator, same seed: equal or not at any count
 
 
-def study(name, cycles_samples, eevee_samples, cell_px=64):
+def study(name, cycles_samples, eevee_samples, cell_px=64, presets=PRESETS, roughness=ROUGHNESS):
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     lighting = importlib.import_module(ADDON + ".scenes.lighting")
     pixels = importlib.import_module(ADDON + ".scenes.pixels")
-    keys, builders = measure.preset_rows(PRESETS, ["MULTI_GGX", "NODE"])
+    keys, builders = measure.preset_rows(presets, ["MULTI_GGX", "NODE"])
     world = studio_world(name)
-    scene, grid = furnace.build_scene(f"lighting {name}", builders, ROUGHNESS, world=world, cell_px=cell_px)
+    scene, grid = furnace.build_scene(f"lighting {name}", builders, roughness, world=world, cell_px=cell_px)
     furnace.configure(scene, "CYCLES", cycles_samples)
     start = time.perf_counter()
     cycles = disc_means(pixels.render_pixels(scene), grid)
@@ -86,10 +86,10 @@ def study(name, cycles_samples, eevee_samples, cell_px=64):
     matched_px, matched_first, matched_s = render_eevee(scene, pixels)
     furnace.configure(scene, "CYCLES", CHECK_SAMPLES)
     cycles_after = pixels.render_pixels(scene)
-    reference = cycles[[keys.index((p, "MULTI_GGX")) for p in PRESETS]]
+    reference = cycles[[keys.index((p, "MULTI_GGX")) for p in presets]]
 
     def errors(px, mode):
-        means = disc_means(px, grid)[[keys.index((p, mode)) for p in PRESETS]]
+        means = disc_means(px, grid)[[keys.index((p, mode)) for p in presets]]
         return means / np.maximum(reference, 1e-6) - 1.0
     result = {"world": name, "changes": [[label, str(old), str(new), why] for label, old, new, why in changes],
               "seconds": {"cycles": cycles_s, "default_first": default_first, "default": default_s,
@@ -100,7 +100,7 @@ def study(name, cycles_samples, eevee_samples, cell_px=64):
             e = np.abs(errors(px, mode))
             worst = np.unravel_index(np.argmax(e), e.shape)
             result[f"{label} {mode}"] = {"mean": float(e.mean()), "max": float(e.max()),
-                                         "worst": [PRESETS[worst[0]], ROUGHNESS[worst[1]], "RGB"[worst[2]]],
+                                         "worst": [presets[worst[0]], roughness[worst[1]], "RGB"[worst[2]]],
                                          "signed": errors(px, mode).mean(axis=2).round(4).tolist()}
     furnace.remove_scene(scene)
     bpy.data.worlds.remove(world)

@@ -205,3 +205,25 @@ def test_a_uniform_world_extracts_nothing_and_keeps_the_probe(lighting):
     rows = {label: (new, why) for label, _, new, why in lighting.match(scene)}
     assert rows["world.sun_threshold"] == (0.0, "sun not extracted: no pixel above 10 (brightest 0.5) (image 'Grey')")
     assert "world.probe_resolution" not in rows and world.probe_resolution == probe  # nothing to resolve: no dearer
+
+
+def test_matched_lighting_moves_eevee_towards_cycles_under_city(addon, capsys):
+    """A small grid under Blender's city.exr (roughness 0 left out: at this size a mirror's
+    sun spot is aliased, README): the node with matched lighting against Cycles."""
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
+    import lighting_parity
+    result = lighting_parity.study("city", 128, 16, presets=["Gold", "White dielectric", "Red dielectric"],
+                                   roughness=[0.2, 0.6, 1.0])
+    default, matched = result["default NODE"], result["matched NODE"]
+    with capsys.disabled():
+        print(f"\ncity, small grid: defaults mean {default['mean']:.4f} max {default['max']:.4f}; "
+              f"matched mean {matched['mean']:.4f} max {matched['max']:.4f}; "
+              f"built-in matched mean {result['matched MULTI_GGX']['mean']:.4f}")
+    assert result["cycles_unchanged"] == 0.0  # Cycles pixel for pixel the same
+    assert matched["mean"] < default["mean"] and matched["max"] < default["max"]
+    assert matched["mean"] < result["matched MULTI_GGX"]["mean"]
+    # measured, defaults -> matched (built-in matched): 5.3.0 1.08% / 4.04% -> 0.61% / 3.47% (2.03%);
+    # 4.2.23, whose city.exr holds other pixels, 2.14% / 4.44% -> 1.41% / 3.85% (3.00%); 4.5.15
+    # 2.01% / 4.07% -> 1.85% / 3.90% (3.32%); 5.0.1 1.99% / 4.05% -> 1.83% / 3.88% (3.30%)
+    assert matched["mean"] <= (0.008 if bpy.app.version >= (5, 3, 0) else 0.02) and matched["max"] <= 0.04
