@@ -63,14 +63,15 @@ class Plan:
     def __init__(self, materials, needs_change, change, verb):
         self.changing = {m.node_tree.as_pointer() for m in materials}
         self.change, self.verb = change, verb
+        reached = [g for m in materials for g in reachable(m.node_tree)]
+        self.reached = {g.as_pointer() for g in reached}
         # decided on the file as it is: changing inner groups first must not change the answer
-        self.to_change = {g.as_pointer() for m in materials for g in reachable(m.node_tree) if needs_change(g)}
+        self.to_change = {g.as_pointer() for g in reached if needs_change(g)}
         self.needs_change = needs_change
         self.users = {}
         for tree in _trees():
             for group in used_groups(tree):
                 self.users.setdefault(group.as_pointer(), []).append(tree)
-        self.reached = {g.as_pointer() for m in materials for g in reachable(m.node_tree)}
         self._in_place, self._resolved, self.copies = {}, {}, []
 
     def take(self, tree):

@@ -14,13 +14,13 @@ import numpy as np
 
 from ..luts import exr
 from ..nodes import compat, library
-from . import picture, pixels, report
+from . import picture, pixels, report, world_light
 
 SCALE = 0.10  # the heatmap spans -10% to +10% relative difference
 
 
 def luminance(rgb):
-    return rgb[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
+    return rgb[..., :3] @ world_light.LUMINANCE
 
 
 def relative_difference(test, reference):

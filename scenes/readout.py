@@ -17,10 +17,15 @@ def nov_map(cell_px, radius_px):
     return np.where(d < 1.0, np.sqrt(np.clip(1.0 - d * d, 0.0, 1.0)), np.nan)
 
 
+def disc_mask(cell_px, radius_px):
+    """The sphere's pixels but the outermost ring, which is partly background after
+    anti-aliasing."""
+    return nov_map(cell_px, radius_px) > np.sqrt(1.0 - ((radius_px - 1.5) / radius_px) ** 2)
+
+
 def band_masks(cell_px, radius_px):
     nov = nov_map(cell_px, radius_px)
-    # the outermost pixel ring is left out: it is partly background after anti-aliasing
-    inside = nov > np.sqrt(1.0 - ((radius_px - 1.5) / radius_px) ** 2)
+    inside = disc_mask(cell_px, radius_px)
     return {name: (nov >= lo) & (nov <= hi) & inside for name, (lo, hi) in BANDS.items()}
 
 

@@ -47,8 +47,7 @@ def studio_world(name):
 
 def disc_means(pixels, grid):
     readout = importlib.import_module(ADDON + ".scenes.readout")
-    nov = readout.nov_map(grid.cell_px, grid.radius_px)
-    inside = nov > np.sqrt(1.0 - ((grid.radius_px - 1.5) / grid.radius_px) ** 2)
+    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
     return np.array([[grid.cell(pixels, r, c)[..., :3][inside].mean(axis=0) for c in range(len(grid.roughness))]
                      for r in range(len(grid.rows))])
 

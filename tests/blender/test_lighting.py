@@ -53,16 +53,18 @@ def eevee_state(scene):
     world = scene.world
     keep = ("sun_threshold", "sun_angle", "use_sun_shadow", "probe_resolution")
     return ({key: getattr(world, key) for key in keep if world is not None and hasattr(world, key)},
-            {p.identifier: getattr(scene.eevee, p.identifier) for p in scene.eevee.bl_rna.properties
-             if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM"} and not getattr(p, "is_array", False)},
-            cycles_state(scene))
+            settings_of(scene.eevee), cycles_state(scene))
+
+
+def settings_of(struct):
+    """Every writable single-valued setting of ``struct``."""
+    return {p.identifier: getattr(struct, p.identifier) for p in struct.bl_rna.properties
+            if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM"} and not getattr(p, "is_array", False)}
 
 
 def cycles_state(scene):
     settings = [scene.cycles] + ([scene.world.cycles] if scene.world is not None else [])
-    state = [{p.identifier: getattr(s, p.identifier) for p in s.bl_rna.properties
-              if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM"}
-              and not getattr(p, "is_array", False)} for s in settings]
+    state = [settings_of(s) for s in settings]
     if scene.world is not None and scene.world.node_tree is not None:
         state.append(snapshot(scene.world.node_tree))
     return state
