@@ -10,7 +10,7 @@ import json
 
 import bpy
 
-from . import animation, engine_paths, group, library, user_groups
+from . import animation, engine_paths, group, library, lobes, user_groups
 
 RESTORE_KEY = "cpbr_restore"
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
@@ -114,16 +114,16 @@ def convert(materials, variant="KULLA_CONTY"):
             ready.append(material)
     if not ready:
         return report
-    compensated = library.ensure_group(variant)
 
     def change(tree):
         for node in principled_nodes(tree):
-            _replace(tree, node, compensated)
+            _replace(tree, node, library.ensure_group(variant, lobes.used(tree, node)))
         engine_paths.split(tree)
     plan = user_groups.Plan(ready, holds_principled, change, "convert")
     for material in ready:
         plan.take(material.node_tree)
         report.converted.append(material.name)
+    library.upgrade_older(user_groups.shader_trees())
     report.notes += plan.notes()
     return report
 

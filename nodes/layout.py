@@ -5,6 +5,8 @@ then places them left to right by data-flow depth, each frame in its own horizon
 band, so no two frames overlap and every link runs left to right.
 """
 
+from contextlib import contextmanager
+
 COLUMN_WIDTH = 220
 ROW_GAP = 24
 SOCKET_HEIGHT = 22
@@ -24,6 +26,15 @@ class TreeBuilder:
         self._frame.label_size = 16
         self._frame.shrink = True
         return self._frame
+
+    @contextmanager
+    def in_frame(self, frame):
+        """Nodes created inside the ``with`` go into ``frame``; then the current frame again."""
+        current, self._frame = self._frame, frame
+        try:
+            yield
+        finally:
+            self._frame = current
 
     def node(self, bl_idname, label="", inputs=(), **props):
         node = self.nodes.new(bl_idname)

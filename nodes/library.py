@@ -1,8 +1,9 @@
-"""Finding, creating and upgrading the node group in a .blend file.
+"""Finding, creating and upgrading the node groups in a .blend file.
 
-A group built by the add-on carries its version and a fingerprint of its contents. A
-group whose contents no longer match its fingerprint was edited by someone: it is left
-alone and a fresh group is made beside it.
+A group built by the add-on carries its version, its compensation variant, the lobes it
+holds and a fingerprint of its contents. A group whose contents no longer match its
+fingerprint was edited by someone: it is left alone and a fresh group is made beside it.
+Each node uses the group holding exactly the lobes its inputs call for (``specialise``).
 """
 
 import hashlib
@@ -10,7 +11,7 @@ import json
 
 import bpy
 
-from . import group, lut_image
+from . import group, lobes, lut_image
 
 
 def fingerprint(tree, animated=()):
@@ -58,34 +59,74 @@ def is_edited(tree):
     return tree.get("cpbr_fingerprint") != fingerprint(tree)
 
 
-def ensure_group(variant="KULLA_CONTY"):
-    """The group for ``variant``: an unedited current one is reused, an unedited older one
-    is rebuilt in place (so every material using it upgrades), an edited one is kept."""
+def carried(tree):
+    """The lobes an add-on group holds (groups before version 3 hold them all)."""
+    return lobes.parse(tree["cpbr_lobes"]) if "cpbr_lobes" in tree else lobes.ALL
+
+
+def ensure_group(variant="KULLA_CONTY", wanted=lobes.ALL):
+    """The group for ``variant`` holding the lobes ``wanted``: an unedited current one is
+    reused, an unedited older one is rebuilt in place (so every material using it upgrades),
+    an edited one is kept."""
     image = lut_image.ensure_image()
     table = lut_image.shipped_table()
     candidates = [tree for tree in bpy.data.node_groups
-                  if is_ours(tree) and tree.get("cpbr_variant") == variant and not is_edited(tree)]
+                  if is_ours(tree) and tree.get("cpbr_variant") == variant and carried(tree) == wanted
+                  and not is_edited(tree)]
     current = [t for t in candidates if t["cpbr_version"] == group.GROUP_VERSION]
     if current:
         tree = current[0]
         if not all(n.image == image for n in tree.nodes if n.bl_idname == "ShaderNodeTexImage"):
-            _build(tree, image, table, variant)
+            _build(tree, image, table, variant, wanted)
         return tree
     if candidates:
         tree = candidates[0]
+        tree.name = group.group_name(variant, wanted)
     else:
-        tree = bpy.data.node_groups.new(group.group_name(variant), "ShaderNodeTree")
-    _build(tree, image, table, variant)
+        tree = bpy.data.node_groups.new(group.group_name(variant, wanted), "ShaderNodeTree")
+    _build(tree, image, table, variant, wanted)
     return tree
+
+
+def specialise(tree, node):
+    """Give ``node`` (a Compensated PBR node in ``tree``) the group holding exactly the lobes
+    its inputs use, as EEVEE recompiles its Principled when a weight becomes non-zero; links
+    and values stay, every variant having the same interface. A group edited by hand is kept.
+    Returns whether the node changed group."""
+    current = node.node_tree
+    if is_edited(current):
+        return False
+    wanted = lobes.used(tree, node)
+    if current["cpbr_version"] == group.GROUP_VERSION and carried(current) == wanted:
+        return False
+    node.node_tree = ensure_group(current["cpbr_variant"], wanted)
+    return True
+
+
+def specialise_all(trees):
+    """``specialise`` every Compensated PBR node in ``trees``; the number that changed."""
+    return sum(specialise(tree, node) for tree in trees for node in list(tree.nodes)
+               if is_group_node(node))
+
+
+def upgrade_older(trees):
+    """Move every node of ``trees`` still on a group an older add-on built to the current
+    group for its lobes, as rebuilding that group in place would."""
+    return sum(specialise(tree, node) for tree in trees for node in list(tree.nodes)
+               if is_group_node(node) and node.node_tree["cpbr_version"] != group.GROUP_VERSION)
 
 
 def add_node(tree, location, variant="KULLA_CONTY"):
     """A Compensated PBR node in ``tree`` at ``location``, the only one selected and active
-    (the Add menu's entry; the first one in a file packs the LUT into it)."""
+    (the Add menu's entry; the first one in a file packs the LUT into it). It holds the lobes
+    a new Principled BSDF uses."""
     for node in tree.nodes:
         node.select = False
+    probe = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    wanted = lobes.used(tree, probe)
+    tree.nodes.remove(probe)
     node = tree.nodes.new("ShaderNodeGroup")
-    node.node_tree = ensure_group(variant)
+    node.node_tree = ensure_group(variant, wanted)
     node.width = 240
     node.location = location
     node.select = True
@@ -93,8 +134,8 @@ def add_node(tree, location, variant="KULLA_CONTY"):
     return node
 
 
-def _build(tree, image, table, variant):
-    group.build(tree, image, table, variant)
+def _build(tree, image, table, variant, wanted):
+    group.build(tree, image, table, variant, wanted)
     tree["cpbr_fingerprint"] = fingerprint(tree)
 
 

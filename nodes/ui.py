@@ -1,10 +1,10 @@
-"""Material Properties panel: convert and restore, the Compensation amount, which table and
-variant the material uses, and the LUT's health with a repair button."""
+"""Material Properties panel: convert and restore, the Compensation amount, which table,
+variant and lobes the material uses, and the LUT's health with a repair button."""
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from . import convert, library, lut_image
+from . import convert, library, lobes, lut_image
 
 
 class COMPENSATED_PBR_PT_material(bpy.types.Panel):
@@ -33,6 +33,7 @@ class COMPENSATED_PBR_PT_material(bpy.types.Panel):
             box.prop(node.inputs["Compensation"], "default_value", text=iface_("Compensation"))
             variant = node.node_tree.get("cpbr_variant", "?")
             box.label(text=iface_("Variant: {}").format(variant.replace("_", "-").title()))
+            box.label(text=iface_("Lobes: {}").format(lobes.describe(library.carried(node.node_tree))))
             box.label(text=iface_("Group version {}, table format {}").format(
                 node.node_tree.get("cpbr_version"), node.node_tree.get("cpbr_table_format")))
             if convert.RESTORE_KEY not in node:

@@ -45,7 +45,7 @@ def reachable(tree):
     return order
 
 
-def _trees():
+def shader_trees():
     """Every shader node tree that can use a group: materials', worlds', lights', groups'."""
     for collection in (bpy.data.materials, bpy.data.worlds, bpy.data.lights):
         for owner in collection:
@@ -69,7 +69,7 @@ class Plan:
         self.to_change = {g.as_pointer() for g in reached if needs_change(g)}
         self.needs_change = needs_change
         self.users = {}
-        for tree in _trees():
+        for tree in shader_trees():
             for group in used_groups(tree):
                 self.users.setdefault(group.as_pointer(), []).append(tree)
         self._in_place, self._resolved, self.copies = {}, {}, []
@@ -92,7 +92,7 @@ class Plan:
             if original is None or self.needs_change(copy) or self.needs_change(original) \
                     or not same(copy, original):
                 continue
-            for tree in list(_trees()):
+            for tree in list(shader_trees()):
                 for node in tree.nodes:
                     if user_group(node) == copy:
                         node.node_tree = original

@@ -83,7 +83,7 @@ def test_check_passes_a_good_file_and_fails_a_zeroed_lut(cli, source_file, tmp_p
     assert cli.main(["convert", "--save", source_file]) == 0  # PATH is the open file: saved in place
     bpy.ops.wm.open_mainfile(filepath=source_file)
     assert cli.main(["check"]) == 0
-    assert "ok: the LUT and 1 group(s)" in capsys.readouterr().out
+    assert "ok: the LUT and 2 group(s)" in capsys.readouterr().out  # dielectric, metal
     image = importlib.import_module(ADDON + ".nodes.lut_image").find_image()
     image.pixels.foreach_set(np.zeros(len(image.pixels), dtype=np.float32))
     image.pack()  # the zeroed pixels are what the file now carries

@@ -59,7 +59,7 @@ def test_convert_keeps_values_links_and_location(convert):
     assert report.converted == ["Textured"] and not report.skipped
     tree = material.node_tree
     node = tree.nodes["Principled BSDF"]
-    assert node.bl_idname == "ShaderNodeGroup" and node.node_tree.name == "Compensated PBR"
+    assert node.bl_idname == "ShaderNodeGroup" and node.node_tree.name == "Compensated PBR (metal, dielectric, coat)"
     assert tuple(node.location) == (123.0, -45.0) and node.label == "Painted metal"
     assert node.inputs["Metallic"].default_value == pytest.approx(0.7)
     assert node.inputs["IOR"].default_value == pytest.approx(1.33)

@@ -171,7 +171,9 @@ def test_add_node_places_one_selected_node_and_packs_the_lut(addon, lib, variant
     tree = material.node_tree
     assert lut_image.find_image() is None
     node = lib.add_node(tree, (300.0, -120.0), variant)
-    assert node.node_tree == lib.ensure_group(variant) and node.node_tree["cpbr_variant"] == variant
+    # a new Principled BSDF's lobes: dielectric only
+    assert node.node_tree == lib.ensure_group(variant, frozenset({"dielectric"}))
+    assert node.node_tree["cpbr_variant"] == variant
     assert tuple(node.location) == (300.0, -120.0) and tree.nodes.active == node
     assert [n for n in tree.nodes if n.select] == [node]
     assert lut_image.problem(lut_image.find_image()) is None

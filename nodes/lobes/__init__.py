@@ -1,0 +1,85 @@
+"""The lobes a Compensated PBR group can carry, which of them a node uses, and how a lobe's
+builder hands its closures to the group.
+
+As EEVEE's own Principled (``node_shader_bsdf_principled.cc``, ``node_shader_gpu_bsdf_principled``:
+``use_coat = in[SOCK_COAT_WEIGHT_ID].socket_not_zero()``) compiles a closure only when its
+weight is linked or non-zero, a material gets a group variant holding only the lobes it uses.
+Every variant keeps the whole interface, so a node switches variant by ``node.node_tree``.
+"""
+
+import re
+from dataclasses import dataclass
+
+import bpy
+
+from .. import animation
+
+# in the order variant names list them
+LOBES = ("metal", "dielectric", "coat", "emission", "alpha")
+ALL = frozenset(LOBES)
+
+_INPUT_INDEX = re.compile(r'\.inputs\[(\d+)\]\.default_value$')
+
+
+def used(tree, node):
+    """The lobes ``node`` (a Principled BSDF or a Compensated PBR node in ``tree``) uses: an
+    input linked or animated counts as used, and so does NaN."""
+    animated = _animated_inputs(tree, node)
+
+    def value(name):
+        socket = node.inputs[name]
+        return None if socket.is_linked or name in animated else socket.default_value
+
+    def above(name, limit):  # linked, animated, NaN or > limit
+        v = value(name)
+        return v is None or not v <= limit
+
+    def below(name, limit):
+        v = value(name)
+        return v is None or not v >= limit
+
+    color = value("Emission Color")
+    lit = color is None or any(not c == 0.0 for c in tuple(color)[:3])
+    found = {
+        "metal": above("Metallic", 0.0),
+        "dielectric": below("Metallic", 1.0),
+        "coat": above("Coat Weight", 0.0),
+        "emission": lit and (value("Emission Strength") is None
+                             or not value("Emission Strength") == 0.0),
+        "alpha": below("Alpha", 1.0),
+    }
+    return frozenset(lobe for lobe, is_used in found.items() if is_used)
+
+
+def _animated_inputs(tree, node):
+    """Names of ``node``'s inputs that keyframes or drivers move."""
+    prefix = f'nodes["{bpy.utils.escape_identifier(node.name)}"]'
+    names = set()
+    for curve in animation.curves(tree):
+        match = _INPUT_INDEX.search(curve.data_path)
+        if curve.data_path.startswith(prefix) and match and int(match[1]) < len(node.inputs):
+            names.add(node.inputs[int(match[1])].name)
+    return names
+
+
+def describe(lobes):
+    """``lobes`` in the order of LOBES, comma-separated: "metal, coat"."""
+    return ", ".join(lobe for lobe in LOBES if lobe in lobes)
+
+
+def parse(text):
+    return frozenset(part.strip() for part in text.split(",") if part.strip())
+
+
+@dataclass
+class Layer:
+    """What one lobe's builder hands the group: its closures, already weighted by what
+    reaches the lobe, and what it lets through to the lobes beneath (None: all of it)."""
+    shaders: list
+    through: object = None
+
+
+def weighted(b, color, reaching, label):
+    """``color`` times what reaches the layer (None: nothing above takes any)."""
+    return color if reaching is None else b.vmath("MULTIPLY", color, reaching, label=label)
+

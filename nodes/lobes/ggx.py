@@ -1,0 +1,119 @@
+"""One GGX lobe's table values at its (N.V, roughness), and Kulla-Conty's compensation: what
+every specular lobe (metal, dielectric, coat) computes its albedo from."""
+
+from ... import luts
+from ...luts.shading import E_MIN, F0_MAX
+
+
+class Lobe:
+    """Table values of one GGX lobe: A, B, E = A + B, E_eevee, Eavg, k = 1/E - 1; with
+    ``dielectric_fresnel`` also the dielectric F0, the table's s for it and sqrt F0."""
+
+
+def lookup(b, image, table, NoV, roughness):
+    """Block 0 of the table at (N.V, roughness): four texel fetches."""
+    lobe = Lobe()
+    W, R = table.width, table.rows
+    x_min = luts.NOV_MIN ** 0.5
+    # texel coordinates: column x (W - 1) with x = (sqrt(NoV) - x_min) / (1 - x_min),
+    # row block R + y (R - 1) with y = sqrt(roughness)
+    NoV = b.math("MAXIMUM", NoV, luts.NOV_MIN, clamp=True, label="N.V floored")
+    lobe.column = b.math("MULTIPLY_ADD", b.math("SQRT", NoV, label="sqrt N.V"),
+                         (W - 1) / (1 - x_min), -x_min * (W - 1) / (1 - x_min), label="column")
+    lobe.row = b.math("MULTIPLY", b.math("SQRT", roughness, label="sqrt roughness"), R - 1, label="row")
+    moments, lobe.Eavg = _bilinear(b, image, table, lobe.column, lobe.row, "block 0: A, B, E_eevee | Eavg")
+    split = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [moments])
+    lobe.A, lobe.B, lobe.E_eevee = split.outputs
+    E = b.math("ADD", lobe.A, lobe.B, label="E = A + B")
+    lobe.E = b.math("MAXIMUM", E, E_MIN, label="E floored")
+    lobe.E_eevee_floored = b.math("MAXIMUM", lobe.E_eevee, E_MIN, label="E_eevee floored")
+    lobe.k = b.math("SUBTRACT", b.math("DIVIDE", 1.0, lobe.E, label="1/E"), 1.0, label="1/E - 1")
+    return lobe
+
+
+def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
+    """The dielectric's F0 and the table's s(F0) for ``lobe``: four more texel fetches.
+    F0 = ((ior - 1) / (ior + 1))^2 * 2 level (Cycles' Specular IOR Level); z = F0^(1/4)
+    indexes the slices, block 1 + k holds s at slices k and k + 1."""
+    R, Z = table.rows, table.z_slices
+    q = b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0), label="(n-1)/(n+1)")
+    F0 = b.math("MULTIPLY", b.math("MULTIPLY", q, q), b.math("MULTIPLY", specular_level, 2.0),
+                label="F0 (dielectric)")
+    lobe.F0 = b.math("MINIMUM", F0, F0_MAX, label="F0 <= 0.99")
+    zk = b.math("MULTIPLY", b.math("POWER", lobe.F0, 0.25, label="z"), Z - 1, label="slice")
+    k = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
+    t = b.math("SUBTRACT", zk, k, label="between k and k+1")
+    block_row = b.math("MULTIPLY_ADD", k, R, lobe.row, label="row in block 1 + k")
+    block_row = b.math("ADD", block_row, R, label="row (block 1 + k)")
+    slices, _ = _bilinear(b, image, table, lobe.column, block_row, "block 1 + k: s(k), s(k+1)")
+    pair = b.node("ShaderNodeSeparateColor", "s(k), s(k+1)", [slices])
+    lobe.s = b.mix("FLOAT", t, pair.outputs[0], pair.outputs[1], label="s")
+    lobe.z2 = b.math("SQRT", lobe.F0, label="sqrt F0")
+    return lobe
+
+
+def _bilinear(b, image, table, column, row, label):
+    """Bilinear interpolation between the four texels around (column, row), from four
+    Closest lookups: GPU filtering of the image would add mipmaps, which at silhouettes
+    blend rows of different blocks. Returns (colour, alpha)."""
+    W, H = table.width, table.height
+    i0 = b.math("FLOOR", column, label="i")
+    j0 = b.math("FLOOR", row, label="j")
+    tx = b.math("SUBTRACT", column, i0, label="tx")
+    ty = b.math("SUBTRACT", row, j0, label="ty")
+    u = [b.math("MULTIPLY_ADD", i0, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)]
+    v = [b.math("MULTIPLY_ADD", j0, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
+    texels = {}
+    for dj in (0, 1):
+        for di in (0, 1):
+            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [u[di], v[dj], 0.0])
+            texels[di, dj] = b.node("ShaderNodeTexImage", f"{label} ({di}, {dj})", [uv.outputs[0]],
+                                    image=image, interpolation="Closest", extension="EXTEND")
+    rows = [b.mix("RGBA", tx, texels[0, dj].outputs["Color"], texels[1, dj].outputs["Color"],
+                  label=f"row {dj}") for dj in (0, 1)]
+    color = b.mix("RGBA", ty, rows[0], rows[1], label=label)
+    alpha = b.mix("FLOAT", ty, texels[0, 0].outputs["Alpha"], texels[0, 1].outputs["Alpha"],
+                  label=f"{label} alpha")
+    return color, alpha
+
+
+def compensation(b, F_single, Favg, lobe, amount, variant):
+    """1 + c Fms (1/E - 1), Fms = Favg Eavg / (1 - Favg (1 - Eavg)) (Kulla & Conty 2017,
+    appendix, one Favg cancelled as in Cycles); the article's fast variant uses F0 for Fms."""
+    ck = b.math("MULTIPLY", amount, lobe.k, label="c (1/E - 1)")
+    if variant == "ARTICLE":
+        Fms = F_single
+    else:
+        # Favg above 1 (an over-range colour) would turn the denominator negative
+        Favg = b.vmath("MINIMUM", Favg, (1.0, 1.0, 1.0), label="Favg <= 1")
+        one_minus_Eavg = b.math("SUBTRACT", 1.0, lobe.Eavg, label="1 - Eavg")
+        den = b.vmath("MULTIPLY_ADD", Favg, b.math("MULTIPLY", one_minus_Eavg, -1.0),
+                      (1.0, 1.0, 1.0), label="1 - Favg (1 - Eavg)")
+        Fms = b.vmath("DIVIDE", b.vmath("MULTIPLY", Favg, lobe.Eavg), den, label="Fms")
+    return b.vmath("MULTIPLY_ADD", Fms, ck, (1.0, 1.0, 1.0), label="compensation factor")
+
+
+def dielectric_albedo(b, tint, lobe, amount, variant):
+    """Real dielectric Fresnel, tinted at normal incidence as Cycles' Principled does:
+    F = mix(F0 tint, 1, s), so the albedo is E (F0 tint (1 - s) + s).
+    Favg from Kulla & Conty's fit (eta - 1) / (4.08567 + 1.00071 eta), as Cycles."""
+    F0_tint = b.scale(tint, lobe.F0, label="F0 tint")
+    one_minus_s = b.math("SUBTRACT", 1.0, lobe.s, label="1 - s")
+    single = b.scale(b.vmath("MULTIPLY_ADD", F0_tint, one_minus_s, lobe.s, label="F0 tint (1 - s) + s"),
+                     lobe.E, label="dielectric albedo 1x")
+    eta = b.math("DIVIDE", b.math("ADD", 1.0, lobe.z2), b.math("SUBTRACT", 1.0, lobe.z2),
+                 label="eta")
+    Fss = b.math("DIVIDE", b.math("SUBTRACT", eta, 1.0),
+                 b.math("MULTIPLY_ADD", eta, 1.00071, 4.08567), label="Favg (fit)")
+    s_avg = b.math("DIVIDE", b.math("SUBTRACT", Fss, lobe.F0),
+                   b.math("SUBTRACT", 1.0, lobe.F0), label="s of Favg", clamp=True)
+    Favg = b.vmath("MULTIPLY_ADD", F0_tint, b.math("SUBTRACT", 1.0, s_avg), s_avg,
+                   label="Favg (dielectric)")
+    factor = compensation(b, F0_tint, Favg, lobe, amount, variant)
+    return b.vmath("MULTIPLY", single, factor, label="dielectric albedo")
+
+
+def max_channel(b, color, label):
+    rgb = b.node("ShaderNodeSeparateXYZ", label, [color])
+    return b.math("MAXIMUM", b.math("MAXIMUM", rgb.outputs[0], rgb.outputs[1]), rgb.outputs[2],
+                  label=f"max {label}")

@@ -1,0 +1,176 @@
+"""Group variants: each Compensated PBR node uses the group holding only the lobes its inputs
+call for, shared between materials, and moves to another when they change."""
+
+import contextlib
+import importlib
+
+import numpy as np
+import pytest
+
+from conftest import ADDON
+
+GOLD = {"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}
+CASES = {  # name: (Principled inputs, lobes, texel fetches)
+    "Gold": (GOLD, {"metal"}, 4),
+    "White": ({"Metallic": 0.0}, {"dielectric"}, 8),
+    "Half metal": ({"Metallic": 0.5}, {"metal", "dielectric"}, 8),
+    "Coated": ({"Coat Weight": 0.3}, {"dielectric", "coat"}, 16),
+    "Coated gold": (dict(GOLD, **{"Coat Weight": 1.0}), {"metal", "coat"}, 12),
+    "Emissive": ({"Emission Strength": 2.0, "Emission Color": (1.0, 0.5, 0.0, 1.0)},
+                 {"dielectric", "emission"}, 8),
+    "Black emission": ({"Emission Strength": 2.0, "Emission Color": (0.0, 0.0, 0.0, 1.0)},
+                       {"dielectric"}, 8),
+    "Cut-out": ({"Alpha": 0.4}, {"dielectric", "alpha"}, 8),
+    "NaN metallic": ({"Metallic": float("nan")}, {"metal", "dielectric"}, 8),
+}
+
+
+@pytest.fixture
+def nodes(addon, empty_file):
+    return importlib.import_module(ADDON + ".nodes")
+
+
+def material(name, inputs, on_object=False):
+    import bpy
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    m = compat.new_material(name)
+    principled = next(n for n in m.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
+    for key, value in inputs.items():
+        principled.inputs[key].default_value = value
+    if on_object:
+        bpy.ops.mesh.primitive_uv_sphere_add()
+        bpy.context.object.data.materials.append(m)
+    return m
+
+
+def fetches(tree):
+    return sum(n.bl_idname == "ShaderNodeTexImage" for n in tree.nodes)
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_each_material_gets_the_group_holding_its_lobes(nodes, name):
+    inputs, wanted, texels = CASES[name]
+    m = material(name, inputs)
+    assert nodes.convert.convert([m]).converted == [name]
+    group = nodes.library.group_nodes(m)[0].node_tree
+    assert nodes.library.carried(group) == wanted
+    assert group.name == f"Compensated PBR ({nodes.lobes.describe(wanted)})"
+    assert fetches(group) == texels
+
+
+def test_materials_with_the_same_lobes_share_one_group(nodes):
+    import bpy
+    ms = [material(f"m{i}", {"Metallic": 1.0, "Roughness": 0.1 * i}) for i in range(3)]
+    nodes.convert.convert(ms + [material("w", {})])
+    assert len({nodes.library.group_nodes(m)[0].node_tree for m in ms}) == 1
+    assert len(bpy.data.node_groups) == 2  # metal, dielectric
+
+
+def test_linked_animated_and_driven_inputs_count_as_used(nodes):
+    m = material("Animated", {})
+    tree = m.node_tree
+    principled = tree.nodes["Principled BSDF"]
+    zero = tree.nodes.new("ShaderNodeValue")
+    zero.outputs[0].default_value = 0.0
+    tree.links.new(zero.outputs[0], principled.inputs["Coat Weight"])
+    principled.inputs["Metallic"].keyframe_insert("default_value", frame=1)  # 0 at every frame
+    driver = principled.inputs["Alpha"].driver_add("default_value")
+    driver.driver.expression = "1.0"
+    assert nodes.lobes.used(tree, principled) == {"metal", "dielectric", "coat", "alpha"}
+    nodes.convert.convert([m])
+    node = nodes.library.group_nodes(m)[0]
+    assert nodes.library.carried(node.node_tree) == {"metal", "dielectric", "coat", "alpha"}
+    assert nodes.lobes.used(tree, node) == nodes.library.carried(node.node_tree)  # curves moved along
+
+
+def test_a_node_moves_to_the_group_its_inputs_call_for_keeping_links_and_values(nodes):
+    import bpy
+    m = material("Edited", {"Roughness": 0.35}, on_object=True)
+    nodes.convert.convert([m])
+    node = nodes.library.group_nodes(m)[0]
+    assert nodes.library.carried(node.node_tree) == {"dielectric"}
+    tree = m.node_tree
+    texture = tree.nodes.new("ShaderNodeTexNoise")
+    tree.links.new(texture.outputs["Fac"], node.inputs["Metallic"])
+    node.inputs["Coat Weight"].default_value = 0.5
+    bpy.context.view_layer.update()  # what any edit in Blender's UI triggers
+    assert nodes.library.carried(node.node_tree) == {"metal", "dielectric", "coat"}
+    assert node.inputs["Metallic"].links[0].from_node == texture
+    assert node.inputs["Roughness"].default_value == pytest.approx(0.35)
+    assert node.inputs["Coat Weight"].default_value == pytest.approx(0.5)
+    assert node.outputs["BSDF"].links and node.outputs["Cycles BSDF"].links
+    tree.links.remove(node.inputs["Metallic"].links[0])
+    node.inputs["Coat Weight"].default_value = 0.0
+    bpy.context.view_layer.update()
+    assert nodes.library.carried(node.node_tree) == {"dielectric"}
+    ours = [g for g in bpy.data.node_groups if nodes.library.is_ours(g)]
+    assert len(ours) == 2  # the dielectric group again, not a new one
+    nodes.convert.restore([m])
+    restored = tree.nodes["Principled BSDF"]
+    assert restored.bl_idname == "ShaderNodeBsdfPrincipled"
+    assert restored.inputs["Roughness"].default_value == pytest.approx(0.35)
+
+
+def test_a_group_edited_by_hand_is_not_switched(nodes):
+    import bpy
+    m = material("Hand tuned", {}, on_object=True)
+    nodes.convert.convert([m])
+    node = nodes.library.group_nodes(m)[0]
+    edited = node.node_tree
+    math = next(n for n in edited.nodes if n.bl_idname == "ShaderNodeMath")
+    math.inputs[1].default_value += 0.25
+    node.inputs["Coat Weight"].default_value = 0.5
+    bpy.context.view_layer.update()
+    assert node.node_tree == edited
+
+
+def test_groups_of_an_older_add_on_are_left_for_the_variants_when_converting(nodes):
+    import bpy
+    old = nodes.library.ensure_group()
+    old["cpbr_version"] = 2
+    del old["cpbr_lobes"]
+    old.name = "Compensated PBR"
+    old["cpbr_fingerprint"] = nodes.library.fingerprint(old)
+    users = []
+    for name, inputs in (("old gold", GOLD), ("old white", {})):
+        m = material(name, {})
+        tree = m.node_tree
+        node = tree.nodes.new("ShaderNodeGroup")
+        node.node_tree = old
+        for key, value in inputs.items():
+            node.inputs[key].default_value = value
+        users.append(node)
+    nodes.convert.convert([material("new", {})])
+    assert [nodes.library.carried(n.node_tree) for n in users] == [{"metal"}, {"dielectric"}]
+    assert all(n.node_tree["cpbr_version"] == nodes.group.GROUP_VERSION for n in users)
+    assert old.users == 0
+
+
+@contextlib.contextmanager
+def variants_held(nodes):
+    """Keep each node on the group a test gives it: the switching handler off meanwhile."""
+    import bpy
+    bpy.app.handlers.depsgraph_update_post.remove(nodes.handlers.specialise_edited)
+    try:
+        yield
+    finally:
+        bpy.app.handlers.depsgraph_update_post.append(nodes.handlers.specialise_edited)
+
+
+def test_a_variant_renders_what_the_whole_group_renders(nodes):
+    """EEVEE, same scene twice: each node on its variant, then on the group with every lobe."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    names = ["Gold", "White", "Half metal", "Coated gold", "Emissive", "Cut-out"]
+    rows = [(n, (lambda n: lambda r: furnace.principled_material(
+        f"{n} {r}", dict(CASES[n][0], Roughness=r), r, "NODE"))(n)) for n in names]
+    scene, _ = furnace.build_scene("Variants", rows, [0.2, 0.6], cell_px=32)
+    with variants_held(nodes):
+        variant = furnace.render(scene, "EEVEE", 4)
+        everything = nodes.library.ensure_group()
+        for obj in scene.objects:
+            for node in nodes.library.group_nodes(obj.material_slots[0].material) if obj.material_slots else ():
+                node.node_tree = everything
+        whole = furnace.render(scene, "EEVEE", 4)
+    furnace.remove_scene(scene)
+    assert variant.max() > 0.1
+    assert np.abs(variant - whole).max() <= 1e-5

@@ -1,0 +1,149 @@
+"""What each group variant costs in EEVEE against the built-in Principled BSDF:
+
+    ./dev run tools/variant_cost.py [--variants metal dielectric ...] [--world furnace city]
+        [--samples 4] [--out FILE]
+
+Each (variant, world) is measured in a fresh process: a warm-up render of one Lambertian
+sphere (EEVEE's own shaders, the world), then 30 spheres (6 colours x 5 roughness values)
+with the built-in Principled BSDF (Multiscatter GGX) and the same spheres converted, in
+alternating order between two processes. Per side: the first render (material shader
+compilation included) and the best of three after it; compile = first - best. Prints a
+table and writes the rows as JSON to --out.
+"""
+
+import argparse
+import importlib
+import json
+import os
+import subprocess
+import sys
+import time
+
+ADDON = "bl_ext.user_default.compensated_pbr"
+COLOURS = [(1.0, 0.766, 0.336), (0.955, 0.638, 0.538), (1.0, 1.0, 1.0), (0.5, 0.5, 0.5),
+           (0.8, 0.05, 0.05), (0.1, 0.3, 0.8)]
+ROUGHNESS = [0.1, 0.3, 0.5, 0.7, 0.9]
+VARIANTS = {  # variant: the Principled inputs of one colour's row
+    "metal": lambda c: {"Base Color": (*c, 1.0), "Metallic": 1.0},
+    "dielectric": lambda c: {"Base Color": (*c, 1.0), "Metallic": 0.0},
+    "metal, dielectric": lambda c: {"Base Color": (*c, 1.0), "Metallic": 0.5},
+    "dielectric, coat": lambda c: {"Base Color": (*c, 1.0), "Coat Weight": 0.5, "Coat Roughness": 0.1},
+    "dielectric, emission": lambda c: {"Base Color": (*c, 1.0), "Emission Color": (*c, 1.0),
+                                       "Emission Strength": 0.3},
+    "dielectric, alpha": lambda c: {"Base Color": (*c, 1.0), "Alpha": 0.5},
+}
+
+
+def measure_in_this_process(variant, world_name, samples, node_first):
+    import bpy
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    library = importlib.import_module(ADDON + ".nodes.library")
+    pixels = importlib.import_module(ADDON + ".scenes.pixels")
+    bpy.ops.wm.read_homefile(use_empty=True)
+    world = 1.0
+    if world_name != "furnace":
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import lighting_parity
+        world = lighting_parity.studio_world(world_name)
+
+    def scene_of(mode):
+        rows = [(f"{mode} {i}", (lambda i: lambda r: furnace.principled_material(
+            f"{mode} {i} {r}", VARIANTS[variant](COLOURS[i]), r, mode))(i)) for i in range(len(COLOURS))]
+        scene, _ = furnace.build_scene(f"cost {mode}", rows, ROUGHNESS, world=world)
+        furnace.configure(scene, "EEVEE", samples)
+        return scene
+
+    warm, _ = furnace.build_scene("warm-up", [("Lambert", lambda r: furnace.shader_material(
+        "Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))], [0.5], world=world)
+    furnace.configure(warm, "EEVEE", samples)
+    pixels.render_pixels(warm)
+    result = {"variant": variant, "world": world_name, "samples": samples, "node_first": node_first,
+              "version": bpy.app.version_string}
+    for mode in ("NODE", "MULTI_GGX") if node_first else ("MULTI_GGX", "NODE"):
+        scene = scene_of(mode)
+        if mode == "NODE":
+            groups = {n.node_tree for o in scene.objects if o.material_slots
+                      for n in library.group_nodes(o.material_slots[0].material)}
+            assert [library.carried(g) for g in groups] == [frozenset(variant.split(", "))], groups
+            result["nodes"] = len(next(iter(groups)).nodes)
+        start = time.perf_counter()
+        pixels.render_pixels(scene)
+        first = time.perf_counter() - start
+        best = float("inf")
+        for _ in range(3):
+            start = time.perf_counter()
+            pixels.render_pixels(scene)
+            best = min(best, time.perf_counter() - start)
+        key = "node" if mode == "NODE" else "builtin"
+        result[key] = {"first": first, "render": best, "compile": first - best}
+        furnace.remove_scene(scene)
+    return result
+
+
+def in_fresh_process(variant, world, samples, node_first):
+    """Run this file for one measurement in a new Blender process; its JSON result."""
+    import tempfile
+
+    import bpy
+    out = tempfile.mktemp(suffix=".json")
+    args = [__file__, "--one", variant, "--world", world, "--samples", str(samples), "--out", out]
+    if node_first:
+        args.append("--node-first")
+    runner = os.path.join(os.path.dirname(os.path.abspath(__file__)), "blender_run.py")
+    if bpy.app.binary_path:
+        command = [bpy.app.binary_path, "--background", "--factory-startup", "--python-exit-code", "1",
+                   "--python", runner, "--", *args]
+    else:
+        command = [sys.executable, runner, *args]
+    subprocess.run(command, check=True, capture_output=True)
+    with open(out) as f:
+        return json.load(f)
+
+
+def study(variants=tuple(VARIANTS), worlds=("furnace", "city"), samples=4):
+    """Every (variant, world) in two fresh processes (built-in first, then node first); per
+    side the lower first render and the lower best-of-three of the two."""
+    rows = []
+    for world in worlds:
+        for variant in variants:
+            runs = [in_fresh_process(variant, world, samples, node_first) for node_first in (False, True)]
+            row = dict(runs[0])
+            for key in ("node", "builtin"):
+                row[key] = {k: min(run[key][k] for run in runs) for k in ("first", "render")}
+                row[key]["compile"] = row[key]["first"] - row[key]["render"]
+            rows.append(row)
+            print(table_row(row), flush=True)
+    return rows
+
+
+def table_row(row):
+    n, b = row["node"], row["builtin"]
+    return (f"| {row['variant']} | {row['world']} | {row['nodes']} | {b['render']:.2f} | {n['render']:.2f} | "
+            f"{n['render'] / b['render']:.3f} | {b['first']:.1f} | {n['first']:.1f} |")
+
+
+HEADER = ("| variant | world | group nodes | built-in render s | node render s | ratio | "
+          "built-in first render s | node first render s |\n|---|---|---|---|---|---|---|---|")
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="tools/variant_cost.py")
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
+    parser.add_argument("--world", nargs="+", default=["furnace", "city"])
+    parser.add_argument("--samples", type=int, default=4)
+    parser.add_argument("--out")
+    parser.add_argument("--one", help=argparse.SUPPRESS)  # one measurement, in this process
+    parser.add_argument("--node-first", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.one:
+        result = measure_in_this_process(args.one, args.world[0], args.samples, args.node_first)
+    else:
+        print(HEADER)
+        result = study(args.variants, args.world, args.samples)
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(result, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
