@@ -7,7 +7,9 @@ Layout (one RGBA float image, rows listed bottom first as Blender stores them):
     block 0           R = A, G = B (Schlick split-sum moments), B = E_eevee, A = Eavg(roughness)
     block 1 + k       R = s(z_k), G = s(z_k+1): dielectric Fresnel of IOR at z_k = k / (Z - 1),
                       z = sqrt((eta - 1) / (eta + 1)) (the axis Cycles uses), with
-                      s = (D / E - F0) / (1 - F0), D the albedo of the real dielectric lobe
+                      s = (D / E - F0) / (1 - F0), D the albedo of the real dielectric lobe;
+                      B, A = R, G of the next row up (the block's top row: its own), so that
+                      two texel fetches hold all eight values the trilinear s needs
 
 Grid nodes sit on the edges and the node samples texel centres with
 ``u = (x (W - 1) + 0.5) / W``, so NoV = 1 and roughness 0 and 1 are reached exactly.
@@ -22,7 +24,7 @@ import numpy as np
 from . import integrals
 from . import exr
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: blocks 1 + k carry the next row's s in B, A
 NOV_MIN = 1e-3  # N.V floor: grazing 89.94 deg; back faces and silhouettes clamp here
 RESOLUTION = 64
 Z_SLICES = 16
@@ -159,10 +161,10 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
         rows = slice((1 + k) * resolution, (2 + k) * resolution)
         rgba[rows, :, 0] = s[k].reshape(shape)
         rgba[rows, :, 1] = s[k + 1].reshape(shape)
-        rgba[rows, :, 3] = 1.0
+    pair_rows(rgba, resolution)
     metadata = {
         "cpbr_format": FORMAT_VERSION,
-        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1)",
+        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1",
         "cpbr_axes": f"u=sqrt(NoV) from sqrt({NOV_MIN}) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": resolution,
@@ -174,6 +176,14 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     table = Table(rgba, {k: str(v) for k, v in metadata.items()})
     table.bake_seconds = time.perf_counter() - start
     return table
+
+
+def pair_rows(rgba, resolution):
+    """Fill B, A of every block 1 + k with R, G of the row above, the block's top row with its own."""
+    for start in range(resolution, rgba.shape[0], resolution):
+        block = rgba[start:start + resolution]
+        block[:-1, :, 2:4] = block[1:, :, 0:2]
+        block[-1, :, 2:4] = block[-1, :, 0:2]
 
 
 def save(table, path):

@@ -5,10 +5,11 @@
 
 Each (variant, world) is measured in a fresh process: a warm-up render of one Lambertian
 sphere (EEVEE's own shaders, the world), then 30 spheres (6 colours x 5 roughness values)
-with the built-in Principled BSDF (Multiscatter GGX) and the same spheres converted, in
-alternating order between two processes. Per side: the first render (material shader
-compilation included) and the best of three after it; compile = first - best. Prints a
-table and writes the rows as JSON to --out.
+with the built-in Principled BSDF (Multiscatter GGX) and the same spheres converted, each
+rendered once (material shader compilation included; which side goes first alternates
+between two processes), then both by turns, five times each, so that the machine's drift
+reaches both alike. Per side: the first render and the best of the five after it;
+compile = first - best. Prints a table and writes the rows as JSON to --out.
 """
 
 import argparse
@@ -20,6 +21,7 @@ import sys
 import time
 
 ADDON = "bl_ext.user_default.compensated_pbr"
+ROUNDS = 5  # built-in and node rendered by turns after the first render of each
 COLOURS = [(1.0, 0.766, 0.336), (0.955, 0.638, 0.538), (1.0, 1.0, 1.0), (0.5, 0.5, 0.5),
            (0.8, 0.05, 0.05), (0.1, 0.3, 0.8)]
 ROUGHNESS = [0.1, 0.3, 0.5, 0.7, 0.9]
@@ -34,7 +36,7 @@ VARIANTS = {  # variant: the Principled inputs of one colour's row
 }
 
 
-def measure_in_this_process(variant, world_name, samples, node_first):
+def measure_in_this_process(variant, world_name, samples, cell, node_first):
     import bpy
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     library = importlib.import_module(ADDON + ".nodes.library")
@@ -49,7 +51,7 @@ def measure_in_this_process(variant, world_name, samples, node_first):
     def scene_of(mode):
         rows = [(f"{mode} {i}", (lambda i: lambda r: furnace.principled_material(
             f"{mode} {i} {r}", VARIANTS[variant](COLOURS[i]), r, mode))(i)) for i in range(len(COLOURS))]
-        scene, _ = furnace.build_scene(f"cost {mode}", rows, ROUGHNESS, world=world)
+        scene, _ = furnace.build_scene(f"cost {mode}", rows, ROUGHNESS, cell, world=world)
         furnace.configure(scene, "EEVEE", samples)
         return scene
 
@@ -57,36 +59,33 @@ def measure_in_this_process(variant, world_name, samples, node_first):
         "Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))], [0.5], world=world)
     furnace.configure(warm, "EEVEE", samples)
     pixels.render_pixels(warm)
-    result = {"variant": variant, "world": world_name, "samples": samples, "node_first": node_first,
+    result = {"variant": variant, "world": world_name, "samples": samples, "cell": cell, "node_first": node_first,
               "version": bpy.app.version_string}
-    for mode in ("NODE", "MULTI_GGX") if node_first else ("MULTI_GGX", "NODE"):
-        scene = scene_of(mode)
-        if mode == "NODE":
-            groups = {n.node_tree for o in scene.objects if o.material_slots
-                      for n in library.group_nodes(o.material_slots[0].material)}
-            assert [library.carried(g) for g in groups] == [frozenset(variant.split(", "))], groups
-            result["nodes"] = len(next(iter(groups)).nodes)
-        start = time.perf_counter()
-        pixels.render_pixels(scene)
-        first = time.perf_counter() - start
-        best = float("inf")
-        for _ in range(3):
+    scenes = {mode: scene_of(mode) for mode in (("NODE", "MULTI_GGX") if node_first else ("MULTI_GGX", "NODE"))}
+    groups = {n.node_tree for o in scenes["NODE"].objects if o.material_slots
+              for n in library.group_nodes(o.material_slots[0].material)}
+    assert [library.carried(g) for g in groups] == [frozenset(variant.split(", "))], groups
+    result["nodes"] = len(next(iter(groups)).nodes)
+    times = {mode: [] for mode in scenes}
+    for _ in range(1 + ROUNDS):  # the first round compiles each side's shaders
+        for mode, scene in scenes.items():
             start = time.perf_counter()
             pixels.render_pixels(scene)
-            best = min(best, time.perf_counter() - start)
-        key = "node" if mode == "NODE" else "builtin"
-        result[key] = {"first": first, "render": best, "compile": first - best}
-        furnace.remove_scene(scene)
+            times[mode].append(time.perf_counter() - start)
+    for mode, seconds in times.items():
+        best = min(seconds[1:])
+        result["node" if mode == "NODE" else "builtin"] = {"first": seconds[0], "render": best,
+                                                           "compile": seconds[0] - best}
     return result
 
 
-def in_fresh_process(variant, world, samples, node_first):
+def in_fresh_process(variant, world, samples, cell, node_first):
     """Run this file for one measurement in a new Blender process; its JSON result."""
     import tempfile
 
     import bpy
     out = tempfile.mktemp(suffix=".json")
-    args = [__file__, "--one", variant, "--world", world, "--samples", str(samples), "--out", out]
+    args = [__file__, "--one", variant, "--world", world, "--samples", str(samples), "--cell", str(cell), "--out", out]
     if node_first:
         args.append("--node-first")
     runner = os.path.join(os.path.dirname(os.path.abspath(__file__)), "blender_run.py")
@@ -100,13 +99,13 @@ def in_fresh_process(variant, world, samples, node_first):
         return json.load(f)
 
 
-def study(variants=tuple(VARIANTS), worlds=("furnace", "city"), samples=4):
+def study(variants=tuple(VARIANTS), worlds=("furnace", "city"), samples=4, cell=64):
     """Every (variant, world) in two fresh processes (built-in first, then node first); per
     side the lower first render and the lower best-of-three of the two."""
     rows = []
     for world in worlds:
         for variant in variants:
-            runs = [in_fresh_process(variant, world, samples, node_first) for node_first in (False, True)]
+            runs = [in_fresh_process(variant, world, samples, cell, node_first) for node_first in (False, True)]
             row = dict(runs[0])
             for key in ("node", "builtin"):
                 row[key] = {k: min(run[key][k] for run in runs) for k in ("first", "render")}
@@ -131,15 +130,16 @@ def main():
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     parser.add_argument("--world", nargs="+", default=["furnace", "city"])
     parser.add_argument("--samples", type=int, default=4)
+    parser.add_argument("--cell", type=int, default=64, help="pixels per sphere cell")
     parser.add_argument("--out")
     parser.add_argument("--one", help=argparse.SUPPRESS)  # one measurement, in this process
     parser.add_argument("--node-first", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.one:
-        result = measure_in_this_process(args.one, args.world[0], args.samples, args.node_first)
+        result = measure_in_this_process(args.one, args.world[0], args.samples, args.cell, args.node_first)
     else:
         print(HEADER)
-        result = study(args.variants, args.world, args.samples)
+        result = study(args.variants, args.world, args.samples, args.cell)
     if args.out:
         with open(args.out, "w") as f:
             json.dump(result, f, indent=1)

@@ -6,8 +6,9 @@ from ...luts.shading import E_MIN, F0_MAX
 
 
 class Lobe:
-    """Table values of one GGX lobe: A, B, E = A + B, E_eevee, Eavg, k = 1/E - 1; with
-    ``dielectric_fresnel`` also the dielectric F0, the table's s for it and sqrt F0."""
+    """Table values of one GGX lobe: A, B, E = A + B, E_eevee, Eavg, k = 1/E - 1, and the
+    texel cell they were read from; with ``dielectric_fresnel`` also the dielectric F0, the
+    table's s for it and sqrt F0."""
 
 
 def lookup(b, image, table, NoV, roughness):
@@ -21,7 +22,8 @@ def lookup(b, image, table, NoV, roughness):
     lobe.column = b.math("MULTIPLY_ADD", b.math("SQRT", NoV, label="sqrt N.V"),
                          (W - 1) / (1 - x_min), -x_min * (W - 1) / (1 - x_min), label="column")
     lobe.row = b.math("MULTIPLY", b.math("SQRT", roughness, label="sqrt roughness"), R - 1, label="row")
-    moments, lobe.Eavg = _bilinear(b, image, table, lobe.column, lobe.row, "block 0: A, B, E_eevee | Eavg")
+    _cell(b, table, lobe)
+    moments, lobe.Eavg = _bilinear(b, image, lobe, "block 0: A, B, E_eevee | Eavg")
     split = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [moments])
     lobe.A, lobe.B, lobe.E_eevee = split.outputs
     E = b.math("ADD", lobe.A, lobe.B, label="E = A + B")
@@ -32,10 +34,11 @@ def lookup(b, image, table, NoV, roughness):
 
 
 def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
-    """The dielectric's F0 and the table's s(F0) for ``lobe``: four more texel fetches.
+    """The dielectric's F0 and the table's s(F0) for ``lobe``: two more texel fetches.
     F0 = ((ior - 1) / (ior + 1))^2 * 2 level (Cycles' Specular IOR Level); z = F0^(1/4)
-    indexes the slices, block 1 + k holds s at slices k and k + 1."""
-    R, Z = table.rows, table.z_slices
+    indexes the slices. A texel of block 1 + k holds s at slices k and k + 1 for its row and
+    the next (R, G and B, A), so columns i and i + 1 give all eight corners of the cell."""
+    R, H, Z = table.rows, table.height, table.z_slices
     q = b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0), label="(n-1)/(n+1)")
     F0 = b.math("MULTIPLY", b.math("MULTIPLY", q, q), b.math("MULTIPLY", specular_level, 2.0),
                 label="F0 (dielectric)")
@@ -43,36 +46,50 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
     zk = b.math("MULTIPLY", b.math("POWER", lobe.F0, 0.25, label="z"), Z - 1, label="slice")
     k = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
     t = b.math("SUBTRACT", zk, k, label="between k and k+1")
-    block_row = b.math("MULTIPLY_ADD", k, R, lobe.row, label="row in block 1 + k")
-    block_row = b.math("ADD", block_row, R, label="row (block 1 + k)")
-    slices, _ = _bilinear(b, image, table, lobe.column, block_row, "block 1 + k: s(k), s(k+1)")
-    pair = b.node("ShaderNodeSeparateColor", "s(k), s(k+1)", [slices])
-    lobe.s = b.mix("FLOAT", t, pair.outputs[0], pair.outputs[1], label="s")
+    # row j of block 1 + k: (1 + k) R + j, sampled at its centre
+    v = b.math("MULTIPLY_ADD", b.math("MULTIPLY_ADD", k, R, lobe.j), 1.0 / H, (R + 0.5) / H,
+               label="v (block 1 + k)")
+    texels = [b.node("ShaderNodeTexImage", f"block 1 + k: s(k), s(k+1), rows j, j+1 ({di}, j)",
+                     [b.node("ShaderNodeCombineXYZ", f"texel ({di}, j)", [lobe.u[di], v, 0.0]).outputs[0]],
+                     image=image, interpolation="Closest", extension="EXTEND") for di in (0, 1)]
+    along_x = b.mix("RGBA", lobe.tx, texels[0].outputs["Color"], texels[1].outputs["Color"],
+                    label="s(k), s(k+1) at rows j, j+1")
+    alpha = b.mix("FLOAT", lobe.tx, texels[0].outputs["Alpha"], texels[1].outputs["Alpha"],
+                  label="s(k+1) at row j+1")
+    rows = b.node("ShaderNodeSeparateColor", "s(k) j, s(k+1) j, s(k) j+1", [along_x]).outputs
+    s_k = b.mix("FLOAT", lobe.ty, rows[0], rows[2], label="s(k)")
+    s_k1 = b.mix("FLOAT", lobe.ty, rows[1], alpha, label="s(k+1)")
+    lobe.s = b.mix("FLOAT", t, s_k, s_k1, label="s")
     lobe.z2 = b.math("SQRT", lobe.F0, label="sqrt F0")
     return lobe
 
 
-def _bilinear(b, image, table, column, row, label):
-    """Bilinear interpolation between the four texels around (column, row), from four
+def _cell(b, table, lobe):
+    """The texel cell around (column, row) in block 0: its corner indices i, j, the texel-centre
+    coordinates u of columns i and i + 1 and v of rows j and j + 1, and the weights tx, ty."""
+    W, H = table.width, table.height
+    i = b.math("FLOOR", lobe.column, label="i")
+    lobe.j = b.math("FLOOR", lobe.row, label="j")
+    lobe.tx = b.math("SUBTRACT", lobe.column, i, label="tx")
+    lobe.ty = b.math("SUBTRACT", lobe.row, lobe.j, label="ty")
+    lobe.u = [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)]
+    lobe.v = [b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
+
+
+def _bilinear(b, image, lobe, label):
+    """Bilinear interpolation between the four texels of ``lobe``'s cell in block 0, from four
     Closest lookups: GPU filtering of the image would add mipmaps, which at silhouettes
     blend rows of different blocks. Returns (colour, alpha)."""
-    W, H = table.width, table.height
-    i0 = b.math("FLOOR", column, label="i")
-    j0 = b.math("FLOOR", row, label="j")
-    tx = b.math("SUBTRACT", column, i0, label="tx")
-    ty = b.math("SUBTRACT", row, j0, label="ty")
-    u = [b.math("MULTIPLY_ADD", i0, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)]
-    v = [b.math("MULTIPLY_ADD", j0, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
     texels = {}
     for dj in (0, 1):
         for di in (0, 1):
-            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [u[di], v[dj], 0.0])
+            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [lobe.u[di], lobe.v[dj], 0.0])
             texels[di, dj] = b.node("ShaderNodeTexImage", f"{label} ({di}, {dj})", [uv.outputs[0]],
                                     image=image, interpolation="Closest", extension="EXTEND")
-    rows = [b.mix("RGBA", tx, texels[0, dj].outputs["Color"], texels[1, dj].outputs["Color"],
+    rows = [b.mix("RGBA", lobe.tx, texels[0, dj].outputs["Color"], texels[1, dj].outputs["Color"],
                   label=f"row {dj}") for dj in (0, 1)]
-    color = b.mix("RGBA", ty, rows[0], rows[1], label=label)
-    alpha = b.mix("FLOAT", ty, texels[0, 0].outputs["Alpha"], texels[0, 1].outputs["Alpha"],
+    color = b.mix("RGBA", lobe.ty, rows[0], rows[1], label=label)
+    alpha = b.mix("FLOAT", lobe.ty, texels[0, 0].outputs["Alpha"], texels[0, 1].outputs["Alpha"],
                   label=f"{label} alpha")
     return color, alpha
 

@@ -29,8 +29,9 @@ def write_bad(tmp_path, kind):
             data, message = data[:5000], "truncated"
         else:
             attribute = b"cpbr_format\0string\0\x01\0\0\0"
-            assert data.count(attribute + b"1") == 1
-            data, message = data.replace(attribute + b"1", attribute + b"7"), "format version 7 is not supported"
+            shipped = str(luts.FORMAT_VERSION).encode()
+            assert data.count(attribute + shipped) == 1
+            data, message = data.replace(attribute + shipped, attribute + b"7"), "format version 7 is not supported"
         with open(path, "wb") as f:
             f.write(data)
         return path, message

@@ -10,18 +10,18 @@ import pytest
 from conftest import ADDON
 
 GOLD = {"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}
-CASES = {  # name: (Principled inputs, lobes, texel fetches)
+CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 more for its dielectric Fresnel)
     "Gold": (GOLD, {"metal"}, 4),
-    "White": ({"Metallic": 0.0}, {"dielectric"}, 8),
-    "Half metal": ({"Metallic": 0.5}, {"metal", "dielectric"}, 8),
-    "Coated": ({"Coat Weight": 0.3}, {"dielectric", "coat"}, 16),
-    "Coated gold": (dict(GOLD, **{"Coat Weight": 1.0}), {"metal", "coat"}, 12),
+    "White": ({"Metallic": 0.0}, {"dielectric"}, 6),
+    "Half metal": ({"Metallic": 0.5}, {"metal", "dielectric"}, 6),
+    "Coated": ({"Coat Weight": 0.3}, {"dielectric", "coat"}, 12),
+    "Coated gold": (dict(GOLD, **{"Coat Weight": 1.0}), {"metal", "coat"}, 10),
     "Emissive": ({"Emission Strength": 2.0, "Emission Color": (1.0, 0.5, 0.0, 1.0)},
-                 {"dielectric", "emission"}, 8),
+                 {"dielectric", "emission"}, 6),
     "Black emission": ({"Emission Strength": 2.0, "Emission Color": (0.0, 0.0, 0.0, 1.0)},
-                       {"dielectric"}, 8),
-    "Cut-out": ({"Alpha": 0.4}, {"dielectric", "alpha"}, 8),
-    "NaN metallic": ({"Metallic": float("nan")}, {"metal", "dielectric"}, 8),
+                       {"dielectric"}, 6),
+    "Cut-out": ({"Alpha": 0.4}, {"dielectric", "alpha"}, 6),
+    "NaN metallic": ({"Metallic": float("nan")}, {"metal", "dielectric"}, 6),
 }
 
 

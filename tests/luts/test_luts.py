@@ -423,7 +423,7 @@ def test_validate_names_each_problem():
     luts.validate(rgba, meta, "t.exr")  # the shipped table is valid
     cases = [
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_format"}, "no 'cpbr_format' metadata: not a Compensated PBR table"),
-        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 1)"),
+        (rgba, dict(meta, cpbr_format="1"), "format version 1 is not supported (this add-on reads version 2)"),
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_z_slices"}, "resolution metadata missing or not a number"),
         (rgba, dict(meta, cpbr_resolution="sixty-four"), "resolution metadata missing or not a number"),
         (rgba.astype(np.float64), meta, "pixels are float64, expected float32"),
@@ -514,14 +514,16 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
     chunked = luts.bake(resolution=5, z_slices=3, samples=64, chunk=64 * 3)  # texels 3 at a time
     assert np.array_equal(small.rgba, chunked.rgba)
     assert small.metadata == {
-        "cpbr_format": "1",
-        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1)",
+        "cpbr_format": "2",
+        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1",
         "cpbr_axes": "u=sqrt(NoV) from sqrt(0.001) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": "5", "cpbr_z_slices": "3", "cpbr_samples": "64",
         "cpbr_method": "vndf-hammersley", "cpbr_nov_min": "0.001"}
     luts.validate(small.rgba, small.metadata, "small")
-    assert np.all(small.rgba[5:, :, 2:] == [0.0, 1.0])  # IOR blocks: B unused, A opaque
+    for block in (small.rgba[5:10], small.rgba[10:15]):  # IOR blocks: B, A = R, G one row up
+        assert np.array_equal(block[:-1, :, 2:], block[1:, :, :2])
+        assert np.array_equal(block[-1, :, 2:], block[-1, :, :2])
     assert 0.0 < small.bake_seconds < 60.0
 
 
