@@ -1,7 +1,8 @@
 """./dev bench [--quick] [--out DIR]: what accuracy costs in time.
 
 Writes docs/accuracy-vs-time.md (tables) and docs/images/bench_*.png (plots). Timed
-comparisons run back to back in this one process; every figure is also given as a ratio.
+comparisons run back to back in this one process (the variant costs in fresh ones); every
+figure is also given as a ratio.
 """
 
 import argparse
@@ -17,10 +18,12 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
 
 import luts  # noqa: E402
 from luts import integrals, table as lut_table  # noqa: E402
 import methods  # noqa: E402
+import variant_cost  # noqa: E402
 
 ADDON = "bl_ext.user_default.compensated_pbr"
 
@@ -213,6 +216,13 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
                      f"{100 * r['matched MULTI_GGX']['mean']:.2f}% / {100 * r['matched MULTI_GGX']['max']:.1f}% | "
                      f"{s['default']:.2f} | {s['matched']:.2f} | {s['matched'] / s['default']:.2f} | "
                      f"{r['cycles_unchanged']:.1e} |")
+    lines += ["", "## 7. What each group variant costs (EEVEE)", "",
+              "tools/variant_cost.py: per variant and world, two fresh processes (built-in first, then node "
+              "first), 30 spheres (6 colours x 5 roughness values, 128-pixel cells, EEVEE 4 samples), the "
+              "built-in Principled BSDF (Multiscatter GGX) and the same spheres converted, rendered by turns "
+              "seven times after a first render each. First render: material shader compilation included "
+              "(EEVEE's own shaders were compiled by a warm-up render).", "", variant_cost.HEADER]
+    lines += [variant_cost.table_row(row) for row in blender_rows["variant_cost"]]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -324,10 +334,17 @@ def conversion_study(quick):
 def lighting_study(quick):
     """Match Cycles Lighting under Blender's HDRIs and a Sky Texture: accuracy and what the
     matched settings cost in EEVEE render time (tools/lighting_parity.py)."""
-    sys.path.insert(0, os.path.join(ROOT, "tools"))
     import lighting_parity
     worlds = ["city", "courtyard"] if quick else ["city", "forest", "courtyard", "sky"]
     return [lighting_parity.study(name, 64 if quick else 128, 16) for name in worlds]
+
+
+def variant_study(quick):
+    """Each group variant's EEVEE render and first-render time against the built-in."""
+    if quick:
+        return variant_cost.study(("metal", "dielectric"), ("furnace",), cell=64)
+    return (variant_cost.study(worlds=("furnace",), cell=128)
+            + variant_cost.study(("metal", "dielectric"), ("city",), cell=128))
 
 
 def main():
@@ -345,6 +362,7 @@ def main():
     blender_rows = blender_study(args.quick)
     blender_rows["lighting"] = lighting_study(args.quick)
     blender_rows["conversion"] = conversion_study(args.quick)
+    blender_rows["variant_cost"] = variant_study(args.quick)
     pareto_plot(os.path.join(args.out, "images", "bench_pareto.png"), bake_rows)
     write_report(os.path.join(args.out, "accuracy-vs-time.md"), bake_rows, ref, storage, blender_rows,
                  args.quick, full)

@@ -7,9 +7,9 @@ Each (variant, world) is measured in a fresh process: a warm-up render of one La
 sphere (EEVEE's own shaders, the world), then 30 spheres (6 colours x 5 roughness values)
 with the built-in Principled BSDF (Multiscatter GGX) and the same spheres converted, each
 rendered once (material shader compilation included; which side goes first alternates
-between two processes), then both by turns, five times each, so that the machine's drift
-reaches both alike. Per side: the first render and the best of the five after it;
-compile = first - best. Prints a table and writes the rows as JSON to --out.
+between two processes), then both by turns, seven times each, so that the machine's drift
+reaches both alike. Per side: the first render, and the best and the median of the seven
+after it (this machine's render times drift by 10% within a process). Prints a table and writes the rows as JSON to --out.
 """
 
 import argparse
@@ -20,8 +20,10 @@ import subprocess
 import sys
 import time
 
+import numpy as np
+
 ADDON = "bl_ext.user_default.compensated_pbr"
-ROUNDS = 5  # built-in and node rendered by turns after the first render of each
+ROUNDS = 7  # built-in and node rendered by turns after the first render of each
 COLOURS = [(1.0, 0.766, 0.336), (0.955, 0.638, 0.538), (1.0, 1.0, 1.0), (0.5, 0.5, 0.5),
            (0.8, 0.05, 0.05), (0.1, 0.3, 0.8)]
 ROUGHNESS = [0.1, 0.3, 0.5, 0.7, 0.9]
@@ -74,8 +76,9 @@ def measure_in_this_process(variant, world_name, samples, cell, node_first):
             times[mode].append(time.perf_counter() - start)
     for mode, seconds in times.items():
         best = min(seconds[1:])
-        result["node" if mode == "NODE" else "builtin"] = {"first": seconds[0], "render": best,
-                                                           "compile": seconds[0] - best}
+        result["node" if mode == "NODE" else "builtin"] = {
+            "first": seconds[0], "render": best, "median": float(np.median(seconds[1:])), "all": seconds,
+            "compile": seconds[0] - best}
     return result
 
 
@@ -109,6 +112,7 @@ def study(variants=tuple(VARIANTS), worlds=("furnace", "city"), samples=4, cell=
             row = dict(runs[0])
             for key in ("node", "builtin"):
                 row[key] = {k: min(run[key][k] for run in runs) for k in ("first", "render")}
+                row[key]["median"] = float(np.median([t for run in runs for t in run[key]["all"][1:]]))
                 row[key]["compile"] = row[key]["first"] - row[key]["render"]
             rows.append(row)
             print(table_row(row), flush=True)
@@ -118,11 +122,12 @@ def study(variants=tuple(VARIANTS), worlds=("furnace", "city"), samples=4, cell=
 def table_row(row):
     n, b = row["node"], row["builtin"]
     return (f"| {row['variant']} | {row['world']} | {row['nodes']} | {b['render']:.2f} | {n['render']:.2f} | "
-            f"{n['render'] / b['render']:.3f} | {b['first']:.1f} | {n['first']:.1f} |")
+            f"{n['render'] / b['render']:.3f} | {n['median'] / b['median']:.3f} | {b['first']:.1f} | "
+            f"{n['first']:.1f} |")
 
 
-HEADER = ("| variant | world | group nodes | built-in render s | node render s | ratio | "
-          "built-in first render s | node first render s |\n|---|---|---|---|---|---|---|---|")
+HEADER = ("| variant | world | group nodes | built-in best s | node best s | ratio of bests | ratio of medians | "
+          "built-in first render s | node first render s |\n|---|---|---|---|---|---|---|---|---|")
 
 
 def main():
