@@ -71,6 +71,13 @@ def schlick_moments(lobe):
     return lobe.mean(lobe.weight * (1.0 - Fc)), lobe.mean(lobe.weight * Fc)
 
 
+# C(mu, r) = integral f/F V.H (1 - V.H)^6 N.L dL: the moment of the F82-tint term, so that a
+# metal with Fresnel F0 + (1 - F0) (1 - V.H)^5 - b V.H (1 - V.H)^6 (Cycles'
+# ``fresnel_f82tint``, after Kutz et al. 2021, Adobe Standard Material) has albedo F0 A + B - b C.
+def f82_moment(lobe):
+    return lobe.mean(lobe.weight * lobe.VoH * (1.0 - lobe.VoH) ** 6)
+
+
 # E_eevee(mu, r) = integral D G1(V) G1(L) / (4 N.V) dL: the albedo EEVEE's split-sum
 # table gives a glossy closure, with separable (uncorrelated) Smith masking. Under VNDF
 # sampling its weight is G1(L). Measured against EEVEE renders in

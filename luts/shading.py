@@ -38,12 +38,34 @@ def dielectric_average(eta):
     return (eta - 1.0) / (4.08567 + 1.00071 * eta)
 
 
-def metal_albedo(table, base_color, NoV, roughness, compensation=1.0, variant="KULLA_CONTY"):
-    """Schlick metal, F0 = base colour: (F0 A + B) x compensation, Favg = F0 + (1 - F0)/21."""
+# F82 tint (Cycles' ``bsdf_microfacet_setup_fresnel_f82_tint``): F = Schlick(F0) - b mu (1 - mu)^6,
+# b chosen so that F at cos = 1/7 (82 deg) is Schlick's value there times the tint:
+# b = (F0 + (1 - F0) (6/7)^5) (1 - tint) / ((1/7) (6/7)^6).
+F82_COS = 1.0 / 7.0
+F82_SCHLICK = (1.0 - F82_COS) ** 5  # 0.46266436, Cycles' constant
+F82_SCALE = 1.0 / (F82_COS * (1.0 - F82_COS) ** 6)  # 17.6513846
+
+
+def f82_factor(F0, tint):
+    return (F0 + (1.0 - F0) * F82_SCHLICK) * (1.0 - np.asarray(tint)) * F82_SCALE
+
+
+# Favg = 2 integral_0^1 (Schlick(mu) - b mu (1 - mu)^6) mu dmu = F0 + (1 - F0)/21 - b/126,
+# since 2 integral mu^2 (1 - mu)^6 dmu = 2 B(3, 7) = 1/126.
+def f82_average(F0, b):
+    return schlick_average(F0) - b / 126.0
+
+
+def metal_albedo(table, base_color, NoV, roughness, compensation=1.0, variant="KULLA_CONTY",
+                 tint=(1.0, 1.0, 1.0)):
+    """F82-tint metal, F0 = base colour: (F0 A + B - b C) x compensation,
+    Favg = F0 + (1 - F0)/21 - b/126; an untinted metal has b = 0 (plain Schlick)."""
     F0 = np.maximum(base_color, 0.0)
+    b = f82_factor(F0, np.maximum(tint, 0.0))
     A, B = table.moments(NoV, roughness)
-    single = F0 * A[..., None] + B[..., None]
-    Favg = F0 if variant == "ARTICLE" else schlick_average(F0)
+    C = table.f82_moment(NoV, roughness)[..., None]
+    single = F0 * A[..., None] + B[..., None] - b * C
+    Favg = F0 if variant == "ARTICLE" else f82_average(F0, b)
     return single * compensation_factor(table, Favg, NoV, roughness, compensation, variant)
 
 
@@ -76,7 +98,7 @@ def principled(table, NoV, base_color, metallic, roughness, ior=1.5, specular_le
     # N.V and roughness need no clamp here: every table lookup clamps them
     metallic = np.clip(metallic, 0.0, 1.0)[..., None]  # per pixel, against the colour axis
     base_color = np.maximum(base_color, 0.0)
-    metal = metal_albedo(table, base_color, NoV, roughness, compensation, variant)
+    metal = metal_albedo(table, base_color, NoV, roughness, compensation, variant, specular_tint)
     dielectric = dielectric_albedo(table, ior, NoV, roughness, specular_tint, specular_level,
                                    compensation, variant)
     specular = dielectric * (1.0 - metallic) + metal * metallic

@@ -10,6 +10,7 @@ Layout (one RGBA float image, rows listed bottom first as Blender stores them):
                       s = (D / E - F0) / (1 - F0), D the albedo of the real dielectric lobe;
                       B, A = R, G of the next row up (the block's top row: its own), so that
                       two texel fetches hold all eight values the trilinear s needs
+    block Z           R = C (the F82-tint moment), G = C of the next row up, B = A = 0
 
 Grid nodes sit on the edges and the node samples texel centres with
 ``u = (x (W - 1) + 0.5) / W``, so NoV = 1 and roughness 0 and 1 are reached exactly.
@@ -24,7 +25,7 @@ import numpy as np
 from . import integrals
 from . import exr
 
-FORMAT_VERSION = 2  # 2: blocks 1 + k carry the next row's s in B, A
+FORMAT_VERSION = 3  # 2: blocks 1 + k carry the next row's s in B, A; 3: block Z, the F82 moment
 NOV_MIN = 1e-3  # N.V floor: grazing 89.94 deg; back faces and silhouettes clamp here
 RESOLUTION = 64
 Z_SLICES = 16
@@ -118,6 +119,10 @@ class Table:
         t = zk - k
         return c[..., 0] * (1 - t) + c[..., 1] * t
 
+    def f82_moment(self, NoV, roughness):
+        """C at (NoV, roughness): the F82-tint term's moment, block Z."""
+        return self._sample(self.z_slices, x_of_nov(NoV), y_of_roughness(roughness))[..., 0]
+
     def dielectric_albedo(self, NoV, roughness, ior):
         """D = integral f F_dielectric(ior) N.L, as E (F0 + (1 - F0) s)."""
         F0 = f0_of_ior(ior)
@@ -136,7 +141,7 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     z = np.clip(np.linspace(0.0, 1.0, z_slices), 1e-3, 1.0 - 1e-7)
     eta = (1.0 + z * z) / (1.0 - z * z)
     F0 = z ** 4
-    A = np.empty(NoV.size); B = np.empty(NoV.size); Ee = np.empty(NoV.size)
+    A = np.empty(NoV.size); B = np.empty(NoV.size); Ee = np.empty(NoV.size); C = np.empty(NoV.size)
     s = np.empty((z_slices, NoV.size))
     step = max(1, chunk // samples)
     for lo in range(0, NoV.size, step):
@@ -144,6 +149,7 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
         lobe = integrals._Lobe(NoV[part], roughness[part], samples)
         A[part], B[part] = integrals.schlick_moments(lobe)
         Ee[part] = integrals.eevee_albedo(lobe)
+        C[part] = integrals.f82_moment(lobe)
         E = A[part] + B[part]
         for k in range(z_slices):
             D = integrals.dielectric_albedo(lobe, eta[k])
@@ -152,7 +158,7 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     s[-1] = 1.0  # eta -> infinity: F = 1 everywhere
     Eavg = integrals.average_albedo(x ** 2, samples)
     shape = (resolution, resolution)
-    rgba = np.zeros((z_slices * resolution, resolution, 4), dtype=np.float32)
+    rgba = np.zeros(((z_slices + 1) * resolution, resolution, 4), dtype=np.float32)
     rgba[:resolution, :, 0] = A.reshape(shape)
     rgba[:resolution, :, 1] = B.reshape(shape)
     rgba[:resolution, :, 2] = Ee.reshape(shape)
@@ -161,10 +167,15 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
         rows = slice((1 + k) * resolution, (2 + k) * resolution)
         rgba[rows, :, 0] = s[k].reshape(shape)
         rgba[rows, :, 1] = s[k + 1].reshape(shape)
-    pair_rows(rgba, resolution)
+    f82 = rgba[z_slices * resolution:]
+    f82[:, :, 0] = C.reshape(shape)
+    f82[:-1, :, 1] = f82[1:, :, 0]
+    f82[-1, :, 1] = f82[-1, :, 0]
+    pair_rows(rgba, resolution, z_slices)
     metadata = {
         "cpbr_format": FORMAT_VERSION,
-        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1",
+        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
+                       "blockZ=C at rows j and j+1",
         "cpbr_axes": f"u=sqrt(NoV) from sqrt({NOV_MIN}) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": resolution,
@@ -178,9 +189,9 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     return table
 
 
-def pair_rows(rgba, resolution):
+def pair_rows(rgba, resolution, z_slices):
     """Fill B, A of every block 1 + k with R, G of the row above, the block's top row with its own."""
-    for start in range(resolution, rgba.shape[0], resolution):
+    for start in range(resolution, z_slices * resolution, resolution):
         block = rgba[start:start + resolution]
         block[:-1, :, 2:4] = block[1:, :, 0:2]
         block[-1, :, 2:4] = block[-1, :, 0:2]
@@ -221,7 +232,7 @@ def validate(rgba, metadata, path):
         rows, z_slices = int(metadata["cpbr_resolution"]), int(metadata["cpbr_z_slices"])
     except (KeyError, ValueError):
         raise LUTError(path, "resolution metadata missing or not a number") from None
-    expected = (rows * z_slices, rows, 4)
+    expected = (rows * (z_slices + 1), rows, 4)
     if rgba.dtype != np.float32:
         raise LUTError(path, f"pixels are {rgba.dtype}, expected float32")
     if rgba.shape != expected:

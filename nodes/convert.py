@@ -95,11 +95,6 @@ def _why_not_node(tree, node):
         socket = node.inputs.get(name)
         if socket is not None and (socket.is_linked or socket.default_value != 0.0):
             return f"'{node.name}' uses {name}"
-    tint = node.inputs["Specular Tint"]
-    metallic = node.inputs["Metallic"]
-    if (metallic.is_linked or metallic.default_value > 0.0) and (
-            tint.is_linked or tuple(tint.default_value)[:3] != (1.0, 1.0, 1.0)):
-        return f"'{node.name}' tints a metal (F82 edge tint is not modelled)"
     return animation.why_not_movable(tree, node, group.INPUT_NAMES)
 
 

@@ -15,7 +15,7 @@ import bpy
 from .. import animation
 
 # in the order variant names list them
-LOBES = ("metal", "dielectric", "coat", "emission", "alpha")
+LOBES = ("metal", "edge tint", "dielectric", "coat", "emission", "alpha")
 ALL = frozenset(LOBES)
 
 _INPUT_INDEX = re.compile(r'\.inputs\[(\d+)\]\.default_value$')
@@ -38,10 +38,15 @@ def used(tree, node):
         v = value(name)
         return v is None or not v >= limit
 
+    def not_white(name):
+        color = value(name)
+        return color is None or any(not c == 1.0 for c in tuple(color)[:3])
+
     color = value("Emission Color")
     lit = color is None or any(not c == 0.0 for c in tuple(color)[:3])
     found = {
         "metal": above("Metallic", 0.0),
+        "edge tint": above("Metallic", 0.0) and not_white("Specular Tint"),
         "dielectric": below("Metallic", 1.0),
         "coat": above("Coat Weight", 0.0),
         "emission": lit and (value("Emission Strength") is None

@@ -49,19 +49,37 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
     # row j of block 1 + k: (1 + k) R + j, sampled at its centre
     v = b.math("MULTIPLY_ADD", b.math("MULTIPLY_ADD", k, R, lobe.j), 1.0 / H, (R + 0.5) / H,
                label="v (block 1 + k)")
-    texels = [b.node("ShaderNodeTexImage", f"block 1 + k: s(k), s(k+1), rows j, j+1 ({di}, j)",
-                     [b.node("ShaderNodeCombineXYZ", f"texel ({di}, j)", [lobe.u[di], v, 0.0]).outputs[0]],
-                     image=image, interpolation="Closest", extension="EXTEND") for di in (0, 1)]
-    along_x = b.mix("RGBA", lobe.tx, texels[0].outputs["Color"], texels[1].outputs["Color"],
-                    label="s(k), s(k+1) at rows j, j+1")
-    alpha = b.mix("FLOAT", lobe.tx, texels[0].outputs["Alpha"], texels[1].outputs["Alpha"],
-                  label="s(k+1) at row j+1")
+    along_x, alpha = _row_pair(b, image, lobe, v, "block 1 + k: s(k), s(k+1) at rows j, j+1")
     rows = b.node("ShaderNodeSeparateColor", "s(k) j, s(k+1) j, s(k) j+1", [along_x]).outputs
     s_k = b.mix("FLOAT", lobe.ty, rows[0], rows[2], label="s(k)")
     s_k1 = b.mix("FLOAT", lobe.ty, rows[1], alpha, label="s(k+1)")
     lobe.s = b.mix("FLOAT", t, s_k, s_k1, label="s")
     lobe.z2 = b.math("SQRT", lobe.F0, label="sqrt F0")
     return lobe
+
+
+def f82_moment(b, image, table, lobe):
+    """C, the F82-tint term's moment, at ``lobe``'s (N.V, roughness): two texel fetches from
+    block Z, whose texels hold C for their row and the next (R, G)."""
+    R, H, Z = table.rows, table.height, table.z_slices
+    v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (Z * R + 0.5) / H, label="v (block Z)")
+    along_x, _ = _row_pair(b, image, lobe, v, "block Z: C at rows j, j+1", alpha=False)
+    rows = b.node("ShaderNodeSeparateColor", "C j, C j+1", [along_x]).outputs
+    return b.mix("FLOAT", lobe.ty, rows[0], rows[1], label="C")
+
+
+def _row_pair(b, image, lobe, v, label, alpha=True):
+    """Columns i and i + 1 of ``lobe``'s cell at texel row ``v`` of a block whose texels hold
+    their row and the next: two Closest lookups, mixed along N.V. Returns (colour, alpha or
+    None when the block's alpha holds nothing)."""
+    texels = [b.node("ShaderNodeTexImage", f"{label} ({di}, j)",
+                     [b.node("ShaderNodeCombineXYZ", f"texel ({di}, j)", [lobe.u[di], v, 0.0]).outputs[0]],
+                     image=image, interpolation="Closest", extension="EXTEND") for di in (0, 1)]
+    color = b.mix("RGBA", lobe.tx, texels[0].outputs["Color"], texels[1].outputs["Color"], label=label)
+    if not alpha:
+        return color, None
+    return color, b.mix("FLOAT", lobe.tx, texels[0].outputs["Alpha"], texels[1].outputs["Alpha"],
+                        label=f"{label} alpha")
 
 
 def _cell(b, table, lobe):

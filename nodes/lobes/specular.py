@@ -1,6 +1,7 @@
 """The base layer: metal and dielectric specular in one GGX closure (EEVEE applies its albedo
 once), the diffuse beneath the dielectric's specular, receiving what it does not reflect."""
 
+from ...luts.shading import F82_SCALE, F82_SCHLICK
 from . import Layer, ggx, weighted
 
 
@@ -12,7 +13,7 @@ def layer(b, s, reaching):
         ggx.dielectric_fresnel(b, s.image, s.table, lobe, s.ior, s.specular_level)
     b.frame("Base layer: compensated metal and dielectric albedo")
     if metal:
-        metal_albedo = _metal_albedo(b, s.base_color, lobe, s.compensation, s.variant)
+        metal_albedo = _metal_albedo(b, s, lobe)
     if dielectric:
         dielectric_albedo = ggx.dielectric_albedo(b, s.specular_tint, lobe, s.compensation, s.variant)
     if metal and dielectric:
@@ -37,9 +38,20 @@ def layer(b, s, reaching):
     return Layer(shaders)
 
 
-def _metal_albedo(b, base_color, lobe, amount, variant):
-    """Schlick metal, F0 = base colour, F90 = 1: albedo F0 A + B, Favg = F0 + (1 - F0)/21."""
-    single = b.vmath("MULTIPLY_ADD", base_color, lobe.A, lobe.B, label="F0 A + B")
-    Favg = b.vmath("MULTIPLY_ADD", base_color, 20.0 / 21.0, 1.0 / 21.0, label="Favg (metal)")
-    factor = ggx.compensation(b, base_color, Favg, lobe, amount, variant)
+def _metal_albedo(b, s, lobe):
+    """Schlick metal, F0 = base colour, F90 = 1: albedo F0 A + B, Favg = F0 + (1 - F0)/21.
+    With an edge tint, Cycles' F82 tint subtracts b V.H (1 - V.H)^6 from the Fresnel:
+    albedo - b C, Favg - b/126 (luts/shading.py derives both)."""
+    single = b.vmath("MULTIPLY_ADD", s.base_color, lobe.A, lobe.B, label="F0 A + B")
+    Favg = b.vmath("MULTIPLY_ADD", s.base_color, 20.0 / 21.0, 1.0 / 21.0, label="Favg (metal)")
+    if "edge tint" in s.lobes:
+        F82_schlick = b.vmath("MULTIPLY_ADD", s.base_color, 1.0 - F82_SCHLICK, F82_SCHLICK,
+                              label="Schlick at 82 deg")
+        untinted = b.vmath("SUBTRACT", (1.0, 1.0, 1.0), s.specular_tint, label="1 - tint")
+        f82 = b.scale(b.vmath("MULTIPLY", F82_schlick, untinted), F82_SCALE, label="b (F82 factor)")
+        C = ggx.f82_moment(b, s.image, s.table, lobe)
+        single = b.vmath("MULTIPLY_ADD", f82, b.math("MULTIPLY", C, -1.0, label="-C"), single,
+                         label="F0 A + B - b C")
+        Favg = b.vmath("MULTIPLY_ADD", f82, -1.0 / 126.0, Favg, label="Favg - b/126")
+    factor = ggx.compensation(b, s.base_color, Favg, lobe, s.compensation, s.variant)
     return b.vmath("MULTIPLY", single, factor, label="metal albedo")

@@ -98,10 +98,12 @@ def test_unmodelled_features_leave_the_material_untouched(convert, input_name, v
     assert snapshot(material.node_tree) == before
 
 
-def test_other_distributions_and_tinted_metals_are_skipped(convert):
+def test_tinted_metals_and_the_other_distributions_convert(convert):
     material = textured_material("Tinted")
     material.node_tree.nodes["Principled BSDF"].inputs["Specular Tint"].default_value = (1, 0.5, 0.5, 1)
-    assert convert.convert([material]).skipped[0][1].endswith("(F82 edge tint is not modelled)")
+    assert convert.convert([material]).converted == ["Tinted"]
+    group = material.node_tree.nodes["Principled BSDF"].node_tree
+    assert group.name == "Compensated PBR (metal, edge tint, dielectric, coat)"
     other = textured_material("Old")
     other.node_tree.nodes["Principled BSDF"].distribution = "GGX"
     assert convert.convert([other]).converted == ["Old"]

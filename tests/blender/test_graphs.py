@@ -87,12 +87,7 @@ def make_principled(tree, p):
     for name, value in p["values"].items():
         node.inputs[name].default_value = (value, value * 0.5, 1.0 - value, 1.0) \
             if name in COLOURS else value
-    tinted = "Specular Tint" in p["values"] or "Specular Tint" in p["linked"]
-    if tinted:  # a tinted metal is not modelled (F82): keep tinted ones dielectric
-        node.inputs["Metallic"].default_value = 0.0
     for name in p["linked"]:
-        if tinted and name == "Metallic":
-            continue
         source = tree.nodes.new("ShaderNodeRGB" if name in COLOURS else "ShaderNodeValue")
         tree.links.new(source.outputs[0], node.inputs[name])
     if p["keyframed"]:

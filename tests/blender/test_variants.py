@@ -10,10 +10,13 @@ import pytest
 from conftest import ADDON
 
 GOLD = {"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}
-CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 more for its dielectric Fresnel)
+CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 more for its dielectric
+    # Fresnel, 2 for the F82 edge tint)
     "Gold": (GOLD, {"metal"}, 4),
     "White": ({"Metallic": 0.0}, {"dielectric"}, 6),
     "Half metal": ({"Metallic": 0.5}, {"metal", "dielectric"}, 6),
+    "Tinted gold": (dict(GOLD, **{"Specular Tint": (0.9, 0.5, 0.2, 1.0)}), {"metal", "edge tint"}, 6),
+    "Tinted white": ({"Specular Tint": (0.9, 0.5, 0.2, 1.0)}, {"dielectric"}, 6),  # tints F0 only
     "Coated": ({"Coat Weight": 0.3}, {"dielectric", "coat"}, 12),
     "Coated gold": (dict(GOLD, **{"Coat Weight": 1.0}), {"metal", "coat"}, 10),
     "Emissive": ({"Emission Strength": 2.0, "Emission Color": (1.0, 0.5, 0.0, 1.0)},
@@ -160,7 +163,7 @@ def variants_held(nodes):
 def test_a_variant_renders_what_the_whole_group_renders(nodes):
     """EEVEE, same scene twice: each node on its variant, then on the group with every lobe."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
-    names = ["Gold", "White", "Half metal", "Coated gold", "Emissive", "Cut-out"]
+    names = ["Gold", "White", "Half metal", "Tinted gold", "Coated gold", "Emissive", "Cut-out"]
     rows = [(n, (lambda n: lambda r: furnace.principled_material(
         f"{n} {r}", dict(CASES[n][0], Roughness=r), r, "NODE"))(n)) for n in names]
     scene, _ = furnace.build_scene("Variants", rows, [0.2, 0.6], cell_px=32)

@@ -158,7 +158,7 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
     """Each channel of each block at the nodes, against the independent references: what
     the shipped-table comparison above holds too, in a second instead of half a minute."""
     small = luts.bake(resolution=5, z_slices=3, samples=4096, chunk=4096 * 3)  # 3 texels a chunk
-    assert small.rgba.shape == (15, 5, 4) and small.metadata["cpbr_samples"] == "4096"
+    assert small.rgba.shape == (20, 5, 4) and small.metadata["cpbr_samples"] == "4096"
     nodes = np.linspace(0.0, 1.0, 5)
     z = np.clip(np.linspace(0.0, 1.0, 3), 1e-3, 1.0 - 1e-7)
     etas = (1.0 + z * z) / (1.0 - z * z)
@@ -176,6 +176,10 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
                                                        fresnel=lambda c: (1 - c) ** 5), abs=2e-3)
             assert E_eevee == pytest.approx(reference.albedo(NoV, roughness, count=1 << 16,
                                                              masking="separable"), abs=2e-3)
+            C, C_next = small.rgba[15 + j, i, :2]  # block Z: the F82 moment, this row and the next
+            assert C == pytest.approx(reference.albedo(NoV, roughness, count=1 << 16,
+                                                       fresnel=lambda c: c * (1 - c) ** 6), abs=5e-4)
+            assert C_next == small.rgba[15 + min(j + 1, 4), i, 0]
             for k, eta in enumerate(etas[:-1]):
                 F0 = z[k] ** 4
                 D = reference.albedo(NoV, roughness, count=1 << 16,
@@ -423,11 +427,11 @@ def test_validate_names_each_problem():
     luts.validate(rgba, meta, "t.exr")  # the shipped table is valid
     cases = [
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_format"}, "no 'cpbr_format' metadata: not a Compensated PBR table"),
-        (rgba, dict(meta, cpbr_format="1"), "format version 1 is not supported (this add-on reads version 2)"),
+        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 3)"),
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_z_slices"}, "resolution metadata missing or not a number"),
         (rgba, dict(meta, cpbr_resolution="sixty-four"), "resolution metadata missing or not a number"),
         (rgba.astype(np.float64), meta, "pixels are float64, expected float32"),
-        (rgba[:, :, :3], meta, "size 64x1024 with 3 channels does not match its metadata (64x1024, RGBA)"),
+        (rgba[:, :, :3], meta, "size 64x1088 with 3 channels does not match its metadata (64x1088, RGBA)"),
         (rgba - 0.5, meta, "values outside [0, 1] (min -0.5, max 0.5)"),
         (rgba + 0.01, meta, "values outside [0, 1] (min 0.01, max 1.01)"),
     ]
@@ -514,13 +518,15 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
     chunked = luts.bake(resolution=5, z_slices=3, samples=64, chunk=64 * 3)  # texels 3 at a time
     assert np.array_equal(small.rgba, chunked.rgba)
     assert small.metadata == {
-        "cpbr_format": "2",
-        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1",
+        "cpbr_format": "3",
+        "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
+                       "blockZ=C at rows j and j+1",
         "cpbr_axes": "u=sqrt(NoV) from sqrt(0.001) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": "5", "cpbr_z_slices": "3", "cpbr_samples": "64",
         "cpbr_method": "vndf-hammersley", "cpbr_nov_min": "0.001"}
     luts.validate(small.rgba, small.metadata, "small")
+    assert np.all(small.rgba[15:, :, 2:] == 0.0)  # block Z: B, A unused
     for block in (small.rgba[5:10], small.rgba[10:15]):  # IOR blocks: B, A = R, G one row up
         assert np.array_equal(block[:-1, :, 2:], block[1:, :, :2])
         assert np.array_equal(block[-1, :, 2:], block[-1, :, :2])
@@ -619,11 +625,11 @@ def test_dielectric_compensation_on_a_constant_table(ior):
 def test_complete_files_are_told_from_truncated_ones():
     with open(luts.SHIPPED_PATH, "rb") as f:
         data = f.read()
-    exr.check_complete(data)  # 1024 lines, ZIP: 64 chunks of 16, all inside
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 63 of 64 ends past the file\)$"):
+    exr.check_complete(data)  # 1088 lines, ZIP: 68 chunks of 16, all inside
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 67 of 68 ends past the file\)$"):
         exr.check_complete(data[:-1])
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 7 of 64 ends past the file\)$"):
-        exr.check_complete(data[:5000])
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk [1-9]\d* of 68 ends past the file\)$"):
+        exr.check_complete(data[:len(data) // 2])  # a cut through the pixels, past the first chunk
     offsets = data.index(b"\0", data.index(b"cpbr_z_slices")) + 1  # inside the last attribute
     with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged \("):
         exr.check_complete(data[:offsets + 100])  # the header or its offset table cut short
@@ -639,3 +645,39 @@ def test_completeness_check_refuses_what_is_no_table(tmp_path):
     data[at] = 10  # a compression OpenEXR does not have
     with pytest.raises(exr.EXRFormatError, match="^unknown compression 10$"):
         exr.check_complete(bytes(data))
+
+
+def f82_fresnel(mu, F0, tint):
+    """Cycles' fresnel_f82tint written out: Schlick minus b mu (1 - mu)^6."""
+    f = 6.0 / 7.0
+    b = (F0 + (1.0 - F0) * f ** 5) * (1.0 - tint) * 7.0 / f ** 6
+    return F0 + (1.0 - F0) * (1.0 - mu) ** 5 - b * mu * (1.0 - mu) ** 6
+
+
+@pytest.mark.parametrize("F0, tint", [(0.9, 0.5), (0.3, 0.0), (0.95, 1.0)])
+def test_f82_tint_terms_follow_their_definition(F0, tint):
+    b = shading.f82_factor(F0, tint)
+    # at 82 deg (cos 1/7) the tinted Fresnel is Schlick's value there times the tint
+    mu = 1.0 / 7.0
+    schlick = F0 + (1.0 - F0) * (1.0 - mu) ** 5
+    assert schlick - b * mu * (1.0 - mu) ** 6 == pytest.approx(schlick * tint, abs=1e-7)
+    assert shading.F82_SCHLICK == pytest.approx(0.46266436, abs=1e-8)  # Cycles' constants
+    assert shading.F82_SCALE == pytest.approx(17.6513846, abs=1e-6)
+    # Favg closed form against 2 integral F mu dmu by quadrature
+    assert shading.f82_average(F0, b) == pytest.approx(reference.average(lambda m: f82_fresnel(m, F0, tint)), abs=1e-9)
+
+
+def test_a_tinted_metal_albedo_is_the_f82_fresnel_integrated():
+    """F0 A + B - b C from the table against the F82 Fresnel integrated by the reference
+    (compensation 0: single scattering only)."""
+    F0, tint = np.array([0.95, 0.64, 0.54]), np.array([0.9, 0.5, 0.2])
+    for NoV, roughness in ((0.9, 0.3), (0.5, 0.6), (0.2, 0.9)):
+        got = shading.metal_albedo(TABLE, F0, NoV, roughness, compensation=0.0, tint=tint)
+        for c in range(3):
+            want = reference.albedo(NoV, roughness, count=1 << 16,
+                                    fresnel=lambda m: f82_fresnel(m, F0[c], tint[c]))
+            assert got[c] == pytest.approx(want, abs=3e-3), (NoV, roughness, c)
+    untinted = shading.metal_albedo(TABLE, F0, 0.5, 0.5, compensation=1.0)
+    A, B = TABLE.moments(0.5, 0.5)
+    assert np.allclose(untinted, (F0 * A + B) * shading.compensation_factor(
+        TABLE, shading.schlick_average(F0), 0.5, 0.5))
