@@ -94,10 +94,10 @@ def specialise(tree, node):
     and values stay, every variant having the same interface. A group edited by hand is kept.
     Returns whether the node changed group."""
     current = node.node_tree
-    if is_edited(current):
-        return False
     wanted = lobes.used(tree, node)
     if current["cpbr_version"] == group.GROUP_VERSION and carried(current) == wanted:
+        return False
+    if is_edited(current):  # after the cheap test: this handler runs on every edit
         return False
     node.node_tree = ensure_group(current["cpbr_variant"], wanted)
     return True

@@ -38,19 +38,19 @@ def used(tree, node):
         v = value(name)
         return v is None or not v >= limit
 
-    def not_white(name):
-        color = value(name)
-        return color is None or any(not c == 1.0 for c in tuple(color)[:3])
+    def differs(name, from_value):  # linked, animated, NaN or some channel not ``from_value``
+        v = value(name)
+        if v is None:
+            return True
+        return any(not c == from_value for c in ((v,) if isinstance(v, float) else tuple(v)[:3]))
 
-    color = value("Emission Color")
-    lit = color is None or any(not c == 0.0 for c in tuple(color)[:3])
+    metal = above("Metallic", 0.0)
     found = {
-        "metal": above("Metallic", 0.0),
-        "edge tint": above("Metallic", 0.0) and not_white("Specular Tint"),
+        "metal": metal,
+        "edge tint": metal and differs("Specular Tint", 1.0),
         "dielectric": below("Metallic", 1.0),
         "coat": above("Coat Weight", 0.0),
-        "emission": lit and (value("Emission Strength") is None
-                             or not value("Emission Strength") == 0.0),
+        "emission": differs("Emission Color", 0.0) and differs("Emission Strength", 0.0),
         "alpha": below("Alpha", 1.0),
     }
     return frozenset(lobe for lobe, is_used in found.items() if is_used)

@@ -23,8 +23,8 @@ def layer(b, s, reaching):
     b.frame("Base layer: EEVEE closures (colour = target albedo / what EEVEE applies)")
     glossy_color = weighted(b, b.vmath("DIVIDE", specular, lobe.E_eevee_floored, label="/ E_eevee"),
                             reaching, "glossy colour")
-    name = "Specular (metal + dielectric)" if metal and dielectric else f"Specular ({'metal' if metal else 'dielectric'})"
-    glossy = b.node("ShaderNodeBsdfGlossy", name,
+    carried = " + ".join(lobe for lobe, used in (("metal", metal), ("dielectric", dielectric)) if used)
+    glossy = b.node("ShaderNodeBsdfGlossy", f"Specular ({carried})",
                     {"Color": glossy_color, "Roughness": s.roughness, "Normal": s.N}, distribution="GGX")
     shaders = [glossy.outputs[0]]
     if dielectric:

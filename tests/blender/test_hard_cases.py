@@ -1,6 +1,6 @@
 """Extreme inputs under a grey furnace (world 0.5), silhouettes and back faces: every pixel
 finite and non-negative, and no in-range material reflecting more than it receives (2%
-tolerance), in both engines."""
+tolerance), in both engines. Linked inputs reach the node unclamped (NaN included)."""
 
 import importlib
 
@@ -28,6 +28,29 @@ CASES = [  # label, Principled inputs, in range (when roughness is in [0, 1])
     ("negative inputs", {"Base Color": (-1, 0.5, 2, 1), "Metallic": -1.0, "IOR": -2.0,
                          "Coat Weight": 1.5, "Specular IOR Level": -1.0}, False),
 ]
+NAN = float("nan")
+LINKED = [  # label, Principled inputs, inputs fed by a Value or RGB node (so unclamped)
+    ("coat -0.5, linked", {"Base Color": (1, 1, 1, 1)}, {"Coat Weight": -0.5}),
+    ("coat 1.5, linked", {"Base Color": (1, 1, 1, 1)}, {"Coat Weight": 1.5}),
+    ("metallic NaN, linked", {"Base Color": (1, 1, 1, 1)}, {"Metallic": NAN}),
+    ("roughness NaN, linked", {"Base Color": (1, 1, 1, 1)}, {"Roughness": NAN}),
+    ("edge tint NaN, linked", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0},
+     {"Specular Tint": (NAN, 0.5, 0.5, 1.0)}),
+]
+
+
+def linked_material(label, inputs, linked, roughness):
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    material = furnace.principled_material(f"hard {label} {roughness}", inputs, roughness, "MULTI_GGX")
+    tree = material.node_tree
+    principled = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
+    for name, value in linked.items():
+        source = tree.nodes.new("ShaderNodeRGB" if isinstance(value, tuple) else "ShaderNodeValue")
+        source.outputs[0].default_value = value
+        tree.links.new(source.outputs[0], principled.inputs[name])
+    assert convert.convert([material]).converted
+    return material
 
 
 @pytest.fixture(scope="module")
@@ -38,6 +61,8 @@ def renders(addon):
     readout = importlib.import_module(ADDON + ".scenes.readout")
     rows = [(label, (lambda inputs: lambda r: furnace.principled_material(
         f"hard {label} {r}", inputs, r, "NODE"))(inputs)) for label, inputs, _ in CASES]
+    rows += [(label, (lambda label, inputs, linked: lambda r: linked_material(label, inputs, linked, r))(
+        label, inputs, linked)) for label, inputs, linked in LINKED]
     scene, grid = furnace.build_scene("Hard cases", rows, ROUGHNESS, cell_px=32, world=0.5)
     # behind the spheres, a wall turned away from the camera: everything between them is a
     # back face (N.V < 0 before Blender flips the shading normal)
@@ -47,7 +72,7 @@ def renders(addon):
     wall.materials.append(furnace.principled_material("hard wall", {"Metallic": 1.0}, 0.5, "NODE"))
     scene.collection.objects.link(bpy.data.objects.new("Back wall", wall))
     out = {}
-    for engine, samples in (("EEVEE", 1), ("CYCLES", 16)):
+    for engine, samples in (("EEVEE", 1), ("CYCLES", 64)):
         pixels = furnace.render(scene, engine, samples)
         out[engine] = (pixels, readout.sphere_means(pixels, grid))
     furnace.remove_scene(scene)
