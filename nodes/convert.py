@@ -110,9 +110,14 @@ def convert(materials, variant="KULLA_CONTY"):
     if not ready:
         return report
 
+    groups = {}  # lobes: group, found or built once per run
+
     def change(tree):
         for node in principled_nodes(tree):
-            _replace(tree, node, library.ensure_group(variant, lobes.used(tree, node)))
+            wanted = lobes.used(tree, node)
+            if wanted not in groups:
+                groups[wanted] = library.ensure_group(variant, wanted)
+            _replace(tree, node, groups[wanted])
         engine_paths.split(tree)
     plan = user_groups.Plan(ready, holds_principled, change, "convert")
     for material in ready:

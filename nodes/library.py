@@ -103,17 +103,20 @@ def specialise(tree, node):
     return True
 
 
+def _group_nodes(trees):
+    return [(tree, node) for tree in trees for node in list(tree.nodes) if is_group_node(node)]
+
+
 def specialise_all(trees):
     """``specialise`` every Compensated PBR node in ``trees``; the number that changed."""
-    return sum(specialise(tree, node) for tree in trees for node in list(tree.nodes)
-               if is_group_node(node))
+    return sum(specialise(tree, node) for tree, node in _group_nodes(trees))
 
 
 def upgrade_older(trees):
     """Move every node of ``trees`` still on a group an older add-on built to the current
     group for its lobes, as rebuilding that group in place would."""
-    return sum(specialise(tree, node) for tree in trees for node in list(tree.nodes)
-               if is_group_node(node) and node.node_tree["cpbr_version"] != group.GROUP_VERSION)
+    return sum(specialise(tree, node) for tree, node in _group_nodes(trees)
+               if node.node_tree["cpbr_version"] != group.GROUP_VERSION)
 
 
 def add_node(tree, location, variant="KULLA_CONTY"):
