@@ -21,6 +21,17 @@ def curves(tree):
     return found + list(data.drivers)
 
 
+def animated_inputs(tree, node):
+    """Names of ``node``'s inputs that keyframes, NLA strips or drivers move."""
+    escaped = bpy.utils.escape_identifier(node.name)
+    names = set()
+    for curve in curves(tree):
+        match = _INPUT_PATH.match(curve.data_path)
+        if match and match["node"] == escaped and int(match["index"]) < len(node.inputs):
+            names.add(node.inputs[int(match["index"])].name)
+    return names
+
+
 def why_not_movable(tree, node, names):
     """Why the animation of ``node`` cannot follow it onto a node whose inputs are ``names``,
     or None (nothing animated counts as movable)."""

@@ -7,10 +7,7 @@ weight is linked or non-zero, a material gets a group variant holding only the l
 Every variant keeps the whole interface, so a node switches variant by ``node.node_tree``.
 """
 
-import re
 from dataclasses import dataclass
-
-import bpy
 
 from .. import animation
 
@@ -18,13 +15,11 @@ from .. import animation
 LOBES = ("metal", "edge tint", "dielectric", "coat", "emission", "alpha")
 ALL = frozenset(LOBES)
 
-_INPUT_INDEX = re.compile(r'\.inputs\[(\d+)\]\.default_value$')
-
 
 def used(tree, node):
     """The lobes ``node`` (a Principled BSDF or a Compensated PBR node in ``tree``) uses: an
     input linked or animated counts as used, and so does NaN."""
-    animated = _animated_inputs(tree, node)
+    animated = animation.animated_inputs(tree, node)
 
     def value(name):
         socket = node.inputs[name]
@@ -54,17 +49,6 @@ def used(tree, node):
         "alpha": below("Alpha", 1.0),
     }
     return frozenset(lobe for lobe, is_used in found.items() if is_used)
-
-
-def _animated_inputs(tree, node):
-    """Names of ``node``'s inputs that keyframes or drivers move."""
-    prefix = f'nodes["{bpy.utils.escape_identifier(node.name)}"]'
-    names = set()
-    for curve in animation.curves(tree):
-        match = _INPUT_INDEX.search(curve.data_path)
-        if curve.data_path.startswith(prefix) and match and int(match[1]) < len(node.inputs):
-            names.add(node.inputs[int(match[1])].name)
-    return names
 
 
 def describe(lobes):
