@@ -54,6 +54,29 @@ def input_map(old, new):
     return {index: by_name[socket.name] for index, socket in enumerate(old.inputs) if socket.name in by_name}
 
 
+def park(tree, node):
+    """Point every curve on ``node``'s inputs at a path no socket has, and return them with
+    their inputs' names: Blender deletes the curves of the sockets it removes, as a group
+    node's when its group changes."""
+    escaped = bpy.utils.escape_identifier(node.name)
+    parked = []
+    for curve in curves(tree):
+        match = _INPUT_PATH.match(curve.data_path)
+        if match and match["node"] == escaped and int(match["index"]) < len(node.inputs):
+            parked.append((curve, node.inputs[int(match["index"])].name))
+            curve.data_path = f"cpbr_parked[{len(parked)}]"
+    return parked
+
+
+def unpark(node, parked):
+    """Point the ``parked`` curves at ``node``'s inputs of their names (those it lacks stay parked)."""
+    index = {socket.name: i for i, socket in enumerate(node.inputs)}
+    escaped = bpy.utils.escape_identifier(node.name)
+    for curve, name in parked:
+        if name in index:
+            curve.data_path = f'nodes["{escaped}"].inputs[{index[name]}].default_value'
+
+
 def move(tree, old, new, mapping):
     """Re-point every curve on ``nodes[old].inputs[i]`` to ``nodes[new].inputs[mapping[i]]``.
     Done before ``old`` is removed (Blender deletes a removed node's curves); renaming ``new``

@@ -12,12 +12,11 @@ import bpy
 
 from . import animation, engine_paths, group, library, lobes, user_groups
 
-RESTORE_KEY = "cpbr_restore"
+RESTORE_KEY = lobes.RESTORE_KEY
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
-# Principled inputs the group does not model: a material using any of them (a non-zero
-# value or a link) is left as it is.
-UNMODELLED = ("Subsurface Weight", "Transmission Weight", "Sheen Weight", "Anisotropic",
-              "Thin Film Thickness", "Diffuse Roughness")
+# Principled inputs the group's EEVEE side does not model: a material using any of them (on,
+# or linked) is left as it is. (Thin Wall, from 5.0, changes EEVEE's glass and subsurface.)
+UNMODELLED = ("Thin Wall",)
 NOTHING_TO_CONVERT = "no Principled BSDF"
 NODE_SETTINGS = ("name", "label", "width", "hide", "mute", "distribution", "subsurface_method")
 
@@ -95,7 +94,7 @@ def _why_not_node(tree, node):
         socket = node.inputs.get(name)
         if socket is not None and (socket.is_linked or socket.default_value != 0.0):
             return f"'{node.name}' uses {name}"
-    return animation.why_not_movable(tree, node, group.INPUT_NAMES)
+    return animation.why_not_movable(tree, node, group.exposed_inputs(node))
 
 
 def convert(materials, variant="KULLA_CONTY"):
@@ -148,7 +147,7 @@ def _replace(tree, principled, group_tree):
     state["inputs"] = {s.identifier: _socket_value(s) for s in principled.inputs}
     state["extra_links"] = []
     for socket in principled.inputs:
-        target = node.inputs.get(socket.name) if socket.name in group.INPUT_NAMES else None
+        target = node.inputs.get(socket.name) if socket.name in group.exposed_inputs(principled) else None
         if target is None:
             state["extra_links"] += [[l.from_node.name, l.from_socket.identifier, socket.identifier]
                                      for l in socket.links]
@@ -198,9 +197,10 @@ def _restore_node(tree, node):
     for identifier, value in state["inputs"].items():
         if identifier in by_id and value is not None:
             by_id[identifier].default_value = value
-    for name in group.INPUT_NAMES:
-        for link in node.inputs[name].links:
-            tree.links.new(link.from_socket, principled.inputs[name])
+    by_name = {s.name: s for s in principled.inputs}  # inputs[name] skips unavailable ones
+    for name in group.exposed_inputs(principled):
+        for link in node.inputs[name].links if name in node.inputs else ():
+            tree.links.new(link.from_socket, by_name[name])
     for from_node, from_socket, to_socket in state["extra_links"]:
         source = tree.nodes.get(from_node)
         if source is not None:

@@ -23,39 +23,31 @@ import functools
 from .. import luts
 from . import compat, lobes
 from .layout import TreeBuilder
-from .lobes import coat, emission, specular
+from .lobes import coat, emission, sheen, specular, transmission
 
 GROUP_NAME = "Compensated PBR"
-GROUP_VERSION = 3  # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants
+# 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
+# 4: every Principled input, sheen, subsurface and transmission lobes
+GROUP_VERSION = 4
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
-LAYERS = (coat.layer, emission.layer, specular.layer)
+LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)
 
 VARIANTS = {
     "KULLA_CONTY": "Kulla-Conty multi-bounce Fresnel (matches Cycles)",
     "ARTICLE": "Fast: 1 + F0 (1/E - 1), over-brightens coloured metals",
 }
 
-# (name, socket type, subtype, hide value) in Principled BSDF order; defaults are read
-# from a Principled node of the running Blender, so they always match it.
-PRINCIPLED_INPUTS = (
-    ("Base Color", "NodeSocketColor", None, False),
-    ("Metallic", "NodeSocketFloat", "FACTOR", False),
-    ("Roughness", "NodeSocketFloat", "FACTOR", False),
-    ("IOR", "NodeSocketFloat", None, False),
-    ("Alpha", "NodeSocketFloat", "FACTOR", False),
-    ("Normal", "NodeSocketVector", None, True),
-    ("Specular IOR Level", "NodeSocketFloat", "FACTOR", False),
-    ("Specular Tint", "NodeSocketColor", None, False),
-    ("Coat Weight", "NodeSocketFloat", "FACTOR", False),
-    ("Coat Roughness", "NodeSocketFloat", "FACTOR", False),
-    ("Coat IOR", "NodeSocketFloat", None, False),
-    ("Coat Tint", "NodeSocketColor", None, False),
-    ("Coat Normal", "NodeSocketVector", None, True),
-    ("Emission Color", "NodeSocketColor", None, False),
-    ("Emission Strength", "NodeSocketFloat", None, False),
-)
-INPUT_NAMES = tuple(name for name, *_ in PRINCIPLED_INPUTS)
+# the Principled input the group leaves out: a group node has no closure weight to pass on
+UNEXPOSED = ("Weight",)
+# interface socket type of each socket type (``socket.type``) a Principled input has
+SOCKET_TYPES = {"VALUE": "NodeSocketFloat", "RGBA": "NodeSocketColor", "VECTOR": "NodeSocketVector",
+                "BOOLEAN": "NodeSocketBool"}
+
+
+def exposed_inputs(principled):
+    """The names of ``principled``'s inputs a group node has."""
+    return [socket.name for socket in principled.inputs if socket.name not in UNEXPOSED]
 
 
 def group_name(variant, carried):
@@ -69,19 +61,17 @@ def build(tree, image, table, variant="KULLA_CONTY", carried=lobes.ALL):
     ``image``. An interface that is already right is kept, so that links into existing group
     nodes stay."""
     tree.nodes.clear()
-    if _interface_spec(tree) != _wanted_spec():
-        tree.interface.clear()
-        _interface(tree)
+    _interface(tree)
     b = TreeBuilder(tree)
     inputs_frame = b.frame("Inputs")
     inp = b.node("NodeGroupInput", "Inputs").outputs
     s = Inputs(b, inputs_frame, inp, image, table, variant, carried)
-    shaders, reaching = [], None
+    shaders, above = [], lobes.Above()
     for lobe_layer in LAYERS:  # top to bottom
-        layer = lobe_layer(b, s, reaching)
+        layer = lobe_layer(b, s, above)
         if layer is not None:
             shaders += layer.shaders
-            reaching = layer.through if layer.through is not None else reaching
+            above = above.beneath(layer)
     b.frame("EEVEE: the closures together")
     eevee = shaders[0]
     for shader in shaders[1:]:
@@ -102,36 +92,44 @@ def build(tree, image, table, variant="KULLA_CONTY", carried=lobes.ALL):
     tree["cpbr_table_format"] = luts.FORMAT_VERSION
 
 
-def _wanted_spec():
-    inputs = [(name, socket_type) for name, socket_type, _, _ in PRINCIPLED_INPUTS]
-    inputs.append(("Compensation", "NodeSocketFloat"))
-    return inputs, [("BSDF", "NodeSocketShader"), ("Cycles BSDF", "NodeSocketShader")]
-
-
-def _interface_spec(tree):
-    """(inputs, outputs) as (name, socket type) lists, each in interface order."""
-    sockets = [item for item in tree.interface.items_tree if item.item_type == "SOCKET"]
-    return tuple([(item.name, item.socket_type) for item in sockets if item.in_out == side]
-                 for side in ("INPUT", "OUTPUT"))
-
-
 def _interface(tree):
+    """Give ``tree`` the group's interface: every input of the running Blender's Principled BSDF
+    (in its order, but ``UNEXPOSED``), Compensation, and the two outputs. Sockets already
+    there stay where they are, so links and animation on existing group nodes stay; a group
+    from an older add-on or Blender gains the inputs it lacks at the end."""
     probe = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    for name, socket_type, subtype, hide_value in PRINCIPLED_INPUTS:
-        socket = compat.new_socket(tree, name, "INPUT", socket_type, subtype)
-        source = probe.inputs[name]
-        socket.hide_value = hide_value
-        if not hide_value:
-            socket.default_value = source.default_value
-            rna = source.bl_rna.properties["default_value"]
-            if socket_type == "NodeSocketFloat":
-                socket.min_value, socket.max_value = rna.soft_min, rna.soft_max
+    wanted = [(s.name, "INPUT", SOCKET_TYPES[s.type], s) for s in probe.inputs if s.name not in UNEXPOSED]
+    wanted += [("Compensation", "INPUT", "NodeSocketFloat", None),
+               ("BSDF", "OUTPUT", "NodeSocketShader", None), ("Cycles BSDF", "OUTPUT", "NodeSocketShader", None)]
+    existing = {(item.name, item.in_out, item.socket_type): item
+                for item in tree.interface.items_tree if item.item_type == "SOCKET"}
+    for key in set(existing) - {spec[:3] for spec in wanted}:
+        tree.interface.remove(existing[key])
+    for name, in_out, socket_type, source in wanted:
+        if (name, in_out, socket_type) not in existing:
+            _new_socket(tree, name, in_out, socket_type, source)
     tree.nodes.remove(probe)
-    compensation = compat.new_socket(tree, "Compensation", "INPUT", "NodeSocketFloat", "FACTOR")
-    compensation.default_value, compensation.min_value, compensation.max_value = 1.0, 0.0, 1.0
-    compensation.description = "0: plain single-scattering GGX, 1: full energy compensation"
-    compat.new_socket(tree, "BSDF", "OUTPUT", "NodeSocketShader")
-    compat.new_socket(tree, "Cycles BSDF", "OUTPUT", "NodeSocketShader")
+
+
+def _new_socket(tree, name, in_out, socket_type, source):
+    """An interface socket like the Principled's ``source`` input (or Compensation, or an
+    output, for None)."""
+    if name == "Compensation":
+        socket = compat.new_socket(tree, name, in_out, socket_type, "FACTOR")
+        socket.default_value, socket.min_value, socket.max_value = 1.0, 0.0, 1.0
+        socket.description = "0: plain single-scattering GGX, 1: full energy compensation"
+        return socket
+    if source is None:
+        return compat.new_socket(tree, name, in_out, socket_type)
+    subtype = source.bl_idname[len(socket_type):].upper() or None  # NodeSocketFloatFactor: FACTOR
+    socket = compat.new_socket(tree, name, in_out, socket_type, subtype)
+    socket.hide_value = source.hide_value
+    if not source.hide_value:
+        socket.default_value = source.default_value
+        rna = source.bl_rna.properties["default_value"]
+        if socket_type == "NodeSocketFloat":
+            socket.min_value, socket.max_value = rna.soft_min, rna.soft_max
+    return socket
 
 
 def _sanitized(build):
@@ -224,6 +222,40 @@ class Inputs:
         return b.vmath("MAXIMUM", inp["Coat Tint"], (0.0, 0.0, 0.0), label="coat tint >= 0")
 
     @_sanitized
+    def clamped_base_color(self, b, inp):
+        return b.vmath("MINIMUM", self.base_color, (1.0, 1.0, 1.0), label="base colour <= 1")
+
+    @_sanitized
+    def tangent(self, b, inp):
+        # Cycles' default tangent (radial around Z) is what the Geometry node gives
+        return _normal_or(b, inp["Tangent"], self.geometry["Tangent"], "Tangent")
+
+    @_sanitized
+    def sheen_weight(self, b, inp):
+        return b.math("MAXIMUM", inp["Sheen Weight"], 0.0, label="sheen >= 0")
+
+    @_sanitized
+    def sheen_roughness(self, b, inp):
+        return _clamped(b, inp["Sheen Roughness"], "sheen roughness in [0, 1]")
+
+    @_sanitized
+    def sheen_tint(self, b, inp):
+        return b.vmath("MAXIMUM", inp["Sheen Tint"], (0.0, 0.0, 0.0), label="sheen tint >= 0")
+
+    @_sanitized
+    def subsurface_weight(self, b, inp):
+        return _clamped(b, inp["Subsurface Weight"], "subsurface in [0, 1]")
+
+    @_sanitized
+    def subsurface_radius(self, b, inp):
+        radius = b.scale(inp["Subsurface Radius"], inp["Subsurface Scale"], label="radius x scale")
+        return b.vmath("MAXIMUM", radius, (0.0, 0.0, 0.0), label="radius >= 0")
+
+    @_sanitized
+    def transmission(self, b, inp):
+        return _clamped(b, inp["Transmission Weight"], "transmission in [0, 1]")
+
+    @_sanitized
     def emission(self, b, inp):
         return b.scale(inp["Emission Color"], inp["Emission Strength"], label="emission")
 
@@ -241,12 +273,14 @@ def _normal_or(b, normal, fallback, label):
 
 
 def _cycles_principled(b, inp, s):
-    resolved = {"Normal": s.N, "Coat Normal": s.coat_N}
+    resolved = {"Normal": s.N, "Coat Normal": s.coat_N, "Tangent": s.tangent}
+    method = lobes.subsurface_method_of(s.lobes)
 
     def principled(distribution, label):
-        node = b.node("ShaderNodeBsdfPrincipled", label, distribution=distribution)
-        for name in INPUT_NAMES:
-            b.links.new(resolved.get(name, inp[name]), node.inputs[name])
+        node = b.node("ShaderNodeBsdfPrincipled", label, distribution=distribution, subsurface_method=method)
+        for socket in node.inputs:
+            if socket.name in inp:
+                b.links.new(resolved.get(socket.name, inp[socket.name]), socket)
         return node.outputs[0]
 
     single = principled("GGX", "Principled, GGX (no compensation)")

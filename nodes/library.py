@@ -11,7 +11,7 @@ import json
 
 import bpy
 
-from . import group, lobes, lut_image
+from . import animation, group, lobes, lut_image
 
 
 def fingerprint(tree, animated=()):
@@ -99,8 +99,36 @@ def specialise(tree, node):
         return False
     if is_edited(current):  # after the cheap test: this handler runs on every edit
         return False
-    node.node_tree = ensure_group(current["cpbr_variant"], wanted)
+    _switch(tree, node, ensure_group(current["cpbr_variant"], wanted))
     return True
+
+
+def _switch(tree, node, group_tree):
+    """``node.node_tree = group_tree``, keeping links, values and animation by socket name:
+    a group from an older add-on or Blender orders (and identifies) its sockets otherwise."""
+    inputs = {s.name: ([l.from_socket for l in s.links], _default(s)) for s in node.inputs}
+    outputs = {s.name: [l.to_socket for l in s.links] for s in node.outputs}
+    parked = animation.park(tree, node)
+    node.node_tree = group_tree
+    animation.unpark(node, parked)
+    for link in [l for s in (*node.inputs, *node.outputs) for l in s.links]:
+        tree.links.remove(link)  # links Blender kept by identifier may now reach other names
+    for socket in node.inputs:
+        sources, value = inputs.get(socket.name, ((), None))
+        if value is not None:
+            socket.default_value = value
+        for source in sources:
+            tree.links.new(source, socket)
+    for socket in node.outputs:
+        for target in outputs.get(socket.name, ()):
+            tree.links.new(socket, target)
+
+
+def _default(socket):
+    if socket.is_linked or not hasattr(socket, "default_value") or socket.hide_value:
+        return None
+    value = socket.default_value
+    return tuple(value) if hasattr(value, "__len__") else value
 
 
 def _group_nodes(trees):

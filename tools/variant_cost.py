@@ -36,6 +36,9 @@ VARIANTS = {  # variant: the Principled inputs of one colour's row
     "dielectric, emission": lambda c: {"Base Color": (*c, 1.0), "Emission Color": (*c, 1.0),
                                        "Emission Strength": 0.3},
     "dielectric, alpha": lambda c: {"Base Color": (*c, 1.0), "Alpha": 0.5},
+    "sheen, dielectric": lambda c: {"Base Color": (*c, 1.0), "Sheen Weight": 1.0, "Sheen Roughness": 0.3},
+    "dielectric, subsurface": lambda c: {"Base Color": (*c, 1.0), "Subsurface Weight": 1.0},
+    "transmission": lambda c: {"Base Color": (*c, 1.0), "Transmission Weight": 1.0},
 }
 
 

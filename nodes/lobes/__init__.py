@@ -7,13 +7,23 @@ weight is linked or non-zero, a material gets a group variant holding only the l
 Every variant keeps the whole interface, so a node switches variant by ``node.node_tree``.
 """
 
+import json
 from dataclasses import dataclass
 
 from .. import animation
 
+# the subsurface lobe of each Principled subsurface method (the group's Cycles Principled and
+# EEVEE's subsurface closure use the method, so it is part of the variant)
+SUBSURFACE = {"RANDOM_WALK": "subsurface", "RANDOM_WALK_SKIN": "skin subsurface",
+              "BURLEY": "Burley subsurface", "RANDOM_WALK_LEGACY": "legacy subsurface"}
+DEFAULT_METHOD = "RANDOM_WALK"
 # in the order variant names list them
-LOBES = ("metal", "edge tint", "dielectric", "coat", "emission", "alpha")
-ALL = frozenset(LOBES)
+LOBES = ("sheen", "metal", "edge tint", "transmission", "dielectric", *SUBSURFACE.values(),
+         "coat", "emission", "alpha")
+# a group holding every lobe (as groups before version 3 did) renders random-walk subsurface
+ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_METHOD]})
+# where a converted node keeps what restoring its Principled needs, its settings included
+RESTORE_KEY = "cpbr_restore"
 
 
 def used(tree, node):
@@ -22,7 +32,9 @@ def used(tree, node):
     animated = animation.animated_inputs(tree, node)
 
     def value(name):
-        socket = node.inputs[name]
+        socket = node.inputs.get(name)
+        if socket is None:  # a group of an older add-on lacks the input: its feature is off
+            return 0.0
         return None if socket.is_linked or name in animated else socket.default_value
 
     def above(name, limit):  # linked, animated, NaN or > limit
@@ -40,15 +52,41 @@ def used(tree, node):
         return any(not c == from_value for c in ((v,) if isinstance(v, float) else tuple(v)[:3]))
 
     metal = above("Metallic", 0.0)
+    not_metal = below("Metallic", 1.0)
+    dielectric = not_metal and below("Transmission Weight", 1.0)
     found = {
+        "sheen": above("Sheen Weight", 0.0) and differs("Sheen Tint", 0.0),
         "metal": metal,
         "edge tint": metal and differs("Specular Tint", 1.0),
-        "dielectric": below("Metallic", 1.0),
+        "transmission": not_metal and above("Transmission Weight", 0.0),
+        "dielectric": dielectric,
+        SUBSURFACE[subsurface_method(node)]: dielectric and above("Subsurface Weight", 0.0),
         "coat": above("Coat Weight", 0.0),
         "emission": differs("Emission Color", 0.0) and differs("Emission Strength", 0.0),
         "alpha": below("Alpha", 1.0),
     }
     return frozenset(lobe for lobe, is_used in found.items() if is_used)
+
+
+def subsurface_method(node):
+    """The subsurface method ``node`` renders with: a Principled's own; for a converted node its
+    Principled's; else the one its group carries."""
+    if hasattr(node, "subsurface_method"):
+        return node.subsurface_method
+    if RESTORE_KEY in node:
+        return json.loads(node[RESTORE_KEY])["subsurface_method"]
+    tree = node.node_tree
+    return subsurface_method_of(parse(tree["cpbr_lobes"]) if tree and "cpbr_lobes" in tree else ())
+
+
+def subsurface_method_of(lobes):
+    """The method of the subsurface lobe in ``lobes`` (the default where there is none)."""
+    return next((method for method, lobe in SUBSURFACE.items() if lobe in lobes), DEFAULT_METHOD)
+
+
+def subsurface_lobe(lobes):
+    """The subsurface lobe in ``lobes``, or None."""
+    return next((lobe for lobe in SUBSURFACE.values() if lobe in lobes), None)
 
 
 def describe(lobes):
@@ -63,9 +101,23 @@ def parse(text):
 @dataclass
 class Layer:
     """What one lobe's builder hands the group: its closures, already weighted by what
-    reaches the lobe, and what it lets through to the lobes beneath (None: all of it)."""
+    reaches the lobe, what it lets through to the lobes beneath (None: all of it), and a
+    colour it adds to the diffuse closure beneath (EEVEE's sheen) or None."""
     shaders: list
     through: object = None
+    diffuse: object = None
+
+
+@dataclass
+class Above:
+    """What the layers above leave a lobe: the colour weight reaching it (None: all of it)
+    and the colour they add to the diffuse closure (None: none)."""
+    reaching: object = None
+    diffuse: object = None
+
+    def beneath(self, layer):
+        return Above(self.reaching if layer.through is None else layer.through,
+                     self.diffuse if layer.diffuse is None else layer.diffuse)
 
 
 def weighted(b, color, reaching, label):

@@ -4,7 +4,7 @@ the layers beneath receive what it does not reflect, tinted by its absorption.""
 from . import Layer, ggx, weighted
 
 
-def layer(b, s, reaching):
+def layer(b, s, above):
     if "coat" not in s.lobes:
         return None
     b.frame("Coat: table lookups")
@@ -17,9 +17,9 @@ def layer(b, s, reaching):
     color = b.scale(b.vmath("DIVIDE", albedo, lobe.E_eevee_floored, label="/ E_eevee"),
                     s.coat_weight, "coat colour")
     coat = b.node("ShaderNodeBsdfGlossy", "Coat",
-                  {"Color": weighted(b, color, reaching, "coat colour, weighted"),
+                  {"Color": weighted(b, color, above.reaching, "coat colour, weighted"),
                    "Roughness": s.coat_roughness, "Normal": s.coat_N}, distribution="GGX")
-    return Layer([coat.outputs[0]], weighted(b, through, reaching, "under the coat, weighted"))
+    return Layer([coat.outputs[0]], weighted(b, through, above.reaching, "under the coat, weighted"))
 
 
 def _transmittance(b, s, albedo):

@@ -1,41 +1,75 @@
 """The base layer: metal and dielectric specular in one GGX closure (EEVEE applies its albedo
-once), the diffuse beneath the dielectric's specular, receiving what it does not reflect."""
+once), the diffuse (and subsurface) beneath the dielectric's specular, receiving what it does
+not reflect; the sheen's colour joins that diffuse closure, as in EEVEE's Principled."""
 
 from ...luts.shading import F82_SCALE, F82_SCHLICK
-from . import Layer, ggx, weighted
+from . import Layer, ggx, subsurface, weighted
 
 
-def layer(b, s, reaching):
+def layer(b, s, above):
     metal, dielectric = "metal" in s.lobes, "dielectric" in s.lobes
+    reaching, shaders = above.reaching, []
+    if metal or dielectric:
+        lobe, specular, dielectric_albedo = _albedo(b, s, metal, dielectric)
+        shaders.append(_glossy(b, s, lobe, specular, reaching, metal, dielectric))
+    diffuse_color = above.diffuse
+    if dielectric:
+        kept = b.math("SUBTRACT", 1.0, ggx.max_channel(b, dielectric_albedo, "dielectric albedo"),
+                      clamp=True, label="1 - specular")
+        share = _dielectric_share(b, s)
+        if share is not None:
+            kept = b.math("MULTIPLY", kept, share, label="dielectric share, kept")
+        kept, subsurface_shaders = subsurface.beneath_specular(b, s, kept, reaching)
+        shaders += subsurface_shaders
+        diffuse_color = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
+        if above.diffuse is not None:
+            diffuse_color = b.vmath("ADD", diffuse_color, above.diffuse, label="+ sheen")
+    if diffuse_color is not None:
+        b.frame("Base layer: diffuse closure")
+        shaders.append(b.node("ShaderNodeBsdfDiffuse", "Diffuse", {"Color": diffuse_color, "Normal": s.N}).outputs[0])
+    return Layer(shaders)
+
+
+def _albedo(b, s, metal, dielectric):
+    """(the table values, the specular albedo of metal and dielectric together, the
+    dielectric's own or None)."""
     b.frame("Base layer: table lookups")
     lobe = ggx.lookup(b, s.image, s.table, s.NoV, s.roughness)
     if dielectric:
         ggx.dielectric_fresnel(b, s.image, s.table, lobe, s.ior, s.specular_level)
     b.frame("Base layer: compensated metal and dielectric albedo")
+    metal_albedo = _metal_albedo(b, s, lobe) if metal else None
+    if not dielectric:
+        return lobe, metal_albedo, None
+    dielectric_albedo = ggx.dielectric_albedo(b, s.specular_tint, lobe, s.compensation, s.variant)
+    dielectric_part = dielectric_albedo
+    if "transmission" in s.lobes:
+        dielectric_part = b.scale(dielectric_albedo, b.math("SUBTRACT", 1.0, s.transmission),
+                                  label="(1 - t) dielectric")
     if metal:
-        metal_albedo = _metal_albedo(b, s, lobe)
-    if dielectric:
-        dielectric_albedo = ggx.dielectric_albedo(b, s.specular_tint, lobe, s.compensation, s.variant)
-    if metal and dielectric:
-        specular = b.mix("VECTOR", s.metallic, dielectric_albedo, metal_albedo, label="specular albedo")
-    else:
-        specular = metal_albedo if metal else dielectric_albedo
+        return lobe, b.mix("VECTOR", s.metallic, dielectric_part, metal_albedo, label="specular albedo"), \
+            dielectric_albedo
+    return lobe, dielectric_part, dielectric_albedo
+
+
+def _glossy(b, s, lobe, specular, reaching, metal, dielectric):
     b.frame("Base layer: EEVEE closures (colour = target albedo / what EEVEE applies)")
     glossy_color = weighted(b, b.vmath("DIVIDE", specular, lobe.E_eevee_floored, label="/ E_eevee"),
                             reaching, "glossy colour")
-    carried = " + ".join(lobe for lobe, used in (("metal", metal), ("dielectric", dielectric)) if used)
-    glossy = b.node("ShaderNodeBsdfGlossy", f"Specular ({carried})",
-                    {"Color": glossy_color, "Roughness": s.roughness, "Normal": s.N}, distribution="GGX")
-    shaders = [glossy.outputs[0]]
-    if dielectric:
-        kept = b.math("SUBTRACT", 1.0, ggx.max_channel(b, dielectric_albedo, "dielectric albedo"),
-                      clamp=True, label="1 - specular")
-        if metal:
-            kept = b.math("MULTIPLY", kept, b.math("SUBTRACT", 1.0, s.metallic))
-        diffuse_color = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
-        diffuse = b.node("ShaderNodeBsdfDiffuse", "Diffuse", {"Color": diffuse_color, "Normal": s.N})
-        shaders.append(diffuse.outputs[0])
-    return Layer(shaders)
+    carried = " + ".join(name for name, used in (("metal", metal), ("dielectric", dielectric)) if used)
+    return b.node("ShaderNodeBsdfGlossy", f"Specular ({carried})",
+                  {"Color": glossy_color, "Roughness": s.roughness, "Normal": s.N}, distribution="GGX").outputs[0]
+
+
+def _dielectric_share(b, s):
+    """What of the base the dielectric holds, (1 - metallic) (1 - transmission), or None: all."""
+    share = None
+    if "metal" in s.lobes:
+        share = b.math("SUBTRACT", 1.0, s.metallic, label="1 - metallic")
+    if "transmission" in s.lobes:
+        rest = b.math("SUBTRACT", 1.0, s.transmission, label="1 - t")
+        share = rest if share is None else b.math("MULTIPLY", share, rest, label="x (1 - t)")
+    return share
 
 
 def _metal_albedo(b, s, lobe):

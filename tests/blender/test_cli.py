@@ -68,12 +68,12 @@ def test_convert_save_writes_a_converted_copy_and_leaves_the_source(cli, source_
 
 def test_convert_exits_1_naming_what_it_left(cli, capsys):
     material = principled("Glass", (1, 1, 1), 0.0, 0.1)
-    material.node_tree.nodes["Principled BSDF"].inputs["Transmission Weight"].default_value = 1.0
+    material.node_tree.nodes["Principled BSDF"].keyframe_insert("width", frame=1)  # refused
     principled("Gold", (1.0, 0.766, 0.336), 1.0, 0.5)
     assert cli.main(["convert"]) == 1
     out = capsys.readouterr().out
     assert "converted: Gold" in out
-    assert "left untouched: Glass: 'Principled BSDF' uses Transmission Weight" in out
+    assert "left untouched: Glass: 'Principled BSDF' animates width, which Compensated PBR lacks" in out
     assert "not saved (no --save)" in out
 
 

@@ -44,12 +44,12 @@ def textured_material(name="Textured"):
     tree.links.new(noise.outputs["Fac"], principled.inputs["Roughness"])
     tree.links.new(noise.outputs["Fac"], bump.inputs["Height"])
     tree.links.new(bump.outputs["Normal"], principled.inputs["Normal"])
-    tree.links.new(noise.outputs["Fac"], principled.inputs["Subsurface Radius"])  # unmodelled, weight 0
+    tree.links.new(noise.outputs["Fac"], principled.inputs["Subsurface Radius"])  # weight 0: no lobe
     principled.inputs["Metallic"].default_value = 0.7
     principled.inputs["IOR"].default_value = 1.33
     principled.inputs["Coat Weight"].default_value = 0.2
     principled.inputs["Emission Strength"].default_value = 0.0
-    principled.inputs["Sheen Tint"].default_value = (0.1, 0.2, 0.3, 1.0)  # unmodelled, weight 0
+    principled.inputs["Sheen Tint"].default_value = (0.1, 0.2, 0.3, 1.0)  # weight 0: no lobe
     return material
 
 
@@ -81,20 +81,31 @@ def test_convert_then_restore_gives_back_the_identical_tree(convert):
     assert snapshot(material.node_tree) == before
 
 
-@pytest.mark.parametrize("input_name, value, reason", [
-    ("Transmission Weight", 0.5, "uses Transmission Weight"),
-    ("Subsurface Weight", 0.1, "uses Subsurface Weight"),
-    ("Sheen Weight", 1.0, "uses Sheen Weight"),
-    ("Anisotropic", 0.3, "uses Anisotropic"),
-    ("Thin Film Thickness", 100.0, "uses Thin Film Thickness"),
-])
-def test_unmodelled_features_leave_the_material_untouched(convert, input_name, value, reason):
-    material = textured_material("Glass")
-    material.node_tree.nodes["Principled BSDF"].inputs[input_name].default_value = value
+def test_thin_wall_leaves_the_material_untouched(convert):
+    material = textured_material("Thin glass")
+    principled = material.node_tree.nodes["Principled BSDF"]
+    if "Thin Wall" not in principled.inputs:
+        pytest.skip("Thin Wall is an input from Blender 5.0 on")
+    principled.inputs["Thin Wall"].default_value = True
     before = snapshot(material.node_tree)
     report = convert.convert([material])
-    assert report.converted == [] and report.skipped == [("Glass", f"'Principled BSDF' {reason}")]
-    assert "Glass ('Principled BSDF' " + reason in report.summary("Converted")
+    assert report.converted == [] and report.skipped == [("Thin glass", "'Principled BSDF' uses Thin Wall")]
+    assert "Thin glass ('Principled BSDF' uses Thin Wall)" in report.summary("Converted")
+    assert snapshot(material.node_tree) == before
+
+
+def test_every_other_feature_converts_and_restores_losslessly(convert):
+    material = textured_material("Everything")
+    principled = material.node_tree.nodes["Principled BSDF"]
+    for name, value in (("Transmission Weight", 0.5), ("Subsurface Weight", 0.1), ("Sheen Weight", 1.0),
+                        ("Anisotropic", 0.3), ("Thin Film Thickness", 100.0)):
+        principled.inputs[name].default_value = value
+    principled.subsurface_method = "BURLEY"
+    before = snapshot(material.node_tree)
+    assert convert.convert([material]).converted == ["Everything"]
+    group = material.node_tree.nodes["Principled BSDF"].node_tree
+    assert group.name == "Compensated PBR (sheen, metal, transmission, dielectric, Burley subsurface, coat)"
+    convert.restore([material])
     assert snapshot(material.node_tree) == before
 
 

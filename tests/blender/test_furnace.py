@@ -128,7 +128,7 @@ def test_selected_materials_the_converter_refuses_are_left_out(addon, user_scene
     scene, material = user_scene
     glass = material.copy()
     glass.name = "Glass"
-    glass.node_tree.nodes["Principled BSDF"].inputs["Transmission Weight"].default_value = 1.0
+    glass.node_tree.nodes["Principled BSDF"].keyframe_insert("width", frame=1)  # refused
     bpy.context.active_object.data.materials.append(glass)
     bpy.ops.compensated_pbr.furnace_scene(source="SELECTED", steps=2)
     furnace = bpy.data.scenes["Compensated PBR Furnace"]

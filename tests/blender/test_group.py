@@ -16,15 +16,16 @@ def test_group_inputs_are_principled_inputs(addon, lib):
     inputs = [s for s in group.interface.items_tree if s.item_type == "SOCKET" and s.in_out == "INPUT"]
     outputs = [s.name for s in group.interface.items_tree if s.item_type == "SOCKET" and s.in_out == "OUTPUT"]
     names = [s.name for s in inputs]
-    assert names == ["Base Color", "Metallic", "Roughness", "IOR", "Alpha", "Normal",
-                     "Specular IOR Level", "Specular Tint", "Coat Weight", "Coat Roughness",
-                     "Coat IOR", "Coat Tint", "Coat Normal", "Emission Color", "Emission Strength",
-                     "Compensation"]
-    assert outputs == ["BSDF", "Cycles BSDF"]
     probe = bpy.data.node_groups.new("probe", "ShaderNodeTree").nodes.new("ShaderNodeBsdfPrincipled")
+    # every Principled input of this Blender, in its order, but the closure weight
+    assert names == [s.name for s in probe.inputs if s.name != "Weight"] + ["Compensation"]
+    assert {"Sheen Weight", "Subsurface Radius", "Transmission Weight", "Anisotropic", "Tangent",
+            "Thin Film Thickness"} <= set(names)
+    assert outputs == ["BSDF", "Cycles BSDF"]
+    by_name = {s.name: s for s in probe.inputs}  # inputs[name] skips unavailable ones
     for socket in inputs[:-1]:
         if not socket.hide_value:
-            expected = probe.inputs[socket.name].default_value
+            expected = by_name[socket.name].default_value
             assert np.allclose(np.atleast_1d(socket.default_value), np.atleast_1d(expected)), socket.name
     assert inputs[-1].default_value == 1.0
     assert group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
@@ -137,8 +138,11 @@ def upstream_inputs(socket):
 
 @pytest.mark.parametrize("variant", ["KULLA_CONTY", "ARTICLE"])
 def test_cycles_branch_is_principled_on_every_input(addon, lib, variant):
+    import bpy
     group = lib.ensure_group(variant)
-    names = addon.nodes.group.INPUT_NAMES
+    probe_tree = bpy.data.node_groups.new("probe", "ShaderNodeTree")
+    names = addon.nodes.group.exposed_inputs(probe_tree.nodes.new("ShaderNodeBsdfPrincipled"))
+    bpy.data.node_groups.remove(probe_tree)
     output = next(n for n in group.nodes if n.bl_idname == "NodeGroupOutput")
     mix = output.inputs["Cycles BSDF"].links[0].from_node
     assert mix.bl_idname == "ShaderNodeMixShader"
@@ -147,17 +151,12 @@ def test_cycles_branch_is_principled_on_every_input(addon, lib, variant):
     assert (single.bl_idname, single.distribution) == ("ShaderNodeBsdfPrincipled", "GGX")
     assert (multi.bl_idname, multi.distribution) == ("ShaderNodeBsdfPrincipled", "MULTI_GGX")
     for node in (single, multi):
+        by_name = {s.name: s for s in node.inputs}  # inputs[name] skips unavailable ones
         for name in names:
-            assert upstream_inputs(node.inputs[name]) == {name}, (node.name, name)
-            if name not in ("Normal", "Coat Normal"):  # these two fall back to the geometry's
-                assert node.inputs[name].links[0].from_node.bl_idname == "NodeGroupInput", name
-        unlinked = [s.name for s in node.inputs if s.enabled and not s.is_linked and s.name not in names]
-        probe = group.nodes.new("ShaderNodeBsdfPrincipled")
-        for name in unlinked:  # everything the group does not model keeps Principled's default
-            if hasattr(probe.inputs[name], "default_value"):
-                assert np.allclose(np.atleast_1d(node.inputs[name].default_value),
-                                   np.atleast_1d(probe.inputs[name].default_value)), name
-        group.nodes.remove(probe)
+            assert upstream_inputs(by_name[name]) == {name}, (node.name, name)
+            if name not in ("Normal", "Coat Normal", "Tangent"):  # these fall back to the geometry's
+                assert by_name[name].links[0].from_node.bl_idname == "NodeGroupInput", name
+        assert [s.name for s in node.inputs if not s.is_linked] == ["Weight"]  # a closure weight
 
 
 @pytest.mark.parametrize("variant", ["KULLA_CONTY", "ARTICLE"])

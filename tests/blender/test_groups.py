@@ -92,11 +92,13 @@ def group_material(name, roughness, group=None, under=None):
 
 
 def velvet(group):
-    """A material the converter refuses (a sheen Principled) that also uses ``group``."""
+    """A material the converter refuses (a Principled whose node width is animated) that also
+    uses ``group``."""
     material = group_material("Velvet", 0.5, group)
     tree = material.node_tree
     sheen = tree.nodes.new("ShaderNodeBsdfPrincipled")
     sheen.inputs["Sheen Weight"].default_value = 1.0
+    sheen.keyframe_insert("width", frame=1)
     add = tree.nodes.new("ShaderNodeAddShader")
     tree.links.new(tree.nodes["Group"].outputs[0], add.inputs[0])
     tree.links.new(sheen.outputs[0], add.inputs[1])
@@ -152,7 +154,7 @@ def test_a_group_shared_with_a_refused_material_is_copied_for_the_converted_ones
     before = state(materials)
     report = convert.convert(materials)
     assert report.converted == ["Ring", "Coin"]
-    assert report.skipped == [("Velvet", "'Principled BSDF' uses Sheen Weight")]
+    assert report.skipped == [("Velvet", "'Principled BSDF' animates width, which Compensated PBR lacks")]
     assert report.notes == ["group 'Studio gold' is also used by what this run does not change: "
                             "converted a copy, 'Studio gold (Compensated PBR)'"]
     copy = bpy.data.node_groups["Studio gold (Compensated PBR)"]
@@ -199,14 +201,15 @@ def test_a_group_with_a_refused_principled_refuses_every_material_using_it(conve
     fabric = bpy.data.node_groups.new("Fabric", "ShaderNodeTree")
     fabric.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
     sheen = fabric.nodes.new("ShaderNodeBsdfPrincipled")
-    sheen.inputs["Sheen Weight"].default_value = 1.0
+    sheen.keyframe_insert("width", frame=1)
     fabric.links.new(sheen.outputs[0], fabric.nodes.new("NodeGroupOutput").inputs[0])
     fabric.interface.new_socket("Roughness", in_out="INPUT", socket_type="NodeSocketFloat")
     material = group_material("Cushion", 0.5, fabric)
     gold = material.node_tree.nodes.new("ShaderNodeBsdfPrincipled")  # its own Principled: not half-converted
     before = state([material])
     report = convert.convert([material])
-    assert report.skipped == [("Cushion", "in group 'Fabric': 'Principled BSDF' uses Sheen Weight")]
+    assert report.skipped == [("Cushion", "in group 'Fabric': 'Principled BSDF' animates width, "
+                                          "which Compensated PBR lacks")]
     assert gold.bl_idname == "ShaderNodeBsdfPrincipled" and state([material]) == before
 
 

@@ -21,6 +21,16 @@ CASES = [  # label, Principled inputs, in range (when roughness is in [0, 1])
     ("white, coat IOR 100", {"Base Color": (1, 1, 1, 1), "Coat Weight": 1.0, "Coat IOR": 100.0}, True),
     ("white metal, black edge tint", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0,
                                       "Specular Tint": (0, 0, 0, 1)}, True),
+    ("white, sheen 1", {"Base Color": (1, 1, 1, 1), "Sheen Weight": 1.0, "Sheen Roughness": 1.0}, True),
+    ("white, subsurface 1", {"Base Color": (1, 1, 1, 1), "Subsurface Weight": 1.0}, True),
+    ("glass, IOR 1", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 1.0, "IOR": 1.0}, True),
+    ("white, half glass, half metal", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 0.5,
+                                       "Metallic": 0.5}, True),
+    ("white metal, anisotropy 1", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0, "Anisotropic": 1.0,
+                                   "Anisotropic Rotation": 0.3}, True),
+    ("white, thin film 1e5 nm", {"Base Color": (1, 1, 1, 1), "Thin Film Thickness": 1e5}, True),
+    ("white, thin film IOR 1", {"Base Color": (1, 1, 1, 1), "Thin Film Thickness": 500.0,
+                                "Thin Film IOR": 1.0}, True),
     ("over-range colour", {"Base Color": (4, 2, 1, 1), "Metallic": 0.5}, False),
     ("metal, edge tint 3", {"Base Color": (0.5, 0.5, 0.5, 1), "Metallic": 1.0,
                             "Specular Tint": (3, 3, 3, 1)}, False),
@@ -36,6 +46,11 @@ LINKED = [  # label, Principled inputs, inputs fed by a Value or RGB node (so un
     ("roughness NaN, linked", {"Base Color": (1, 1, 1, 1)}, {"Roughness": NAN}),
     ("edge tint NaN, linked", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0},
      {"Specular Tint": (NAN, 0.5, 0.5, 1.0)}),
+    *[(f"{name.lower()} {value}, linked", {"Base Color": (1, 1, 1, 1)}, {name: value})
+      for name in ("Sheen Weight", "Subsurface Weight", "Transmission Weight") for value in (-0.5, 1.5, NAN)],
+    *[(f"anisotropy {value}, rotation 0.7, linked", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0},
+       {"Anisotropic": value, "Anisotropic Rotation": 0.7}) for value in (-1.0, 1.0)],
+    ("thin film NaN, linked", {"Base Color": (1, 1, 1, 1)}, {"Thin Film Thickness": NAN}),
 ]
 
 

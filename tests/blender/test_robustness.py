@@ -181,14 +181,12 @@ def test_keyframes_and_drivers_follow_the_inputs_and_come_back(convert, where):
 
 
 def test_animation_the_group_cannot_take_is_refused(convert):
-    material = textured_material("Animated subsurface")
-    socket = material.node_tree.nodes["Principled BSDF"].inputs["Subsurface Weight"]
-    socket.keyframe_insert("default_value", frame=1)
+    # every Principled input is on the group; a node property (here its width) is not
+    material = textured_material("Animated width")
+    material.node_tree.nodes["Principled BSDF"].keyframe_insert("width", frame=1)
     before = snapshot(material.node_tree)
     report = convert.convert([material])
-    index = list(material.node_tree.nodes["Principled BSDF"].inputs).index(socket)
-    assert report.skipped == [("Animated subsurface", f"'Principled BSDF' animates inputs[{index}].default_value, "
-                                                      "which Compensated PBR lacks")]
+    assert report.skipped == [("Animated width", "'Principled BSDF' animates width, which Compensated PBR lacks")]
     assert snapshot(material.node_tree) == before
 
 

@@ -25,6 +25,15 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 m
                        {"dielectric"}, 6),
     "Cut-out": ({"Alpha": 0.4}, {"dielectric", "alpha"}, 6),
     "NaN metallic": ({"Metallic": float("nan")}, {"metal", "dielectric"}, 6),
+    "Sheen": ({"Sheen Weight": 0.5}, {"sheen", "dielectric"}, 6),
+    "Black sheen": ({"Sheen Weight": 0.5, "Sheen Tint": (0.0, 0.0, 0.0, 1.0)}, {"dielectric"}, 6),
+    "Skin": ({"Subsurface Weight": 1.0}, {"dielectric", "subsurface"}, 6),
+    "Glass": ({"Transmission Weight": 1.0}, {"transmission"}, 0),  # EEVEE's own glass: no lookups
+    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 6),
+    "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 0),
+    "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
+    "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal"}, 4),  # EEVEE draws no anisotropy
+    "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric"}, 6),  # nor thin film
 }
 
 
@@ -177,3 +186,77 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
     furnace.remove_scene(scene)
     assert variant.max() > 0.1
     assert np.abs(variant - whole).max() <= 1e-5
+
+
+def test_the_subsurface_method_is_part_of_the_variant(nodes):
+    import bpy
+    m = material("Burley", {"Subsurface Weight": 1.0}, on_object=True)
+    m.node_tree.nodes["Principled BSDF"].subsurface_method = "BURLEY"
+    nodes.convert.convert([m])
+    node = nodes.library.group_nodes(m)[0]
+    group = node.node_tree
+    assert nodes.library.carried(group) == {"dielectric", "Burley subsurface"}
+    assert group.name == "Compensated PBR (dielectric, Burley subsurface)"
+    assert [n.falloff for n in group.nodes if n.bl_idname == "ShaderNodeSubsurfaceScattering"] == ["BURLEY"]
+    assert {n.subsurface_method for n in group.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"} == {"BURLEY"}
+    node.inputs["Subsurface Weight"].default_value = 0.0
+    bpy.context.view_layer.update()
+    assert nodes.library.carried(node.node_tree) == {"dielectric"}
+    node.inputs["Subsurface Weight"].default_value = 0.5  # the method comes back from the Principled kept
+    bpy.context.view_layer.update()
+    assert node.node_tree == group
+    nodes.convert.restore([m])
+    assert m.node_tree.nodes["Principled BSDF"].subsurface_method == "BURLEY"
+
+
+def old_interface_group(nodes):
+    """A dielectric group as version 3 built it: its 15 inputs in that version's order."""
+    import bpy
+    current = nodes.library.ensure_group(wanted=frozenset({"dielectric"}))
+    old = current.copy()
+    old.interface.clear()
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    for name in ("Base Color", "Metallic", "Roughness", "IOR", "Alpha", "Normal", "Specular IOR Level",
+                 "Specular Tint", "Coat Weight", "Coat Roughness", "Coat IOR", "Coat Tint", "Coat Normal",
+                 "Emission Color", "Emission Strength", "Compensation"):
+        item = next(i for i in current.interface.items_tree if i.item_type == "SOCKET" and i.name == name)
+        socket = compat.new_socket(old, name, "INPUT", item.socket_type)
+        if hasattr(item, "default_value"):
+            socket.default_value = item.default_value
+    for name in ("BSDF", "Cycles BSDF"):
+        compat.new_socket(old, name, "OUTPUT", "NodeSocketShader")
+    old["cpbr_version"] = 3
+    old["cpbr_fingerprint"] = nodes.library.fingerprint(old)
+    return old
+
+
+def test_a_node_leaving_an_older_group_keeps_links_values_and_keyframes_by_name(nodes):
+    import bpy
+    old = old_interface_group(nodes)
+    m = material("Old file", {}, on_object=True)
+    tree = m.node_tree
+    principled = tree.nodes["Principled BSDF"]
+    output = tree.nodes["Material Output"]
+    node = tree.nodes.new("ShaderNodeGroup")
+    node.node_tree = old
+    tree.nodes.remove(principled)
+    texture = tree.nodes.new("ShaderNodeTexNoise")
+    tree.links.new(texture.outputs["Fac"], node.inputs["Roughness"])
+    tree.links.new(node.outputs["BSDF"], output.inputs["Surface"])
+    node.inputs["Metallic"].default_value = 0.25
+    node.inputs["Coat Weight"].default_value = 0.0
+    node.inputs["Coat Weight"].keyframe_insert("default_value", frame=1)
+    node.inputs["Coat Weight"].default_value = 0.5
+    node.inputs["Coat Weight"].keyframe_insert("default_value", frame=10)
+    nodes.convert.convert([material("new", {})])  # converting upgrades every older group's nodes
+    assert node.node_tree["cpbr_version"] == nodes.group.GROUP_VERSION
+    assert nodes.library.carried(node.node_tree) == {"metal", "dielectric", "coat"}
+    assert node.inputs["Roughness"].links[0].from_node == texture
+    assert node.inputs["Metallic"].default_value == pytest.approx(0.25)
+    assert output.inputs["Surface"].links[0].from_socket == node.outputs["BSDF"]
+    index = next(i for i, s in enumerate(node.inputs) if s.name == "Coat Weight")
+    assert index != 8  # the old group's position: the path had to move
+    paths = {c.data_path for c in nodes.animation.curves(tree)}
+    assert paths == {f'nodes["{node.name}"].inputs[{index}].default_value'}
+    bpy.context.scene.frame_set(10)
+    assert node.inputs["Coat Weight"].default_value == pytest.approx(0.5)

@@ -681,3 +681,22 @@ def test_a_tinted_metal_albedo_is_the_f82_fresnel_integrated():
     A, B = TABLE.moments(0.5, 0.5)
     assert np.allclose(untinted, (F0 * A + B) * shading.compensation_factor(
         TABLE, shading.schlick_average(F0), 0.5, 0.5))
+
+
+SHEEN_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "sheen_cycles.npy"))  # tools/sheen_albedo.py
+
+
+def test_the_sheen_albedo_fit_lands_on_cycles_furnace_measurement():
+    from luts import sheen
+    NoV, r, measured = SHEEN_CYCLES.T
+    error = np.abs(sheen.albedo(NoV, r) - measured)
+    assert error.max() <= 0.016 and np.sqrt((error ** 2).mean()) <= 0.0025
+    assert np.abs(sheen.albedo(NoV, r, sheen.EEVEE_P, sheen.EEVEE_Q) - measured).max() >= 0.08  # EEVEE's fit
+
+
+def test_the_sheen_albedo_fit_has_no_pole_and_stays_an_albedo():
+    from luts import sheen
+    NoV, r = np.meshgrid(np.linspace(0.0, 1.0, 201), np.linspace(0.0, 1.0, 201))
+    assert sheen.polynomial(sheen.Q, NoV, r).min() > 0.5
+    a = sheen.albedo(NoV, r)
+    assert a.min() >= 0.0 and a.max() <= 0.8

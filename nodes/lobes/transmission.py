@@ -1,0 +1,29 @@
+"""Transmission (glass) beside the dielectric, as EEVEE's Principled renders it: a Principled
+BSDF holding only its glass branch (EEVEE's own reflection and refraction tables), weighted by
+(1 - metallic) x transmission x what reaches it; the dielectric and diffuse keep the rest
+(``specular.py``). EEVEE cannot take a coloured weight on a closure from nodes, so a tinted
+coat's colour reaches the refraction through the glass's tint (sqrt(base colour) in EEVEE:
+base colour x tint^2) and its reflection takes the tint's largest channel."""
+
+from . import Layer, ggx
+
+
+def layer(b, s, above):
+    if "transmission" not in s.lobes:
+        return None
+    b.frame("Transmission: EEVEE's own glass, its share")
+    share = s.transmission
+    if "metal" in s.lobes:
+        share = b.math("MULTIPLY", share, b.math("SUBTRACT", 1.0, s.metallic), label="(1 - metallic) t")
+    base = s.clamped_base_color
+    if above.reaching is not None:
+        largest = ggx.max_channel(b, above.reaching, "reaching")
+        share = b.math("MULTIPLY", share, largest, label="glass share")
+        hue = b.vmath("DIVIDE", above.reaching, largest, label="reaching / max")
+        base = b.vmath("MULTIPLY", base, b.vmath("MULTIPLY", hue, hue), label="base x hue^2")
+    glass = b.node("ShaderNodeBsdfPrincipled", "Glass (EEVEE's Principled)",
+                   {"Base Color": base, "Roughness": s.roughness, "IOR": s.ior,
+                    "Specular Tint": s.specular_tint, "Normal": s.N, "Transmission Weight": 1.0},
+                   distribution="MULTI_GGX")
+    weighted_glass = b.node("ShaderNodeMixShader", "Glass share", [share, None, glass.outputs[0]])
+    return Layer([weighted_glass.outputs[0]])
