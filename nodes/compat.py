@@ -6,6 +6,9 @@ import bpy
 
 VERSION = bpy.app.version
 
+# The longest data-block name: 63 bytes before 5.0, 255 from 5.0.
+MAX_ID_NAME = 63 if VERSION < (5, 0, 0) else 255
+
 # EEVEE's engine id is BLENDER_EEVEE_NEXT in 4.2 and BLENDER_EEVEE from 4.3 on.
 EEVEE_ENGINE = next(item.identifier for item in
                     bpy.types.RenderSettings.bl_rna.properties["engine"].enum_items

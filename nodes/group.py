@@ -51,9 +51,13 @@ def exposed_inputs(principled):
 
 
 def group_name(variant, carried):
-    """ "Compensated PBR (metal, coat)"; the fast variant's "Compensated PBR Fast (metal, coat)"."""
+    """ "Compensated PBR (metal, coat)"; the fast variant's "Compensated PBR Fast (metal, coat)".
+    A list too long for a data-block name ends in "...)" (the panel lists every lobe)."""
     fast = "" if variant == "KULLA_CONTY" else " Fast"
-    return f"{GROUP_NAME}{fast} ({lobes.describe(carried)})"
+    name = f"{GROUP_NAME}{fast} ({lobes.describe(carried)})"
+    if len(name) <= compat.MAX_ID_NAME:
+        return name
+    return name[:compat.MAX_ID_NAME - 5].rsplit(", ", 1)[0] + ", ...)"
 
 
 def build(tree, image, table, variant="KULLA_CONTY", carried=lobes.ALL):

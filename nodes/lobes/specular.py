@@ -19,11 +19,13 @@ def layer(b, s, above):
         share = _dielectric_share(b, s)
         if share is not None:
             kept = b.math("MULTIPLY", kept, share, label="dielectric share, kept")
-        kept, subsurface_shaders = subsurface.beneath_specular(b, s, kept, reaching)
-        shaders += subsurface_shaders
-        diffuse_color = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
-        if above.diffuse is not None:
-            diffuse_color = b.vmath("ADD", diffuse_color, above.diffuse, label="+ sheen")
+        beneath = subsurface.diffuse_and_subsurface(b, s, kept, reaching)
+        if beneath is not None:
+            shaders.append(beneath)  # the sheen's colour, if any, stays a diffuse closure of its own
+        else:
+            diffuse_color = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
+            if above.diffuse is not None:
+                diffuse_color = b.vmath("ADD", diffuse_color, above.diffuse, label="+ sheen")
     if diffuse_color is not None:
         b.frame("Base layer: diffuse closure")
         shaders.append(b.node("ShaderNodeBsdfDiffuse", "Diffuse", {"Color": diffuse_color, "Normal": s.N}).outputs[0])

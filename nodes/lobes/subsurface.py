@@ -1,21 +1,23 @@
 """Subsurface, under the dielectric's specular with the diffuse, as EEVEE's Principled renders
-it: of what the specular lets through, the subsurface weight goes to a subsurface closure
-(base colour clamped to 1, radius x scale, the Principled's method) and the rest to the
-diffuse. EEVEE's screen-space scattering is not Cycles' random walk; the split is the same."""
+it: of what the specular lets through, the subsurface weight goes to EEVEE's subsurface closure
+(base colour clamped to 1, radius x scale, the Principled's method) and the rest to the diffuse.
+Both come from one Principled BSDF holding only them (Specular IOR Level 0, so no reflection),
+its base colour carrying what reaches it: EEVEE 4.2 renders a subsurface closure beside a
+separate diffuse closure 1% off its Principled's (measured), later versions the same. EEVEE's
+screen-space scattering is not Cycles' random walk; the split is the same."""
 
 from . import subsurface_lobe, subsurface_method_of, weighted
 
 
-def beneath_specular(b, s, kept, reaching):
-    """(what of ``kept`` the diffuse receives, the subsurface closures); ``kept`` unchanged and
-    no closure without a subsurface lobe."""
+def diffuse_and_subsurface(b, s, kept, reaching):
+    """The diffuse and subsurface closures beneath the dielectric, ``kept`` (a share) times
+    ``reaching`` (a colour) of the base colour reaching them; None without a subsurface lobe."""
     if subsurface_lobe(s.lobes) is None:
-        return kept, []
-    b.frame("Subsurface: its share of what the specular lets through")
-    color = weighted(b, b.scale(s.clamped_base_color, b.math("MULTIPLY", kept, s.subsurface_weight)),
-                     reaching, "subsurface colour")
-    closure = b.node("ShaderNodeSubsurfaceScattering", "Subsurface",
-                     {"Color": color, "Scale": 1.0, "Radius": s.subsurface_radius, "Normal": s.N},
-                     falloff=subsurface_method_of(s.lobes))
-    rest = b.math("MULTIPLY", kept, b.math("SUBTRACT", 1.0, s.subsurface_weight), label="diffuse share")
-    return rest, [closure.outputs[0]]
+        return None
+    b.frame("Diffuse and subsurface: EEVEE's Principled, its share")
+    base = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "base colour reaching")
+    inputs = {"Base Color": base, "Subsurface Weight": s.subsurface_weight, "Subsurface Radius": s.subsurface_radius,
+              "Subsurface Scale": 1.0, "Specular IOR Level": 0.0, "Normal": s.N}
+    principled = b.node("ShaderNodeBsdfPrincipled", "Diffuse and subsurface (EEVEE's Principled)", inputs,
+                        subsurface_method=subsurface_method_of(s.lobes))
+    return principled.outputs[0]

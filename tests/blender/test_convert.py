@@ -95,6 +95,7 @@ def test_thin_wall_leaves_the_material_untouched(convert):
 
 
 def test_every_other_feature_converts_and_restores_losslessly(convert):
+    import bpy
     material = textured_material("Everything")
     principled = material.node_tree.nodes["Principled BSDF"]
     for name, value in (("Transmission Weight", 0.5), ("Subsurface Weight", 0.1), ("Sheen Weight", 1.0),
@@ -104,7 +105,9 @@ def test_every_other_feature_converts_and_restores_losslessly(convert):
     before = snapshot(material.node_tree)
     assert convert.convert([material]).converted == ["Everything"]
     group = material.node_tree.nodes["Principled BSDF"].node_tree
-    assert group.name == "Compensated PBR (sheen, metal, transmission, dielectric, Burley subsurface, coat)"
+    full = "Compensated PBR (sheen, metal, transmission, dielectric, Burley subsurface, coat)"
+    # before 5.0 a data-block name holds 63 characters
+    assert group.name == (full if bpy.app.version >= (5, 0, 0) else "Compensated PBR (sheen, metal, transmission, dielectric, ...)")
     convert.restore([material])
     assert snapshot(material.node_tree) == before
 

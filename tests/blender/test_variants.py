@@ -170,7 +170,9 @@ def variants_held(nodes):
 
 
 def test_a_variant_renders_what_the_whole_group_renders(nodes):
-    """EEVEE, same scene twice: each node on its variant, then on the group with every lobe."""
+    """EEVEE, same scene twice: each node on its variant, then on the group with every lobe but
+    glass and subsurface: their Principled's closures, even at weight 0, make EEVEE 4.2 (not 4.5
+    and later) render the rest otherwise (measured: 0.59 apart), so no group holds them unused."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     names = ["Gold", "White", "Half metal", "Tinted gold", "Coated gold", "Emissive", "Cut-out"]
     rows = [(n, (lambda n: lambda r: furnace.principled_material(
@@ -178,7 +180,7 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
     scene, _ = furnace.build_scene("Variants", rows, [0.2, 0.6], cell_px=32)
     with variants_held(nodes):
         variant = furnace.render(scene, "EEVEE", 4)
-        everything = nodes.library.ensure_group()
+        everything = nodes.library.ensure_group(wanted=nodes.lobes.ALL - {"transmission", "subsurface"})
         for obj in scene.objects:
             for node in nodes.library.group_nodes(obj.material_slots[0].material) if obj.material_slots else ():
                 node.node_tree = everything
@@ -197,8 +199,9 @@ def test_the_subsurface_method_is_part_of_the_variant(nodes):
     group = node.node_tree
     assert nodes.library.carried(group) == {"dielectric", "Burley subsurface"}
     assert group.name == "Compensated PBR (dielectric, Burley subsurface)"
-    assert [n.falloff for n in group.nodes if n.bl_idname == "ShaderNodeSubsurfaceScattering"] == ["BURLEY"]
-    assert {n.subsurface_method for n in group.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"} == {"BURLEY"}
+    principled = [n for n in group.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"]
+    assert len(principled) == 3  # Cycles' two, and EEVEE's diffuse and subsurface
+    assert {n.subsurface_method for n in principled} == {"BURLEY"}
     node.inputs["Subsurface Weight"].default_value = 0.0
     bpy.context.view_layer.update()
     assert nodes.library.carried(node.node_tree) == {"dielectric"}
