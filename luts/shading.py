@@ -105,3 +105,35 @@ def principled(table, NoV, base_color, metallic, roughness, ior=1.5, specular_le
     diffuse = base_color * np.maximum(1.0 - dielectric.max(axis=-1, keepdims=True), 0.0) * (1.0 - metallic)
     E_eevee = np.maximum(table.eevee_albedo(NoV, roughness), E_MIN)[..., None]
     return specular + diffuse, specular / E_eevee, diffuse
+
+
+# Cycles' Principled stretches its GGX lobes along the tangent (svm_closure.h): aspect =
+# sqrt(1 - 0.9 a), alpha_x = r^2 / aspect, alpha_y = r^2 aspect, each clamped to [0, 1]
+# (bsdf_microfacet_ggx_setup), and compensates them as an isotropic lobe of roughness
+# r' = (alpha_x alpha_y)^(1/4) (microfacet_ggx_preserve_energy).
+def anisotropic_alphas(roughness, anisotropy):
+    aspect = np.sqrt(1.0 - 0.9 * np.clip(anisotropy, 0.0, 1.0))
+    alpha = np.clip(roughness, 0.0, 1.0) ** 2
+    return np.minimum(alpha / aspect, 1.0), alpha * aspect
+
+
+# EEVEE draws the lobe isotropic, of roughness r. The anisotropic lobe's albedo, averaged over
+# the view's azimuth against the tangent (integrals.anisotropic_albedo), is close to that of an
+# isotropic lobe of alpha_eff = ((alpha_x^p + alpha_y^p) / 2)^(1/p), so the node scales the
+# albedo by E(mu, r_eff) / E(mu, r'), which for a white lobe is what Cycles' compensated
+# anisotropic lobe reflects. p = 1.75, fitted to the integral over roughness 0.1-1, anisotropy
+# 0.2-1, N.V 0.05-1: within 3.1% of it up to anisotropy 0.8, 4.9% at 1 (0.3% at 0.2); the
+# stretched lobe reflects up to 37% less than the isotropic one there.
+ANISOTROPY_P = 1.75
+
+
+def anisotropic_roughness(roughness, anisotropy, p=ANISOTROPY_P):
+    """(r_eff, r') of ``roughness`` at ``anisotropy``."""
+    alpha_x, alpha_y = anisotropic_alphas(roughness, anisotropy)
+    alpha_eff = (0.5 * (alpha_x ** p + alpha_y ** p)) ** (1.0 / p)
+    return np.sqrt(alpha_eff), (alpha_x * alpha_y) ** 0.25
+
+
+def anisotropic_factor(table, NoV, roughness, anisotropy, p=ANISOTROPY_P):
+    r_eff, r_prime = anisotropic_roughness(roughness, anisotropy, p)
+    return np.maximum(table.ess(NoV, r_eff), E_MIN) / np.maximum(table.ess(NoV, r_prime), E_MIN)

@@ -235,6 +235,10 @@ class Inputs:
         return _normal_or(b, inp["Tangent"], self.geometry["Tangent"], "Tangent")
 
     @_sanitized
+    def anisotropy(self, b, inp):
+        return _clamped(b, inp["Anisotropic"], "anisotropy in [0, 1]")
+
+    @_sanitized
     def sheen_weight(self, b, inp):
         return b.math("MAXIMUM", inp["Sheen Weight"], 0.0, label="sheen >= 0")
 

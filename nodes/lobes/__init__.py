@@ -18,7 +18,7 @@ SUBSURFACE = {"RANDOM_WALK": "subsurface", "RANDOM_WALK_SKIN": "skin subsurface"
               "BURLEY": "Burley subsurface", "RANDOM_WALK_LEGACY": "legacy subsurface"}
 DEFAULT_METHOD = "RANDOM_WALK"
 # in the order variant names list them
-LOBES = ("sheen", "metal", "edge tint", "transmission", "dielectric", *SUBSURFACE.values(),
+LOBES = ("sheen", "metal", "edge tint", "anisotropic", "transmission", "dielectric", *SUBSURFACE.values(),
          "coat", "emission", "alpha")
 # a group holding every lobe (as groups before version 3 did) renders random-walk subsurface
 ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_METHOD]})
@@ -58,6 +58,7 @@ def used(tree, node):
         "sheen": above("Sheen Weight", 0.0) and differs("Sheen Tint", 0.0),
         "metal": metal,
         "edge tint": metal and differs("Specular Tint", 1.0),
+        "anisotropic": (metal or dielectric) and above("Anisotropic", 0.0),
         "transmission": not_metal and above("Transmission Weight", 0.0),
         "dielectric": dielectric,
         SUBSURFACE[subsurface_method(node)]: dielectric and above("Subsurface Weight", 0.0),

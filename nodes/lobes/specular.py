@@ -3,7 +3,7 @@ once), the diffuse (and subsurface) beneath the dielectric's specular, receiving
 not reflect; the sheen's colour joins that diffuse closure, as in EEVEE's Principled."""
 
 from ...luts.shading import F82_SCALE, F82_SCHLICK
-from . import Layer, ggx, subsurface, weighted
+from . import Layer, anisotropy, ggx, subsurface, weighted
 
 
 def layer(b, s, above):
@@ -11,6 +11,8 @@ def layer(b, s, above):
     reaching, shaders = above.reaching, []
     if metal or dielectric:
         lobe, specular, dielectric_albedo = _albedo(b, s, metal, dielectric)
+        if "anisotropic" in s.lobes:
+            specular = b.scale(specular, anisotropy.factor(b, s), label="specular, stretched")
         shaders.append(_glossy(b, s, lobe, specular, reaching, metal, dielectric))
     diffuse_color = above.diffuse
     if dielectric:

@@ -12,14 +12,12 @@ import pytest
 from conftest import ADDON
 from test_render import BAND_NOV
 
-# features EEVEE does not render at all (its built-in ignores them too): the node's EEVEE
-# output must be what it is without them
-IGNORED_BY_EEVEE = {"Anisotropic metal": {"Anisotropic": 0.0}, "Thin-film dielectric": {"Thin Film Thickness": 0.0},
-                    "Rough diffuse": {"Diffuse Roughness": 0.0}}
+# features EEVEE does not render at all (its built-in ignores them too) and the node does not
+# compensate: its EEVEE output must be what it is without them
+IGNORED_BY_EEVEE = {"Thin-film dielectric": {"Thin Film Thickness": 0.0}, "Rough diffuse": {"Diffuse Roughness": 0.0}}
 # where the node's compensation, for a lobe EEVEE draws without the feature, lands further from
-# Cycles than the built-in (docs/parity.md): Cycles' anisotropic lobe loses energy the isotropic
-# table does not predict, and its thin film moves the Fresnel the table assumes
-FURTHER_THAN_BUILTIN = {"Anisotropic metal", "Thin-film dielectric"}
+# Cycles than the built-in (docs/parity.md): Cycles' thin film moves the Fresnel the table assumes
+FURTHER_THAN_BUILTIN = {"Thin-film dielectric"}
 # a lobe alone (black base, no specular): the sheen reads Cycles' albedo, the subsurface closure
 # is the built-in's; a pure glass the node hands to EEVEE's own Principled
 ALONE = {
@@ -119,8 +117,8 @@ def test_subsurface_alone_and_pure_glass_render_as_eevee_s_principled(coverage):
 
 
 def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
-    """The node draws what it draws without anisotropy, thin film or diffuse roughness, as
-    EEVEE's built-in does; Cycles gets them through its own Principled."""
+    """The node draws what it draws without thin film or diffuse roughness, as EEVEE's built-in
+    does; Cycles gets them through its own Principled."""
     import bpy
     features, grid, _, after, _, scene = coverage
     furnace = importlib.import_module(ADDON + ".scenes.furnace")

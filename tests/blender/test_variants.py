@@ -32,7 +32,8 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 m
     "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 6),
     "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 0),
     "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
-    "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal"}, 4),  # EEVEE draws no anisotropy
+    "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 12),  # 2 more lookups
+    "Negative anisotropy": (dict(GOLD, Anisotropic=-0.5), {"metal"}, 4),  # Cycles clamps it to 0
     "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric"}, 6),  # nor thin film
 }
 

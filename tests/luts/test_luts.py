@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import luts
-from luts import exr, shading
+from luts import exr, integrals, shading
 
 import reference
 from cycles_tables import GGX_E, GGX_EAVG
@@ -19,6 +19,7 @@ TABLE = luts.load()
 # of an independent estimate (measured max 6.8e-4), Eavg within 5e-4 (1.9e-4), Cycles' own
 # tables within 3e-4 (1.6e-4) and 2e-4 (1.0e-4).
 E_BOUND, EAVG_BOUND, CYCLES_E_BOUND, CYCLES_EAVG_BOUND = 1e-3, 5e-4, 3e-4, 2e-4
+ANISOTROPY_BOUND = 0.05  # luts/shading.py: 4.9% at anisotropy 1
 
 
 def test_importable_without_blender():
@@ -700,3 +701,24 @@ def test_the_sheen_albedo_fit_has_no_pole_and_stays_an_albedo():
     assert sheen.polynomial(sheen.Q, NoV, r).min() > 0.5
     a = sheen.albedo(NoV, r)
     assert a.min() >= 0.0 and a.max() <= 0.8
+
+
+def test_the_anisotropic_factor_follows_the_stretched_lobe_s_albedo():
+    """E(r_eff) / E(r') against the azimuth-averaged albedo of Cycles' stretched lobe over its
+    compensated isotropic albedo, integrated (integrals.anisotropic_albedo)."""
+    R, A, NoV = (v.ravel() for v in np.meshgrid([0.2, 0.5, 0.8, 1.0], [0.3, 0.8, 1.0], [0.1, 0.5, 0.9, 1.0],
+                                               indexing="ij"))
+    alpha_x, alpha_y = shading.anisotropic_alphas(R, A)
+    r_prime = (alpha_x * alpha_y) ** 0.25
+    truth = integrals.anisotropic_albedo(NoV, alpha_x, alpha_y, count=1024, azimuths=8) / \
+        np.maximum(TABLE.ess(NoV, r_prime), shading.E_MIN)
+    error = np.abs(shading.anisotropic_factor(TABLE, NoV, R, A) / truth - 1)
+    assert error.max() <= ANISOTROPY_BOUND
+    assert np.abs(truth - 1).max() >= 0.2  # what there is to follow
+
+
+def test_an_isotropic_lobe_integrates_as_the_table():
+    NoV, r = np.array([0.2, 0.6, 1.0]), np.array([0.3, 0.6, 0.9])
+    assert np.allclose(integrals.anisotropic_albedo(NoV, r * r, r * r, count=4096, azimuths=2),
+                       TABLE.ess(NoV, r), atol=2e-3)
+    assert np.allclose(shading.anisotropic_factor(TABLE, NoV, r, 0.0), 1.0)
