@@ -15,7 +15,8 @@ EEVEE and at Cycles):
 ``Compensation`` blends from plain single scattering (0) to full compensation (1).
 
 A group carries only the lobes (``lobes.LOBES``) its materials use, each built by its own
-module in ``lobes/``, top layer first; every variant has the whole interface.
+module in ``lobes/``, top layer first; every variant has the whole interface: every input of
+the running Blender's Principled BSDF, so Cycles' side renders whatever a material uses.
 """
 
 import functools
@@ -27,7 +28,7 @@ from .lobes import coat, emission, sheen, specular, transmission
 
 GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
-# 4: every Principled input, sheen, subsurface and transmission lobes
+# 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes
 GROUP_VERSION = 4
 IOR_MIN = 1e-4
 # the lobe builders, top layer first

@@ -172,8 +172,10 @@ def variants_held(nodes):
 
 def test_a_variant_renders_what_the_whole_group_renders(nodes):
     """EEVEE, same scene twice: each node on its variant, then on the group with every lobe but
-    glass and subsurface: their Principled's closures, even at weight 0, make EEVEE 4.2 (not 4.5
-    and later) render the rest otherwise (measured: 0.59 apart), so no group holds them unused."""
+    glass and subsurface (their Principled's closures, even at weight 0, make EEVEE 4.2, not 4.5
+    and later, render the rest otherwise: measured 0.59 apart, so no group holds them unused)
+    and anisotropy (its factor is 1 at anisotropy 0 to float rounding only: one pixel of 4.5's
+    render moved by 5e-4; tests/luts holds the factor at 1)."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     names = ["Gold", "White", "Half metal", "Tinted gold", "Coated gold", "Emissive", "Cut-out"]
     rows = [(n, (lambda n: lambda r: furnace.principled_material(
@@ -181,7 +183,7 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
     scene, _ = furnace.build_scene("Variants", rows, [0.2, 0.6], cell_px=32)
     with variants_held(nodes):
         variant = furnace.render(scene, "EEVEE", 4)
-        everything = nodes.library.ensure_group(wanted=nodes.lobes.ALL - {"transmission", "subsurface"})
+        everything = nodes.library.ensure_group(wanted=nodes.lobes.ALL - {"transmission", "subsurface", "anisotropic"})
         for obj in scene.objects:
             for node in nodes.library.group_nodes(obj.material_slots[0].material) if obj.material_slots else ():
                 node.node_tree = everything
