@@ -15,7 +15,7 @@ from . import animation, engine_paths, group, library, lobes, user_groups
 RESTORE_KEY = lobes.RESTORE_KEY
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
 # Principled inputs the group's EEVEE side does not model: a material using any of them (on,
-# or linked) is left as it is. (Thin Wall, from 5.0, changes EEVEE's glass and subsurface.)
+# or linked) is left as it is. (Thin Wall, in 5.3 but not 5.0, changes EEVEE's glass and subsurface.)
 UNMODELLED = ("Thin Wall",)
 NOTHING_TO_CONVERT = "no Principled BSDF"
 NODE_SETTINGS = ("name", "label", "width", "hide", "mute", "distribution", "subsurface_method")

@@ -85,7 +85,7 @@ def test_thin_wall_leaves_the_material_untouched(convert):
     material = textured_material("Thin glass")
     principled = material.node_tree.nodes["Principled BSDF"]
     if "Thin Wall" not in principled.inputs:
-        pytest.skip("Thin Wall is an input from Blender 5.0 on")
+        pytest.skip("Thin Wall is an input of 5.3's Principled, not of 5.0's or older")
     principled.inputs["Thin Wall"].default_value = True
     before = snapshot(material.node_tree)
     report = convert.convert([material])
