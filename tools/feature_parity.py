@@ -1,0 +1,69 @@
+"""The coverage scene (scenes/coverage.py) under one of Blender's studio-light HDRIs: EEVEE
+(built-in Principled, then converted) against Cycles, each sphere's light averaged over its disc:
+./dev run tools/feature_parity.py [--world forest.exr] [--matched] [--cycles-samples N]
+
+With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders).
+Prints, per feature, the mean and max per-channel relative error over roughness 0.2 / 0.5 / 0.9
+and the worst sphere against the built-in.
+"""
+
+import argparse
+import importlib
+import os
+
+import bpy
+import numpy as np
+
+ADDON = "bl_ext.user_default.compensated_pbr"
+coverage = importlib.import_module(ADDON + ".scenes.coverage")
+furnace = importlib.import_module(ADDON + ".scenes.furnace")
+measure = importlib.import_module(ADDON + ".scenes.measure")
+readout = importlib.import_module(ADDON + ".scenes.readout")
+compat = importlib.import_module(ADDON + ".nodes.compat")
+convert = importlib.import_module(ADDON + ".nodes.convert")
+
+
+def hdri_world(name):
+    world = compat.new_world(name)
+    env = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
+    env.image = bpy.data.images.load(os.path.join(bpy.utils.system_resource("DATAFILES", path="studiolights/world"), name))
+    background = next(n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    world.node_tree.links.new(env.outputs[0], background.inputs[0])
+    return world
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="tools/feature_parity.py")
+    parser.add_argument("--world", default="forest.exr")
+    parser.add_argument("--matched", action="store_true")
+    parser.add_argument("--cycles-samples", type=int, default=256)
+    args = parser.parse_args()
+    features = coverage.available()
+    rows = [(n, (lambda n, i, s: lambda r: coverage.material(f"{n} {r:.1f}", i, s, r))(n, *spec))
+            for n, spec in features.items()]
+    scene, grid = furnace.build_scene("Feature parity", rows, coverage.ROUGHNESS, world=hdri_world(args.world))
+    if args.matched:
+        with bpy.context.temp_override(scene=scene):
+            bpy.ops.compensated_pbr.match_cycles_lighting()
+    keys = [(name, "ANY") for name in features]
+    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, args.cycles_samples)
+    convert.convert(sorted({s.material for o in scene.objects for s in o.material_slots if s.material},
+                           key=lambda m: m.name))
+    after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, args.cycles_samples)
+    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
+
+    def disc(pixels, row, column):
+        return grid.cell(pixels, row, column)[..., :3][inside].mean(axis=0)
+    lighting = "matched lighting" if args.matched else "EEVEE's defaults"
+    print(f"| feature ({args.world}, {lighting}, Blender {bpy.app.version_string}) | node mean / max | "
+          "built-in mean / max | worst sphere against the built-in |\n|---|---|---|---|")
+    for row, name in enumerate(features):
+        cycles = [disc(before.pixels["CYCLES"], row, c) for c in range(len(coverage.ROUGHNESS))]
+        ours = np.abs([disc(after.pixels["EEVEE"], row, c) / cycles[c] - 1 for c in range(len(cycles))])
+        builtin = np.abs([disc(before.pixels["EEVEE"], row, c) / cycles[c] - 1 for c in range(len(cycles))])
+        print(f"| {name} | {ours.mean():.2%} / {ours.max():.2%} | {builtin.mean():.2%} / {builtin.max():.2%} | "
+              f"{(ours - builtin).max():+.2%} |")
+    furnace.remove_scene(scene)
+
+
+main()
