@@ -6,6 +6,11 @@ import bpy
 
 VERSION = bpy.app.version
 
+# EEVEE 4.2 renders closures that come from separate nodes (a glass Principled beside a glossy
+# and a diffuse closure) otherwise than the same closures inside one Principled BSDF: a white
+# half-glass, half-metal sphere read 0.517 in a 0.5 grey furnace; 4.5 and later render them alike.
+EEVEE_ADDS_CLOSURES_OF_NODES = VERSION >= (4, 5, 0)
+
 # The longest data-block name: 63 bytes before 5.0, 255 from 5.0.
 MAX_ID_NAME = 63 if VERSION < (5, 0, 0) else 255
 

@@ -10,7 +10,7 @@ Every variant keeps the whole interface, so a node switches variant by ``node.no
 import json
 from dataclasses import dataclass
 
-from .. import animation
+from .. import animation, compat
 
 # the subsurface lobe of each Principled subsurface method (the group's Cycles Principled and
 # EEVEE's subsurface closure use the method, so it is part of the variant)
@@ -88,6 +88,14 @@ def subsurface_method_of(lobes):
 def subsurface_lobe(lobes):
     """The subsurface lobe in ``lobes``, or None."""
     return next((lobe for lobe in SUBSURFACE.values() if lobe in lobes), None)
+
+
+def glass_holds_the_base(lobes):
+    """Whether EEVEE's glass Principled also draws the metal and dielectric beside it,
+    uncompensated, as EEVEE's built-in does: on 4.2, which renders them otherwise as separate
+    closures (``compat.EEVEE_ADDS_CLOSURES_OF_NODES``)."""
+    return "transmission" in lobes and not compat.EEVEE_ADDS_CLOSURES_OF_NODES and \
+        bool({"metal", "dielectric"} & lobes)
 
 
 def describe(lobes):

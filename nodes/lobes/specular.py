@@ -3,11 +3,13 @@ once), the diffuse (and subsurface) beneath the dielectric's specular, receiving
 not reflect; the sheen's colour joins that diffuse closure, as in EEVEE's Principled."""
 
 from ...luts.shading import F82_SCALE, F82_SCHLICK
-from . import Layer, anisotropy, ggx, subsurface, weighted
+from . import Layer, anisotropy, ggx, glass_holds_the_base, subsurface, weighted
 
 
 def layer(b, s, above):
     metal, dielectric = "metal" in s.lobes, "dielectric" in s.lobes
+    if glass_holds_the_base(s.lobes):  # EEVEE 4.2: the glass Principled draws them (transmission.py)
+        metal = dielectric = False
     reaching, shaders = above.reaching, []
     if metal or dielectric:
         lobe, specular, dielectric_albedo = _albedo(b, s, metal, dielectric)

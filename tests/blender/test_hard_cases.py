@@ -4,7 +4,6 @@ tolerance), in both engines. Linked inputs reach the node unclamped (NaN include
 
 import importlib
 
-import bpy
 import numpy as np
 import pytest
 
@@ -25,10 +24,8 @@ CASES = [  # label, Principled inputs, in range (when roughness is in [0, 1])
     ("white, sheen 1", {"Base Color": (1, 1, 1, 1), "Sheen Weight": 1.0, "Sheen Roughness": 1.0}, True),
     ("white, subsurface 1", {"Base Color": (1, 1, 1, 1), "Subsurface Weight": 1.0}, True),
     ("glass, IOR 1", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 1.0, "IOR": 1.0}, True),
-    # EEVEE 4.2 (not 4.5 and later) renders the node's glass beside its other closures too
-    # brightly: 0.517 of the world's 0.5 (the built-in 0.433), so there it is held finite only
     ("white, half glass, half metal", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 0.5,
-                                       "Metallic": 0.5}, bpy.app.version >= (4, 5, 0)),
+                                       "Metallic": 0.5}, True),
     ("white metal, anisotropy 1", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0, "Anisotropic": 1.0,
                                    "Anisotropic Rotation": 0.3}, True),
     ("white, thin film 1e5 nm", {"Base Color": (1, 1, 1, 1), "Thin Film Thickness": 1e5}, True),

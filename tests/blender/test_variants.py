@@ -4,6 +4,7 @@ call for, shared between materials, and moves to another when they change."""
 import contextlib
 import importlib
 
+import bpy
 import numpy as np
 import pytest
 
@@ -29,7 +30,9 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 m
     "Black sheen": ({"Sheen Weight": 0.5, "Sheen Tint": (0.0, 0.0, 0.0, 1.0)}, {"dielectric"}, 6),
     "Skin": ({"Subsurface Weight": 1.0}, {"dielectric", "subsurface"}, 6),
     "Glass": ({"Transmission Weight": 1.0}, {"transmission"}, 0),  # EEVEE's own glass: no lookups
-    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 6),
+    # on 4.2 EEVEE's glass Principled draws the dielectric beside it too (lobes/transmission.py)
+    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"},
+                   6 if bpy.app.version >= (4, 5, 0) else 0),
     "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 0),
     "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
     "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 12),  # 2 more lookups
