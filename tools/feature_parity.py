@@ -1,8 +1,9 @@
 """The coverage scene (scenes/coverage.py) under one of Blender's studio-light HDRIs: EEVEE
 (built-in Principled, then converted) against Cycles, each sphere's light averaged over its disc:
-./dev run tools/feature_parity.py [--world forest.exr] [--matched] [--cycles-samples N]
+./dev run tools/feature_parity.py [--world forest.exr] [--matched] [--metals] [--cycles-samples N]
 
-With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders).
+With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders);
+with --metals the rows are plain gold, the edge-tinted gold and a white metal instead.
 Prints, per feature, the mean and max per-channel relative error over roughness 0.2 / 0.5 / 0.9
 and the worst sphere against the built-in.
 """
@@ -23,6 +24,11 @@ compat = importlib.import_module(ADDON + ".nodes.compat")
 convert = importlib.import_module(ADDON + ".nodes.convert")
 
 
+METALS = {"Gold": ({"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}, {}),
+          "Edge-tinted gold": coverage.FEATURES["Edge-tinted gold"],
+          "White metal": ({"Base Color": (0.9, 0.9, 0.9, 1.0), "Metallic": 1.0}, {})}
+
+
 def hdri_world(name):
     world = compat.new_world(name)
     env = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
@@ -36,9 +42,10 @@ def main():
     parser = argparse.ArgumentParser(prog="tools/feature_parity.py")
     parser.add_argument("--world", default="forest.exr")
     parser.add_argument("--matched", action="store_true")
+    parser.add_argument("--metals", action="store_true")
     parser.add_argument("--cycles-samples", type=int, default=256)
     args = parser.parse_args()
-    features = coverage.available()
+    features = METALS if args.metals else coverage.available()
     rows = [(n, (lambda n, i, s: lambda r: coverage.material(f"{n} {r:.1f}", i, s, r))(n, *spec))
             for n, spec in features.items()]
     scene, grid = furnace.build_scene("Feature parity", rows, coverage.ROUGHNESS, world=hdri_world(args.world))
