@@ -265,6 +265,14 @@ class Inputs:
         return _clamped(b, inp["Transmission Weight"], "transmission in [0, 1]")
 
     @_sanitized
+    def not_metallic(self, b, inp):
+        return b.math("SUBTRACT", 1.0, self.metallic, label="1 - metallic")
+
+    @_sanitized
+    def not_transmitted(self, b, inp):
+        return b.math("SUBTRACT", 1.0, self.transmission, label="1 - t")
+
+    @_sanitized
     def emission(self, b, inp):
         return b.scale(inp["Emission Color"], inp["Emission Strength"], label="emission")
 

@@ -50,8 +50,7 @@ def _albedo(b, s, metal, dielectric):
     dielectric_albedo = ggx.dielectric_albedo(b, s.specular_tint, lobe, s.compensation, s.variant)
     dielectric_part = dielectric_albedo
     if "transmission" in s.lobes:
-        dielectric_part = b.scale(dielectric_albedo, b.math("SUBTRACT", 1.0, s.transmission),
-                                  label="(1 - t) dielectric")
+        dielectric_part = b.scale(dielectric_albedo, s.not_transmitted, label="(1 - t) dielectric")
     if metal:
         return lobe, b.mix("VECTOR", s.metallic, dielectric_part, metal_albedo, label="specular albedo"), \
             dielectric_albedo
@@ -71,9 +70,9 @@ def _dielectric_share(b, s):
     """What of the base the dielectric holds, (1 - metallic) (1 - transmission), or None: all."""
     share = None
     if "metal" in s.lobes:
-        share = b.math("SUBTRACT", 1.0, s.metallic, label="1 - metallic")
+        share = s.not_metallic
     if "transmission" in s.lobes:
-        rest = b.math("SUBTRACT", 1.0, s.transmission, label="1 - t")
+        rest = s.not_transmitted
         share = rest if share is None else b.math("MULTIPLY", share, rest, label="x (1 - t)")
     return share
 

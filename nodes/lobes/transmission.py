@@ -17,7 +17,7 @@ def layer(b, s, above):
     whole_base = glass_holds_the_base(s.lobes)
     share = 1.0 if whole_base else s.transmission
     if "metal" in s.lobes and not whole_base:
-        share = b.math("MULTIPLY", share, b.math("SUBTRACT", 1.0, s.metallic), label="(1 - metallic) t")
+        share = b.math("MULTIPLY", share, s.not_metallic, label="(1 - metallic) t")
     base = s.base_color if whole_base else s.clamped_base_color
     if above.reaching is not None:
         largest = ggx.max_channel(b, above.reaching, "reaching")
