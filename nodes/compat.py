@@ -4,12 +4,19 @@ Blender without the add-on."""
 
 import bpy
 
+from ..luts import thin_film
+
 VERSION = bpy.app.version
 
 # EEVEE 4.2 renders closures that come from separate nodes (a glass Principled beside a glossy
 # and a diffuse closure) otherwise than the same closures inside one Principled BSDF: a white
 # half-glass, half-metal sphere read 0.517 in a 0.5 grey furnace; 4.5 and later render them alike.
 EEVEE_ADDS_CLOSURES_OF_NODES = VERSION >= (4, 5, 0)
+
+# The sensitivity curves Cycles' thin film integrates against: Belcour & Barla's XYZ fit before
+# 5.0, tabulated Rec.709 curves from 5.0 (mirror renders: within 2e-6 of the first on 4.2 and
+# 4.5, 5e-4 of the second on 5.0 and 5.3; luts/thin_film.py).
+THIN_FILM_SENSITIVITY = thin_film.XYZ_FIT if VERSION < (5, 0, 0) else thin_film.REC709_FIT
 
 # The longest data-block name: 63 bytes before 5.0, 255 from 5.0.
 MAX_ID_NAME = 63 if VERSION < (5, 0, 0) else 255

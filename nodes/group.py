@@ -28,8 +28,8 @@ from .lobes import coat, emission, sheen, specular, transmission
 
 GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
-# 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes
-GROUP_VERSION = 4
+# 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes; 5: thin film
+GROUP_VERSION = 5
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)
@@ -263,6 +263,14 @@ class Inputs:
     @_sanitized
     def transmission(self, b, inp):
         return _clamped(b, inp["Transmission Weight"], "transmission in [0, 1]")
+
+    @_sanitized
+    def film_thickness(self, b, inp):
+        return b.math("MAXIMUM", inp["Thin Film Thickness"], 0.0, label="film thickness >= 0")
+
+    @_sanitized
+    def film_ior(self, b, inp):
+        return b.math("MAXIMUM", inp["Thin Film IOR"], 1.0, label="film IOR >= 1")
 
     @_sanitized
     def not_metallic(self, b, inp):

@@ -39,6 +39,7 @@ VARIANTS = {  # variant: the Principled inputs of one colour's row
     "sheen, dielectric": lambda c: {"Base Color": (*c, 1.0), "Sheen Weight": 1.0, "Sheen Roughness": 0.3},
     "dielectric, subsurface": lambda c: {"Base Color": (*c, 1.0), "Subsurface Weight": 1.0},
     "transmission": lambda c: {"Base Color": (*c, 1.0), "Transmission Weight": 1.0},
+    "dielectric, thin film": lambda c: {"Base Color": (*c, 1.0), "Thin Film Thickness": 500.0},
 }
 
 

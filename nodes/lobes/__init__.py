@@ -18,7 +18,8 @@ SUBSURFACE = {"RANDOM_WALK": "subsurface", "RANDOM_WALK_SKIN": "skin subsurface"
               "BURLEY": "Burley subsurface", "RANDOM_WALK_LEGACY": "legacy subsurface"}
 DEFAULT_METHOD = "RANDOM_WALK"
 # in the order variant names list them
-LOBES = ("sheen", "metal", "edge tint", "anisotropic", "transmission", "dielectric", *SUBSURFACE.values(),
+LOBES = ("sheen", "metal", "edge tint", "anisotropic", "transmission", "dielectric", "thin film",
+         *SUBSURFACE.values(),
          "coat", "emission", "alpha")
 # a group holding every lobe (as groups before version 3 did) renders random-walk subsurface
 ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_METHOD]})
@@ -61,6 +62,7 @@ def used(tree, node):
         "anisotropic": (metal or dielectric) and above("Anisotropic", 0.0),
         "transmission": not_metal and above("Transmission Weight", 0.0),
         "dielectric": dielectric,
+        "thin film": dielectric and above("Thin Film Thickness", 0.0),
         SUBSURFACE[subsurface_method(node)]: dielectric and above("Subsurface Weight", 0.0),
         "coat": above("Coat Weight", 0.0),
         "emission": differs("Emission Color", 0.0) and differs("Emission Strength", 0.0),

@@ -3,7 +3,7 @@ once), the diffuse (and subsurface) beneath the dielectric's specular, receiving
 not reflect; the sheen's colour joins that diffuse closure, as in EEVEE's Principled."""
 
 from ...luts.shading import F82_SCALE, F82_SCHLICK
-from . import Layer, anisotropy, ggx, glass_holds_the_base, subsurface, weighted
+from . import Layer, anisotropy, ggx, glass_holds_the_base, subsurface, thin_film, weighted
 
 
 def layer(b, s, above):
@@ -48,6 +48,8 @@ def _albedo(b, s, metal, dielectric):
     if not dielectric:
         return lobe, metal_albedo, None
     dielectric_albedo = ggx.dielectric_albedo(b, s.specular_tint, lobe, s.compensation, s.variant)
+    if "thin film" in s.lobes:
+        dielectric_albedo = b.vmath("MULTIPLY", dielectric_albedo, thin_film.ratio(b, s), label="dielectric, filmed")
     dielectric_part = dielectric_albedo
     if "transmission" in s.lobes:
         dielectric_part = b.scale(dielectric_albedo, s.not_transmitted, label="(1 - t) dielectric")

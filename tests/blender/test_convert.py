@@ -105,7 +105,7 @@ def test_every_other_feature_converts_and_restores_losslessly(convert):
     before = snapshot(material.node_tree)
     assert convert.convert([material]).converted == ["Everything"]
     group = material.node_tree.nodes["Principled BSDF"].node_tree
-    full = "Compensated PBR (sheen, metal, anisotropic, transmission, dielectric, Burley subsurface, coat)"
+    full = "Compensated PBR (sheen, metal, anisotropic, transmission, dielectric, thin film, Burley subsurface, coat)"
     # before 5.0 a data-block name holds 63 characters
     assert group.name == (full if bpy.app.version >= (5, 0, 0) else "Compensated PBR (sheen, metal, anisotropic, transmission, ...)")
     convert.restore([material])

@@ -14,10 +14,7 @@ from test_render import BAND_NOV
 
 # features EEVEE does not render at all (its built-in ignores them too) and the node does not
 # compensate: its EEVEE output must be what it is without them
-IGNORED_BY_EEVEE = {"Thin-film dielectric": {"Thin Film Thickness": 0.0}, "Rough diffuse": {"Diffuse Roughness": 0.0}}
-# where the node's compensation, for a lobe EEVEE draws without the feature, lands further from
-# Cycles than the built-in (docs/parity.md): Cycles' thin film moves the Fresnel the table assumes
-FURTHER_THAN_BUILTIN = {"Thin-film dielectric"}
+IGNORED_BY_EEVEE = {"Rough diffuse": {"Diffuse Roughness": 0.0}}
 # a lobe alone (black base, no specular): the sheen reads Cycles' albedo, the subsurface closure
 # is the built-in's; a pure glass the node hands to EEVEE's own Principled
 ALONE = {
@@ -86,14 +83,12 @@ def test_eevee_moves_towards_cycles_and_nowhere_further_than_half_a_percent(cove
               f"the built-in {(ours[:, k] - builtin[:, k]).max():+.4f} at (band, roughness, channel) "
               f"{np.unravel_index(np.argmax(ours[:, k] - builtin[:, k]), ours[:, k].shape)} (raw: ours mean {raw_ours[:, k].mean():.4f}, "
               f"built-in {raw_builtin[:, k].mean():.4f}, worst {(raw_ours[:, k] - raw_builtin[:, k]).max():+.4f})")
-    held = [k for k, name in enumerate(names) if name not in FURTHER_THAN_BUILTIN]
-    print(f"coverage, every feature: ours mean {ours.mean():.4f}, built-in {builtin.mean():.4f}; held: ours "
-          f"{ours[:, held].mean():.4f}, built-in {builtin[:, held].mean():.4f}")
-    assert ours[:, held].mean() < builtin[:, held].mean()
+    print(f"coverage, every feature: ours mean {ours.mean():.4f}, built-in {builtin.mean():.4f}")
+    assert ours.mean() < builtin.mean()
     # the issue asks 0.5%; the sheen fabric reads 0.65% (5.3; 4.2: 0.94%; ring, roughness 0.9)
     # where the built-in lands on Cycles by its own errors cancelling: the bound test_render
     # holds (0.75%), 1% on 4.2
-    assert (ours[:, held] - builtin[:, held]).max() <= (0.0075 if bpy.app.version >= (4, 5, 0) else 0.01)
+    assert (ours - builtin).max() <= (0.0075 if bpy.app.version >= (4, 5, 0) else 0.01)
 
 
 def test_sheen_alone_lands_on_cycles_sheen(coverage):

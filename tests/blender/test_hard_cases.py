@@ -51,6 +51,8 @@ LINKED = [  # label, Principled inputs, inputs fed by a Value or RGB node (so un
     *[(f"anisotropy {value}, rotation 0.7, linked", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0},
        {"Anisotropic": value, "Anisotropic Rotation": 0.7}) for value in (-1.0, 1.0)],
     ("thin film NaN, linked", {"Base Color": (1, 1, 1, 1)}, {"Thin Film Thickness": NAN}),
+    *[(f"thin film IOR {value}, linked", {"Base Color": (1, 1, 1, 1), "Thin Film Thickness": 500.0},
+       {"Thin Film IOR": value}) for value in (0.5, NAN)],
 ]
 
 

@@ -37,7 +37,7 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 m
     "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
     "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 12),  # 2 more lookups
     "Negative anisotropy": (dict(GOLD, Anisotropic=-0.5), {"metal"}, 4),  # Cycles clamps it to 0
-    "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric"}, 6),  # nor thin film
+    "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric", "thin film"}, 6),
 }
 
 
@@ -177,8 +177,9 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
     """EEVEE, same scene twice: each node on its variant, then on the group with every lobe but
     glass and subsurface (their Principled's closures, even at weight 0, make EEVEE 4.2, not 4.5
     and later, render the rest otherwise: measured 0.59 apart, so no group holds them unused)
-    and anisotropy (its factor is 1 at anisotropy 0 to float rounding only: one pixel of 4.5's
-    render moved by 5e-4; tests/luts holds the factor at 1)."""
+    and anisotropy and thin film (their factors are 1 at anisotropy 0 and thickness 0 to float
+    rounding only: one pixel of 4.5's render moved by 5e-4, one of 5.3's by 2e-3 with the film;
+    tests/luts holds both factors at 1)."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     names = ["Gold", "White", "Half metal", "Tinted gold", "Coated gold", "Emissive", "Cut-out"]
     rows = [(n, (lambda n: lambda r: furnace.principled_material(
@@ -186,7 +187,8 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
     scene, _ = furnace.build_scene("Variants", rows, [0.2, 0.6], cell_px=32)
     with variants_held(nodes):
         variant = furnace.render(scene, "EEVEE", 4)
-        everything = nodes.library.ensure_group(wanted=nodes.lobes.ALL - {"transmission", "subsurface", "anisotropic"})
+        everything = nodes.library.ensure_group(
+            wanted=nodes.lobes.ALL - {"transmission", "subsurface", "anisotropic", "thin film"})
         for obj in scene.objects:
             for node in nodes.library.group_nodes(obj.material_slots[0].material) if obj.material_slots else ():
                 node.node_tree = everything

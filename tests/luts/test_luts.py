@@ -722,3 +722,89 @@ def test_an_isotropic_lobe_integrates_as_the_table():
     assert np.allclose(integrals.anisotropic_albedo(NoV, r * r, r * r, count=4096, azimuths=2),
                        TABLE.ess(NoV, r), atol=2e-3)
     assert np.allclose(shading.anisotropic_factor(TABLE, NoV, r, 0.0), 1.0)
+
+
+# Cycles' furnace albedo of a thin-film dielectric (black base, IOR 1.5, film IOR 1.33) on flat
+# quads: rows (N.V, thickness nm, roughness, R, G, B), 256 samples (tools/thin_film_albedo.py);
+# 4.5 and 4.2 read the same, 5.0 as 5.3
+THIN_FILM_CYCLES = {name: np.load(os.path.join(os.path.dirname(__file__), f"thin_film_cycles_{version}.npy"))
+                    for name, version in (("XYZ_FIT", "4.5"), ("REC709_FIT", "5.3"))}
+CIE_1931 = np.load(os.path.join(os.path.dirname(__file__), "cie1931.npy"))  # nm, x, y, z (CIE 1931 2 deg)
+
+
+def test_a_film_too_thin_to_interfere_is_the_bare_interface():
+    from luts import microfacet, thin_film
+    mu = np.linspace(0.02, 1.0, 50)
+    bare = microfacet.fresnel_dielectric(mu, 1.5)[:, None]
+    for model in (thin_film.XYZ_FIT, thin_film.REC709_FIT):
+        assert np.abs(thin_film.reflectance(mu, 0.0, model=model) - bare).max() <= 1e-6
+        assert np.abs(thin_film.reflectance(mu, 500.0, film_ior=1.0, model=model) - bare).max() <= 1e-6
+        assert np.abs(thin_film.albedo_ratio(mu, 0.5, 0.0, model=model) - 1.0).max() <= 1e-6
+
+
+def test_the_rec709_fit_follows_the_cie_curves_cycles_tabulates():
+    """S(OPD) of the CIE 1931 curves through XYZ -> Rec.709, each normalised at OPD 0, integrated
+    here: the fit within 0.04 (R), Belcour & Barla's XYZ fit 0.31 away."""
+    from luts import thin_film
+    wavelength, rgb = CIE_1931[:, 0], CIE_1931[:, 1:] @ thin_film.XYZ_TO_REC709.T
+    OPD = np.linspace(0.0, 12000.0, 601)
+    curves = (rgb * np.cos(2.0 * np.pi * OPD[:, None, None] / wavelength[:, None])).sum(axis=1) / rgb.sum(axis=0)
+    assert np.abs(thin_film.sensitivity(OPD) - curves).max() <= 0.04
+    assert np.abs(thin_film.sensitivity(OPD, model=thin_film.XYZ_FIT) - curves).max() >= 0.3
+
+
+@pytest.mark.parametrize("model", ["XYZ_FIT", "REC709_FIT"])
+def test_the_film_lands_on_cycles_mirror_reflectance(model):
+    """At roughness 0 the quad reflects the film's reflectance at N.V (4.5: 2e-6, 5.3: 4e-4)."""
+    from luts import microfacet, thin_film
+    (NoV, thickness, r), measured = THIN_FILM_CYCLES[model][:, :3].T, THIN_FILM_CYCLES[model][:, 3:]
+    mirror = r == 0.0
+    film = thin_film.reflectance(NoV[mirror], thickness[mirror], model=getattr(thin_film, model))
+    assert np.abs(film - measured[mirror]).max() <= 5e-4
+    bare = microfacet.fresnel_dielectric(NoV[mirror], 1.5)[:, None]
+    assert np.abs(bare - measured[mirror]).max() >= 0.03  # what the film changes
+
+
+@pytest.mark.parametrize("model", ["XYZ_FIT", "REC709_FIT"])
+def test_the_film_ratio_follows_the_lobe_integral_and_cycles(model):
+    """albedo_ratio x the dielectric albedo against the filmed Fresnel integrated over the lobe
+    (error of the mean albedo, worst channel): 4.8% (5.0%) on average, at most 25% (N.V 0.15), where
+    the ratio at N.V alone is 14% off; against Cycles (compensated) 5.1% (5.3) and 5.2% (4.5) on
+    average, where the bare dielectric is 68% and 70% away."""
+    from luts import integrals, microfacet, thin_film
+    sensitivity = getattr(thin_film, model)
+    (NoV, thickness, r), measured = THIN_FILM_CYCLES[model][:, :3].T, THIN_FILM_CYCLES[model][:, 3:]
+    lobe = integrals._Lobe(NoV, r, 4096)
+    filmed = (lobe.weight[..., None] * thin_film.reflectance(lobe.VoH, thickness[:, None], model=sensitivity)).mean(axis=1)
+    bare = lobe.mean(lobe.weight * microfacet.fresnel_dielectric(lobe.VoH, 1.5))[:, None]
+
+    def error(albedo, truth):
+        return np.abs(albedo - truth).max(axis=1) / truth.mean(axis=1)
+    ours = error(bare * thin_film.albedo_ratio(NoV, r, thickness, model=sensitivity), filmed)
+    at_NoV = thin_film.reflectance(NoV, thickness, model=sensitivity) / microfacet.fresnel_dielectric(NoV, 1.5)[:, None]
+    assert ours.mean() <= 0.052 and ours.max() <= 0.26
+    assert error(bare * at_NoV, filmed).mean() >= 0.12
+    compensated = shading.dielectric_albedo(TABLE, 1.5, NoV, r)
+    assert error(compensated * thin_film.albedo_ratio(NoV, r, thickness, model=sensitivity), measured).mean() <= 0.055
+    assert error(compensated, measured).mean() >= 0.6
+
+
+def test_the_lobe_view_fit_is_what_its_constants_say():
+    from luts import thin_film
+    mean_c, spread_c, NoV, r, mean, spread = thin_film.fit_lobe_view()
+    assert np.abs(mean_c - np.array(thin_film.VOH_MEAN)).max() <= 2e-3
+    assert np.abs(spread_c - np.array(thin_film.VOH_SPREAD)).max() <= 2e-3
+    fitted_mean, fitted_spread = thin_film.lobe_view(NoV, r)
+    assert np.abs(fitted_mean - mean).max() <= 0.02 and np.abs(fitted_spread - spread).max() <= 0.015
+
+
+@pytest.mark.parametrize("thickness, film_ior, ior", [(1e5, 1.33, 1.5), (500.0, 1.0, 1.5), (500.0, 2.0, 1.2),
+                                                      (500.0, 1.33, 1e-4), (30.0, 3.0, 1.5), (0.0, 1.33, 1.0)])
+def test_the_film_stays_a_reflectance_in_hard_cases(thickness, film_ior, ior):
+    from luts import thin_film
+    mu = np.linspace(0.0, 1.0, 41)
+    for model in (thin_film.XYZ_FIT, thin_film.REC709_FIT):
+        film = thin_film.reflectance(mu, thickness, film_ior, ior, model=model)
+        ratio = thin_film.albedo_ratio(mu, 0.7, thickness, film_ior, ior, model=model)
+        assert np.isfinite(film).all() and film.min() >= 0.0 and film.max() <= 1.0
+        assert np.isfinite(ratio).all() and ratio.min() >= 0.0

@@ -1,0 +1,72 @@
+"""Measure Cycles' thin-film dielectric in a white furnace, the rows tests/luts holds:
+./dev run tools/thin_film_albedo.py [--spp N] [--cell PX] [--base V] --out FILE.npy
+
+Flat quads, one per (N.V, film thickness) row and roughness column, each tilted to its N.V, a
+Principled BSDF (Multiscatter GGX, IOR 1.5, film IOR 1.33) of base colour ``--base`` (0: the
+specular alone). In a uniform white world a quad reads its directional albedo; at roughness 0
+that is the film's reflectance at N.V, which luts/thin_film.py models. Writes rows
+(N.V, thickness nm, roughness, R, G, B) and prints how far the model is from the mirrors.
+"""
+
+import argparse
+import importlib
+
+import bpy
+import numpy as np
+
+ADDON = "bl_ext.user_default.compensated_pbr"
+furnace = importlib.import_module(ADDON + ".scenes.furnace")
+compat = importlib.import_module(ADDON + ".nodes.compat")
+thin_film = importlib.import_module(ADDON + ".luts.thin_film")
+
+NOV = [1.0, 0.85, 0.7, 0.5, 0.3, 0.15]
+THICKNESS = [250.0, 500.0, 800.0]
+ROUGHNESS = [0.0, 0.2, 0.5, 0.9]
+
+
+def tilted_quad(NoV):
+    """A quad seen by the grid's camera (looking along +Y) at N.V = ``NoV`` everywhere."""
+    sin_t = np.sqrt(1.0 - NoV * NoV)
+    up = np.array([0.0, sin_t, NoV]) * 0.6 / NoV
+    across = np.array([0.6, 0.0, 0.0])
+    mesh = bpy.data.meshes.new(f"Quad {NoV:.2f}")
+    mesh.from_pydata([tuple(-across - up), tuple(across - up), tuple(across + up), tuple(-across + up)],
+                     [], [(0, 1, 2, 3)])
+    mesh.materials.append(None)
+    return mesh
+
+
+def measure(spp, cell_px, base):
+    rows = [(f"N.V {NoV:.2f} t {t:.0f}",
+             (lambda t: lambda r: furnace.principled_material(
+                 f"Film {t:.0f} {r:.1f}", {"Base Color": (base, base, base, 1.0), "Thin Film Thickness": t},
+                 r, "MULTI_GGX"))(t))
+            for NoV in NOV for t in THICKNESS]
+    scene, grid = furnace.build_scene("Thin film albedo", rows, ROUGHNESS, cell_px=cell_px)
+    for obj in [obj for obj in scene.objects if obj.type == "MESH"]:
+        obj.data = tilted_quad(float(obj.name.split(" ")[1]))
+    pixels = furnace.render(scene, "CYCLES", spp)
+    furnace.remove_scene(scene)
+    middle = slice(cell_px // 4, cell_px - cell_px // 4)
+    return np.array([(NoV, t, r, *grid.cell(pixels, row, column)[middle, middle, :3].reshape(-1, 3).mean(axis=0))
+                     for row, (NoV, t) in enumerate((NoV, t) for NoV in NOV for t in THICKNESS)
+                     for column, r in enumerate(ROUGHNESS)])
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="tools/thin_film_albedo.py")
+    parser.add_argument("--spp", type=int, default=256)
+    parser.add_argument("--cell", type=int, default=32)
+    parser.add_argument("--base", type=float, default=0.0)
+    parser.add_argument("--out", required=True, help="write the measured rows here (.npy)")
+    args = parser.parse_args()
+    samples = measure(args.spp, args.cell, args.base)
+    np.save(args.out, samples)
+    mirror = samples[:, 2] == 0.0
+    if args.base == 0.0:
+        model = thin_film.reflectance(samples[mirror, 0], samples[mirror, 1], model=compat.THIN_FILM_SENSITIVITY)
+        print(f"Blender {bpy.app.version_string}: mirrors against the model, max |error| per channel",
+              np.abs(model - samples[mirror, 3:]).max(axis=0))
+
+
+main()
