@@ -49,11 +49,12 @@ class WorldLight:
 
 def pixel_geometry(height, width):
     """Unit direction (H, W, 3) and exact solid angle (H, W) of each pixel of an
-    equirectangular image, top row towards +Z."""
+    equirectangular image, top row towards +Z, mapped as Blender maps an Environment Texture
+    (column u looks along azimuth pi - 2 pi u: the middle column along +X)."""
     top, bottom = np.arange(height) / height * np.pi, (np.arange(height) + 1) / height * np.pi
     solid_angle = (np.cos(top) - np.cos(bottom)) * 2.0 * np.pi / width
     theta = (np.arange(height) + 0.5) / height * np.pi
-    phi = (np.arange(width) + 0.5) / width * 2.0 * np.pi
+    phi = np.pi - (np.arange(width) + 0.5) / width * 2.0 * np.pi
     T, P = np.meshgrid(theta, phi, indexing="ij")
     directions = np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1)
     return directions, np.broadcast_to(solid_angle[:, None], (height, width))
@@ -97,3 +98,37 @@ def analyse(radiance):
     else:
         reason = "no compact bright region holds 1% or more of the world's energy"
     return WorldLight(energy, peak, floor, None, reason)
+
+
+def probe_and_sun(radiance, threshold):
+    """``radiance`` split as EEVEE's Sun Threshold splits it (0: no split): each pixel's colour
+    scaled to keep luminance up to ``threshold`` in the probe, the rest for the sun."""
+    rgb = np.asarray(radiance, dtype=np.float64)[..., :3]
+    if not threshold:
+        return rgb, np.zeros_like(rgb)
+    Y = np.maximum(rgb @ LUMINANCE, 1e-12)
+    sun = rgb * np.where(Y > threshold, 1.0 - threshold / Y, 0.0)[..., None]
+    return rgb - sun, sun
+
+
+# L_d(n) = (1 / pi) integral L(w) max(0, n.w) dw: what a white Lambertian surface of normal n
+# reflects under the world, as a sum over the image's pixels (what Cycles integrates).
+def lambert_radiance(radiance, normals, chunk=256):
+    directions, dw = pixel_geometry(*radiance.shape[:2])
+    directions, weighted = directions.reshape(-1, 3).T, radiance.reshape(-1, 3) * dw.reshape(-1, 1) / np.pi
+    normals = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
+    return np.concatenate([np.maximum(normals[k:k + chunk] @ directions, 0.0) @ weighted
+                           for k in range(0, len(normals), chunk)])
+
+
+# The same from the world's first two spherical-harmonic bands (Ramamoorthi & Hanrahan 2001,
+# eq. 8-9: A0 = pi, A1 = 2 pi / 3): L_d(n) = L00 Y00 + (2/3) sum_m L1m Y1m(n), Y00 = 1 / (2 sqrt pi),
+# Y1m = sqrt(3 / (4 pi)) (x, y, z). EEVEE lights diffuse surfaces by the world's L1 harmonics
+# (``spherical_harmonics_evaluate_lambert``), so this is what its world light can be at best.
+def lambert_radiance_l1(radiance, normals):
+    directions, dw = pixel_geometry(*radiance.shape[:2])
+    weighted = radiance.reshape(-1, 3) * dw.reshape(-1, 1)
+    Y00, Y1 = 0.5 / np.sqrt(np.pi), np.sqrt(3.0 / (4.0 * np.pi))
+    L00 = Y00 * weighted.sum(axis=0)
+    L1 = Y1 * directions.reshape(-1, 3).T @ weighted  # rows x, y, z
+    return Y00 * L00 + (2.0 / 3.0) * Y1 * (np.asarray(normals) @ L1)

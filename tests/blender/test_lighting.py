@@ -117,6 +117,27 @@ def test_one_bright_disc_is_extracted_at_its_own_size(world_light):
     assert light.sun.direction @ sun == pytest.approx(1.0, abs=1e-4)
 
 
+def test_lambert_radiance_and_its_first_harmonics(world_light):
+    """A uniform world: both give its radiance; a world linear in direction, L = 1 + 0.5 z: its
+    harmonics hold it all, so both give 1 + z / 3 (the cosine lobe's average of 0.5 z); a small
+    bright disc: the harmonics spread it (tools/diffuse_world_light.py measures EEVEE against both)."""
+    normals = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.6, 0.0, 0.8]])
+    uniform = np.full((128, 256, 3), 0.8)
+    assert world_light.lambert_radiance(uniform, normals) == pytest.approx(0.8, rel=1e-3)
+    assert world_light.lambert_radiance_l1(uniform, normals) == pytest.approx(0.8, rel=1e-6)
+    directions, _ = world_light.pixel_geometry(128, 256)
+    linear = np.repeat(1.0 + 0.5 * directions[..., 2:], 3, axis=-1)
+    expected = (1.0 + normals[:, 2] / 3.0)[:, None]
+    assert np.abs(world_light.lambert_radiance(linear, normals) - expected).max() <= 2e-3
+    assert np.abs(world_light.lambert_radiance_l1(linear, normals) - expected).max() <= 1e-4
+    disc = np.where((directions @ np.array([0.0, 0.0, 1.0]) > np.cos(np.radians(10.0)))[..., None], 100.0, 0.0)
+    disc = np.repeat(disc, 3, axis=-1)
+    exact, l1 = world_light.lambert_radiance(disc, normals), world_light.lambert_radiance_l1(disc, normals)
+    assert exact[1] == pytest.approx(0.0, abs=1e-9) and l1[1, 0] < -0.1 * exact[0, 0]  # L1 rings negative
+    probe, sun = world_light.probe_and_sun(disc, 10.0)
+    assert probe.max() == pytest.approx(10.0) and np.allclose(probe + sun, disc)
+
+
 def test_match_sets_eevee_from_the_world_and_leaves_cycles(lighting):
     scene = bpy.context.scene
     world = hdri_world("city")

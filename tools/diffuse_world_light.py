@@ -1,0 +1,100 @@
+"""How EEVEE lights a white Lambertian sphere from a world, against Cycles and against the best
+its diffuse world light could do:
+./dev run tools/diffuse_world_light.py [--worlds city courtyard forest] [--cycles-samples N]
+
+One white diffuse sphere that sees only the world (Blender's studio-light HDRIs), EEVEE's
+lighting matched (Match Cycles Lighting); the sphere's light averaged over its disc:
+
+* exact: the world integrated over each pixel's hemisphere in numpy (scenes/world_light.py),
+  which Cycles should land on (the check that normals and image are aligned);
+* L1: what the world's first two spherical-harmonic bands give (EEVEE lights diffuse surfaces by
+  them), the extracted sun added exactly;
+* EEVEE at world probe resolutions 128, 512 and 2048 (the matched sun kept).
+
+Prints a table per world, per channel (R, G, B).
+"""
+
+import argparse
+import importlib
+import os
+
+import bpy
+import numpy as np
+
+ADDON = "bl_ext.user_default.compensated_pbr"
+furnace = importlib.import_module(ADDON + ".scenes.furnace")
+readout = importlib.import_module(ADDON + ".scenes.readout")
+lighting = importlib.import_module(ADDON + ".scenes.lighting")
+world_light = importlib.import_module(ADDON + ".scenes.world_light")
+compat = importlib.import_module(ADDON + ".nodes.compat")
+PROBES = ("128", "512", "2048")
+
+
+def hdri_world(name):
+    world = compat.new_world(name)
+    env = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
+    env.image = bpy.data.images.load(os.path.join(bpy.utils.system_resource("DATAFILES", path="studiolights/world"),
+                                                  name + ".exr"))
+    background = next(n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    world.node_tree.links.new(env.outputs[0], background.inputs[0])
+    return world
+
+
+def disc_normals(grid):
+    """The disc's pixels (mask) and their normals: the grid's camera looks along +Y, the cell's
+    first row is its bottom."""
+    mask = readout.disc_mask(grid.cell_px, grid.radius_px)
+    centre = (grid.cell_px - 1) / 2.0
+    rows, columns = np.nonzero(mask)
+    x, z = (columns - centre) / grid.radius_px, (rows - centre) / grid.radius_px
+    inside = x * x + z * z < 1.0
+    mask[rows[~inside], columns[~inside]] = False
+    x, z = x[inside], z[inside]
+    return mask, np.stack([x, -np.sqrt(1.0 - x * x - z * z), -z], axis=-1)
+
+
+def measure(name, cycles_samples):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    rows = [("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
+    scene, grid = furnace.build_scene("Diffuse world light", rows, [0.5], cell_px=96, world=hdri_world(name))
+    with bpy.context.temp_override(scene=scene):
+        bpy.ops.compensated_pbr.match_cycles_lighting()
+    mask, normals = disc_normals(grid)
+
+    def disc(engine, samples):
+        return grid.cell(furnace.render(scene, engine, samples), 0, 0)[..., :3][mask].mean(axis=0)
+    cycles = disc("CYCLES", cycles_samples)
+    eevee = {}
+    for resolution in PROBES:
+        scene.world.probe_resolution = resolution
+        eevee[resolution] = disc("EEVEE", 16)
+    threshold = scene.world.sun_threshold
+    radiance, _ = lighting.world_radiance(scene.world)
+    furnace.remove_scene(scene)
+    factor = max(1, radiance.shape[1] // 512)  # the integrals over a 512-wide image, by block means
+    height, width = radiance.shape[0] // factor * factor, radiance.shape[1] // factor * factor
+    radiance = radiance[:height, :width, :3].reshape(height // factor, factor, width // factor, factor, 3).mean(axis=(1, 3))
+    probe, sun = world_light.probe_and_sun(radiance, threshold)
+    exact = world_light.lambert_radiance(radiance, normals).mean(axis=0)
+    l1 = (world_light.lambert_radiance_l1(probe, normals) + world_light.lambert_radiance(sun, normals)).mean(axis=0)
+    return threshold, cycles, exact, l1, eevee
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="tools/diffuse_world_light.py")
+    parser.add_argument("--worlds", nargs="+", default=["city", "courtyard", "forest"])
+    parser.add_argument("--cycles-samples", type=int, default=256)
+    args = parser.parse_args()
+
+    def pct(values):
+        return " ".join(f"{v:+.1%}" for v in values)
+    print(f"| world (Blender {bpy.app.version_string}) | sun threshold | Cycles / exact - 1 | L1 / exact - 1 | "
+          + " | ".join(f"EEVEE / Cycles - 1, probe {p}" for p in PROBES) + " |")
+    print("|---|---|---|---|" + "---|" * len(PROBES))
+    for name in args.worlds:
+        threshold, cycles, exact, l1, eevee = measure(name, args.cycles_samples)
+        print(f"| {name}.exr | {threshold:g} | {pct(cycles / exact - 1)} | {pct(l1 / exact - 1)} | "
+              + " | ".join(pct(eevee[p] / cycles - 1) for p in PROBES) + " |", flush=True)
+
+
+main()
