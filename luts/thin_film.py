@@ -52,14 +52,16 @@ REC709_FIT = Sensitivity(
 # thicker than the light's coherence length (Cycles blends its IOR towards 1 over 0..30 nm)
 FADE_NM = 30.0
 ORDERS = 3
-# V.H over a GGX lobe (weighted by what it reflects, F = 1): mean - N.V = sum over i = 1..3 and
-# spread (standard deviation) = sum over i = 1..4, j = 0..2, of c[i-1][j] r^i (N.V)^j. Least
-# squares over N.V in [0.2, 1], roughness in [0, 1], the spread's relative to 0.01 + itself, so
-# that the narrow lobes are fitted too (fit_lobe_view): within 0.018 and 0.014 of the integrals
-# there, 0.09 at N.V 0.02
-VOH_MEAN = ((-0.2353, -0.093, 0.4017), (2.8031, -3.6657, 0.4034), (-1.9369, 3.1311, -0.9073))
-VOH_SPREAD = ((-0.0474, 0.2139, -0.1714), (3.1008, -2.7707, 0.3005), (-5.5328, 5.2169, -0.698),
-              (2.7056, -2.7309, 0.487))
+# V.H over a GGX dielectric lobe, weighted by what it reflects (the lobe's F = 1 weight times the
+# Fresnel of IOR 1.5, so that the film's ratio is averaged where the reflected light is):
+# mean - N.V = sum over i = 1..3 and spread (standard deviation) = sum over i = 1..4, j = 0..2,
+# of c[i-1][j] r^i (N.V)^j. Least squares over N.V in [0.2, 1], roughness in [0, 1], the spread's
+# relative to 0.01 + itself, so that the narrow lobes are fitted too (fit_lobe_view): within
+# 0.013 and 0.008 of the integrals there
+VOH_MEAN = ((-0.2072, -0.1671, 0.4537), (1.5969, -1.6336, -0.4326), (-0.92, 1.4655, -0.2588))
+VOH_SPREAD = ((0.0573, -0.0275, -0.0373), (0.506, 3.6758, -3.5358), (-0.0839, -8.1527, 7.2076),
+              (-0.2192, 4.4379, -3.7543))
+FIT_IOR = 1.5
 VOH_MIN = 0.01
 
 
@@ -129,7 +131,8 @@ def _polynomial(c, NoV, roughness):
 
 
 def lobe_view(NoV, roughness):
-    """(mean, standard deviation) of V.H over the GGX lobe at (N.V, roughness), from the fit."""
+    """(mean, standard deviation) of V.H over the GGX lobe at (N.V, roughness), weighted by
+    what it reflects, from the fit."""
     NoV, roughness = np.asarray(NoV, dtype=np.float64), np.asarray(roughness, dtype=np.float64)
     mean = np.clip(NoV + _polynomial(VOH_MEAN, NoV, roughness), VOH_MIN, 1.0)
     return mean, np.maximum(_polynomial(VOH_SPREAD, NoV, roughness), 0.0)
@@ -150,12 +153,14 @@ def fit_lobe_view(count=4096):
     """Least-squares VOH_MEAN and VOH_SPREAD from the lobe integrals (what the constants are),
     with the grid, the integrals and the fits' values: (mean c, spread c, NoV, r, mean, spread)."""
     from .integrals import _Lobe
+    from .microfacet import fresnel_dielectric
     NoV, roughness = (g.ravel() for g in np.meshgrid(np.linspace(0.2, 1.0, 33), np.linspace(0.0, 1.0, 41),
                                                      indexing="ij"))
     lobe = _Lobe(NoV, roughness, count)
-    E = lobe.mean(lobe.weight)
-    mean = lobe.mean(lobe.weight * lobe.VoH) / E
-    spread = np.sqrt(np.maximum(lobe.mean(lobe.weight * lobe.VoH**2) / E - mean**2, 0.0))
+    reflected = lobe.weight * fresnel_dielectric(lobe.VoH, FIT_IOR)
+    E = lobe.mean(reflected)
+    mean = lobe.mean(reflected * lobe.VoH) / E
+    spread = np.sqrt(np.maximum(lobe.mean(reflected * lobe.VoH**2) / E - mean**2, 0.0))
 
     def powers(degree):
         return np.stack([roughness**i * NoV**j for i in range(1, degree + 1) for j in range(3)], axis=1)

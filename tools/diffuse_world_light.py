@@ -1,8 +1,9 @@
 """How EEVEE lights a white Lambertian sphere from a world, against Cycles and against the best
 its diffuse world light could do:
-./dev run tools/diffuse_world_light.py [--worlds city courtyard forest] [--cycles-samples N]
+./dev run tools/diffuse_world_light.py [--worlds city courtyard forest sky] [--cycles-samples N]
 
-One white diffuse sphere that sees only the world (Blender's studio-light HDRIs), EEVEE's
+One white diffuse sphere that sees only the world (Blender's studio-light HDRIs, or "sky": the
+Sky Texture of tools/lighting_parity.py), EEVEE's
 lighting matched (Match Cycles Lighting); the sphere's light averaged over its disc:
 
 * exact: the world integrated over each pixel's hemisphere in numpy (scenes/world_light.py),
@@ -17,27 +18,20 @@ Prints a table per world, per channel (R, G, B).
 import argparse
 import importlib
 import os
+import sys
 
 import bpy
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lighting_parity import studio_world  # noqa: E402
 
 ADDON = "bl_ext.user_default.compensated_pbr"
 furnace = importlib.import_module(ADDON + ".scenes.furnace")
 readout = importlib.import_module(ADDON + ".scenes.readout")
 lighting = importlib.import_module(ADDON + ".scenes.lighting")
 world_light = importlib.import_module(ADDON + ".scenes.world_light")
-compat = importlib.import_module(ADDON + ".nodes.compat")
 PROBES = ("128", "512", "2048")
-
-
-def hdri_world(name):
-    world = compat.new_world(name)
-    env = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
-    env.image = bpy.data.images.load(os.path.join(bpy.utils.system_resource("DATAFILES", path="studiolights/world"),
-                                                  name + ".exr"))
-    background = next(n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
-    world.node_tree.links.new(env.outputs[0], background.inputs[0])
-    return world
 
 
 def disc_normals(grid):
@@ -56,7 +50,7 @@ def disc_normals(grid):
 def measure(name, cycles_samples):
     bpy.ops.wm.read_homefile(use_empty=True)
     rows = [("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
-    scene, grid = furnace.build_scene("Diffuse world light", rows, [0.5], cell_px=96, world=hdri_world(name))
+    scene, grid = furnace.build_scene("Diffuse world light", rows, [0.5], cell_px=96, world=studio_world(name))
     with bpy.context.temp_override(scene=scene):
         bpy.ops.compensated_pbr.match_cycles_lighting()
     mask, normals = disc_normals(grid)
@@ -93,8 +87,10 @@ def main():
     print("|---|---|---|---|" + "---|" * len(PROBES))
     for name in args.worlds:
         threshold, cycles, exact, l1, eevee = measure(name, args.cycles_samples)
-        print(f"| {name}.exr | {threshold:g} | {pct(cycles / exact - 1)} | {pct(l1 / exact - 1)} | "
+        label = "Sky Texture" if name == "sky" else f"{name}.exr"
+        print(f"| {label} | {threshold:g} | {pct(cycles / exact - 1)} | {pct(l1 / exact - 1)} | "
               + " | ".join(pct(eevee[p] / cycles - 1) for p in PROBES) + " |", flush=True)
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -116,4 +116,5 @@ def main():
     print("Q =", {m: round(float(c), 6) for m, c in Q.items()})
 
 
-main()
+if __name__ == "__main__":
+    main()

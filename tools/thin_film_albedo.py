@@ -10,9 +10,14 @@ that is the film's reflectance at N.V, which luts/thin_film.py models. Writes ro
 
 import argparse
 import importlib
+import os
+import sys
 
 import bpy
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sheen_albedo import tilted_quad  # noqa: E402
 
 ADDON = "bl_ext.user_default.compensated_pbr"
 furnace = importlib.import_module(ADDON + ".scenes.furnace")
@@ -22,18 +27,6 @@ thin_film = importlib.import_module(ADDON + ".luts.thin_film")
 NOV = [1.0, 0.85, 0.7, 0.5, 0.3, 0.15]
 THICKNESS = [250.0, 500.0, 800.0]
 ROUGHNESS = [0.0, 0.2, 0.5, 0.9]
-
-
-def tilted_quad(NoV):
-    """A quad seen by the grid's camera (looking along +Y) at N.V = ``NoV`` everywhere."""
-    sin_t = np.sqrt(1.0 - NoV * NoV)
-    up = np.array([0.0, sin_t, NoV]) * 0.6 / NoV
-    across = np.array([0.6, 0.0, 0.0])
-    mesh = bpy.data.meshes.new(f"Quad {NoV:.2f}")
-    mesh.from_pydata([tuple(-across - up), tuple(across - up), tuple(across + up), tuple(-across + up)],
-                     [], [(0, 1, 2, 3)])
-    mesh.materials.append(None)
-    return mesh
 
 
 def measure(spp, cell_px, base):
@@ -69,4 +62,5 @@ def main():
               np.abs(model - samples[mirror, 3:]).max(axis=0))
 
 
-main()
+if __name__ == "__main__":
+    main()

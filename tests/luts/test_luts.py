@@ -768,8 +768,8 @@ def test_the_film_lands_on_cycles_mirror_reflectance(model):
 @pytest.mark.parametrize("model", ["XYZ_FIT", "REC709_FIT"])
 def test_the_film_ratio_follows_the_lobe_integral_and_cycles(model):
     """albedo_ratio x the dielectric albedo against the filmed Fresnel integrated over the lobe
-    (error of the mean albedo, worst channel): 4.8% (5.0%) on average, at most 25% (N.V 0.15), where
-    the ratio at N.V alone is 14% off; against Cycles (compensated) 5.1% (5.3) and 5.2% (4.5) on
+    (error of the mean albedo, worst channel): 3.2% (3.6%) on average, at most 14% (17%; N.V 0.15), where
+    the ratio at N.V alone is 14% off; against Cycles (compensated) 3.4% (5.3) and 3.8% (4.5) on
     average, where the bare dielectric is 68% and 70% away."""
     from luts import integrals, microfacet, thin_film
     sensitivity = getattr(thin_film, model)
@@ -782,10 +782,10 @@ def test_the_film_ratio_follows_the_lobe_integral_and_cycles(model):
         return np.abs(albedo - truth).max(axis=1) / truth.mean(axis=1)
     ours = error(bare * thin_film.albedo_ratio(NoV, r, thickness, model=sensitivity), filmed)
     at_NoV = thin_film.reflectance(NoV, thickness, model=sensitivity) / microfacet.fresnel_dielectric(NoV, 1.5)[:, None]
-    assert ours.mean() <= 0.052 and ours.max() <= 0.26
+    assert ours.mean() <= 0.04 and ours.max() <= 0.18
     assert error(bare * at_NoV, filmed).mean() >= 0.12
     compensated = shading.dielectric_albedo(TABLE, 1.5, NoV, r)
-    assert error(compensated * thin_film.albedo_ratio(NoV, r, thickness, model=sensitivity), measured).mean() <= 0.055
+    assert error(compensated * thin_film.albedo_ratio(NoV, r, thickness, model=sensitivity), measured).mean() <= 0.042
     assert error(compensated, measured).mean() >= 0.6
 
 
@@ -795,7 +795,7 @@ def test_the_lobe_view_fit_is_what_its_constants_say():
     assert np.abs(mean_c - np.array(thin_film.VOH_MEAN)).max() <= 2e-3
     assert np.abs(spread_c - np.array(thin_film.VOH_SPREAD)).max() <= 2e-3
     fitted_mean, fitted_spread = thin_film.lobe_view(NoV, r)
-    assert np.abs(fitted_mean - mean).max() <= 0.02 and np.abs(fitted_spread - spread).max() <= 0.015
+    assert np.abs(fitted_mean - mean).max() <= 0.015 and np.abs(fitted_spread - spread).max() <= 0.01
 
 
 @pytest.mark.parametrize("thickness, film_ior, ior", [(1e5, 1.33, 1.5), (500.0, 1.0, 1.5), (500.0, 2.0, 1.2),
