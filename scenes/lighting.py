@@ -101,7 +101,9 @@ def _rendered_radiance(world):
         camera.type = "PANO"
         compat.set_equirectangular(camera)
         scene.collection.objects.link(obj)
-        obj.rotation_euler = (np.pi / 2, 0.0, 0.0)  # poles on the world's Z: the image's top and bottom
+        # poles on the world's Z (the image's top and bottom), the middle column along +X and the
+        # columns turning towards -Y, as an Environment Texture maps its image
+        obj.rotation_euler = (np.pi / 2, 0.0, -np.pi / 2)
         scene.camera = obj
         render = scene.render
         render.engine = "CYCLES"

@@ -1,6 +1,7 @@
 """How EEVEE lights a white Lambertian sphere from a world, against Cycles and against the best
 its diffuse world light could do:
 ./dev run tools/diffuse_world_light.py [--worlds city courtyard forest sky] [--cycles-samples N]
+    [--sun-thresholds T ...]
 
 One white diffuse sphere that sees only the world (Blender's studio-light HDRIs, or "sky": the
 Sky Texture of tools/lighting_parity.py), EEVEE's
@@ -47,7 +48,7 @@ def disc_normals(grid):
     return mask, np.stack([x, -np.sqrt(1.0 - x * x - z * z), -z], axis=-1)
 
 
-def measure(name, cycles_samples):
+def measure(name, cycles_samples, thresholds):
     bpy.ops.wm.read_homefile(use_empty=True)
     rows = [("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
     scene, grid = furnace.build_scene("Diffuse world light", rows, [0.5], cell_px=96, world=studio_world(name))
@@ -64,6 +65,10 @@ def measure(name, cycles_samples):
         eevee[resolution] = disc("EEVEE", 16)
     threshold = scene.world.sun_threshold
     radiance, _ = lighting.world_radiance(scene.world)
+    by_threshold = {}
+    for other in thresholds:  # at the last probe resolution, 2048, the matched one
+        scene.world.sun_threshold = other
+        by_threshold[other] = disc("EEVEE", 16)
     furnace.remove_scene(scene)
     factor = max(1, radiance.shape[1] // 512)  # the integrals over a 512-wide image, by block means
     height, width = radiance.shape[0] // factor * factor, radiance.shape[1] // factor * factor
@@ -71,25 +76,29 @@ def measure(name, cycles_samples):
     probe, sun = world_light.probe_and_sun(radiance, threshold)
     exact = world_light.lambert_radiance(radiance, normals).mean(axis=0)
     l1 = (world_light.lambert_radiance_l1(probe, normals) + world_light.lambert_radiance(sun, normals)).mean(axis=0)
-    return threshold, cycles, exact, l1, eevee
+    return threshold, cycles, exact, l1, eevee, by_threshold
 
 
 def main():
     parser = argparse.ArgumentParser(prog="tools/diffuse_world_light.py")
     parser.add_argument("--worlds", nargs="+", default=["city", "courtyard", "forest"])
     parser.add_argument("--cycles-samples", type=int, default=256)
+    parser.add_argument("--sun-thresholds", nargs="*", type=float, default=[],
+                        help="EEVEE also rendered with each of these Sun Thresholds (probe 2048)")
     args = parser.parse_args()
 
     def pct(values):
         return " ".join(f"{v:+.1%}" for v in values)
     print(f"| world (Blender {bpy.app.version_string}) | sun threshold | Cycles / exact - 1 | L1 / exact - 1 | "
-          + " | ".join(f"EEVEE / Cycles - 1, probe {p}" for p in PROBES) + " |")
-    print("|---|---|---|---|" + "---|" * len(PROBES))
+          + " | ".join(f"EEVEE / Cycles - 1, probe {p}" for p in PROBES)
+          + "".join(f" | 2048, sun threshold {t:g}" for t in args.sun_thresholds) + " |")
+    print("|---|---|---|---|" + "---|" * (len(PROBES) + len(args.sun_thresholds)))
     for name in args.worlds:
-        threshold, cycles, exact, l1, eevee = measure(name, args.cycles_samples)
+        threshold, cycles, exact, l1, eevee, by_threshold = measure(name, args.cycles_samples, args.sun_thresholds)
         label = "Sky Texture" if name == "sky" else f"{name}.exr"
         print(f"| {label} | {threshold:g} | {pct(cycles / exact - 1)} | {pct(l1 / exact - 1)} | "
-              + " | ".join(pct(eevee[p] / cycles - 1) for p in PROBES) + " |", flush=True)
+              + " | ".join(pct(eevee[p] / cycles - 1) for p in PROBES)
+              + "".join(f" | {pct(by_threshold[t] / cycles - 1)}" for t in args.sun_thresholds) + " |", flush=True)
 
 
 if __name__ == "__main__":

@@ -160,6 +160,32 @@ def test_match_sets_eevee_from_the_world_and_leaves_cycles(lighting):
     assert all(old == new for _, old, new, _ in again), "a second run changes nothing"
 
 
+def test_a_rendered_world_is_laid_out_as_an_environment_texture_reads_its_image(lighting):
+    """courtyard.exr through a Mix (so the world is rendered, not read): the panorama lands on
+    the image itself, not turned or mirrored (it was turned a quarter before: the integrals of
+    tools/diffuse_world_light.py over a Sky Texture read 87% off Cycles)."""
+    world = hdri_world("courtyard")
+    read, how = lighting.world_radiance(world)
+    assert how.startswith("image")
+    tree = world.node_tree
+    background = tree.nodes["Background"]
+    mix = tree.nodes.new("ShaderNodeMix")
+    mix.data_type = "RGBA"
+    mix.inputs["Factor"].default_value = 0.0
+    tree.links.new(background.inputs["Color"].links[0].from_socket, mix.inputs["A"])
+    tree.links.new(next(o for o in mix.outputs if o.enabled and o.type == "RGBA"), background.inputs["Color"])
+    rendered, how = lighting.world_radiance(world)
+    assert how == "rendered by Cycles"
+    k = read.shape[1] // rendered.shape[1]
+    read = read[:, :, :3].reshape(read.shape[0] // k, k, read.shape[1] // k, k, 3).mean(axis=(1, 3))
+    luminance = np.array([0.2126, 0.7152, 0.0722])
+    error = np.abs(rendered @ luminance - read @ luminance) / (read @ luminance + 0.05)
+    turned = np.abs(np.roll(rendered, rendered.shape[1] // 4, axis=1) @ luminance - read @ luminance) / (read @ luminance + 0.05)
+    mirrored = np.abs(rendered[:, ::-1] @ luminance - read @ luminance) / (read @ luminance + 0.05)
+    print(f"rendered against read: median {np.median(error):.4f}, turned {np.median(turned):.4f}, mirrored {np.median(mirrored):.4f}")
+    assert np.median(error) <= 0.05 and np.median(turned) >= 0.2 and np.median(mirrored) >= 0.2
+
+
 def test_a_procedural_sky_is_rendered_then_analysed_and_left_as_it_is(lighting):
     scene = bpy.context.scene
     world = bpy.data.worlds.new("Sky")
