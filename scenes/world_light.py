@@ -101,8 +101,9 @@ def analyse(radiance):
 
 
 def probe_and_sun(radiance, threshold):
-    """``radiance`` split as EEVEE's Sun Threshold splits it (0: no split): each pixel's colour
-    scaled to keep luminance up to ``threshold`` in the probe, the rest for the sun."""
+    """``radiance`` split at a Sun Threshold (0: no split) as ``analyse`` counts the excess: each
+    pixel's colour scaled to keep luminance up to ``threshold`` in the probe, the rest for the
+    sun (EEVEE's own split may weigh the channels otherwise)."""
     rgb = np.asarray(radiance, dtype=np.float64)[..., :3]
     if not threshold:
         return rgb, np.zeros_like(rgb)

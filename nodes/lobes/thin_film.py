@@ -79,8 +79,8 @@ def _amplitudes(b, cos_i, eta, label):
 
 
 def _airy_coefficients(b, r12, r23):
-    """K0 = mean over s and p of R12 + Rs, and K_m = sum over s and p of (Rs - T121) rho^m / 2 x 2,
-    rho = -r12 r23: the s and p polarisations side by side in a vector's x and y."""
+    """K0 = the mean over s and p of R12 + Rs, and K_m = their sum of (Rs - T121) rho^m (the mean's
+    1/2 times the series' 2), rho = -r12 r23: s and p side by side in a vector's x and y."""
     r12 = b.node("ShaderNodeCombineXYZ", "r12 (s, p)", [*r12, 0.0]).outputs[0]
     r23 = b.node("ShaderNodeCombineXYZ", "r23 (s, p)", [*r23, 0.0]).outputs[0]
     R12 = b.vmath("MULTIPLY", r12, r12, label="R12")
