@@ -100,6 +100,12 @@ def analyse(radiance):
     return WorldLight(energy, peak, floor, None, reason)
 
 
+def block_mean(radiance, factor):
+    """``radiance`` (H, W, >= 3) shrunk ``factor`` times each way, each pixel the mean of its block."""
+    height, width = radiance.shape[0] // factor * factor, radiance.shape[1] // factor * factor
+    return radiance[:height, :width, :3].reshape(height // factor, factor, width // factor, factor, 3).mean(axis=(1, 3))
+
+
 def probe_and_sun(radiance, threshold):
     """``radiance`` split at a Sun Threshold (0: no split) as ``analyse`` counts the excess: each
     pixel's colour scaled to keep luminance up to ``threshold`` in the probe, the rest for the

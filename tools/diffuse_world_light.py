@@ -70,9 +70,7 @@ def measure(name, cycles_samples, thresholds):
         scene.world.sun_threshold = other
         by_threshold[other] = disc("EEVEE", 16)
     furnace.remove_scene(scene)
-    factor = max(1, radiance.shape[1] // 512)  # the integrals over a 512-wide image, by block means
-    height, width = radiance.shape[0] // factor * factor, radiance.shape[1] // factor * factor
-    radiance = radiance[:height, :width, :3].reshape(height // factor, factor, width // factor, factor, 3).mean(axis=(1, 3))
+    radiance = world_light.block_mean(radiance, max(1, radiance.shape[1] // 512))  # integrals over 512 columns
     probe, sun = world_light.probe_and_sun(radiance, threshold)
     exact = world_light.lambert_radiance(radiance, normals).mean(axis=0)
     l1 = (world_light.lambert_radiance_l1(probe, normals) + world_light.lambert_radiance(sun, normals)).mean(axis=0)

@@ -160,7 +160,7 @@ def test_match_sets_eevee_from_the_world_and_leaves_cycles(lighting):
     assert all(old == new for _, old, new, _ in again), "a second run changes nothing"
 
 
-def test_a_rendered_world_is_laid_out_as_an_environment_texture_reads_its_image(lighting):
+def test_a_rendered_world_is_laid_out_as_an_environment_texture_reads_its_image(lighting, world_light):
     """courtyard.exr through a Mix (so the world is rendered, not read): the panorama lands on
     the image itself, not turned or mirrored (it was turned a quarter before: the integrals of
     tools/diffuse_world_light.py over a Sky Texture read 87% off Cycles)."""
@@ -176,8 +176,7 @@ def test_a_rendered_world_is_laid_out_as_an_environment_texture_reads_its_image(
     tree.links.new(next(o for o in mix.outputs if o.enabled and o.type == "RGBA"), background.inputs["Color"])
     rendered, how = lighting.world_radiance(world)
     assert how == "rendered by Cycles"
-    k = read.shape[1] // rendered.shape[1]
-    read = read[:, :, :3].reshape(read.shape[0] // k, k, read.shape[1] // k, k, 3).mean(axis=(1, 3))
+    read = world_light.block_mean(read, read.shape[1] // rendered.shape[1])
     luminance = np.array([0.2126, 0.7152, 0.0722])
     error = np.abs(rendered @ luminance - read @ luminance) / (read @ luminance + 0.05)
     turned = np.abs(np.roll(rendered, rendered.shape[1] // 4, axis=1) @ luminance - read @ luminance) / (read @ luminance + 0.05)
