@@ -54,11 +54,13 @@ class _Lobe:
         inv = 1.0 / np.sqrt(hx * hx + hy * hy + hz * hz)
         hx, hz = hx * inv, hz * inv
         self.VoH = np.clip(sin_v * hx + NoV * hz, 0.0, 1.0)
+        self.NoH = hz
         self.NoL = 2.0 * self.VoH * hz - NoV
         above = self.NoL > 0.0
         NoL = np.where(above, self.NoL, 1.0)
         self.alpha, self.NoV, self.above, self.NoL_safe = alpha, NoV, above, NoL
-        self.weight = np.where(above, G2_height_correlated(NoV, NoL, alpha) / G1(NoV, alpha), 0.0)
+        self.G1_V = G1(NoV, alpha)
+        self.weight = np.where(above, G2_height_correlated(NoV, NoL, alpha) / self.G1_V, 0.0)
 
     def mean(self, integrand):
         return np.mean(integrand, axis=-1)
@@ -86,10 +88,21 @@ def eevee_albedo(lobe):
     return lobe.mean(np.where(lobe.above, G1(lobe.NoL_safe, lobe.alpha), 0.0))
 
 
-# D(mu, r, eta) = integral f/F F_dielectric(V.H, eta) N.L dL: the albedo of a dielectric
-# specular lobe with the real Fresnel term (Walter et al. 2007 eq. 22), as Cycles uses.
-def dielectric_albedo(lobe, eta):
-    return lobe.mean(lobe.weight * fresnel_dielectric(lobe.VoH, eta))
+# R(mu, r, eta) = integral f_r N.L dL and T(mu, r, eta) = integral f_t |N.L| dL: the
+# reflection and refraction of a GGX glass entering a denser medium (Walter et al. 2007,
+# eqs. 20-21, radiance not scaled by 1/eta^2, as Cycles). R, the reflection with the real
+# Fresnel (eq. 22), is also the albedo of a dielectric specular lobe. With H ~ D_V(H) the refracted
+# L = (V.H / eta - c) H - V / eta, c = sqrt(1 - (1 - V.H^2) / eta^2) (eq. 40), is weighted
+# (1 - F) G2(V, L) / G1(V), G2 height-correlated on |N.L| (Heitz 2014 eq. 99).
+def glass_albedo(lobe, eta):
+    F = fresnel_dielectric(lobe.VoH, eta)
+    R = lobe.mean(lobe.weight * F)
+    c = np.sqrt(np.maximum(1.0 - (1.0 - lobe.VoH ** 2) / eta ** 2, 0.0))
+    NoL = (lobe.VoH / eta - c) * lobe.NoH - lobe.NoV / eta
+    below = NoL < 0.0
+    G2 = G2_height_correlated(lobe.NoV, np.where(below, -NoL, 1.0), lobe.alpha)
+    T = lobe.mean(np.where(below, (1.0 - F) * G2, 0.0) / lobe.G1_V)
+    return R, T
 
 
 # Eavg(r) = 2 integral_0^1 E(mu) mu dmu (Kulla & Conty 2017, slide 18), by Gauss-Legendre.
@@ -101,6 +114,17 @@ def average_albedo(roughness, count, nodes=32):
     A, B = schlick_moments(lobe)
     E = (A + B).reshape(r.size, nodes)
     return 2.0 * np.sum(E * mu * w, axis=-1)
+
+
+# Eavg_g(r, eta) = 2 integral_0^1 (R + T)(mu) mu dmu: the glass's average albedo (Cycles'
+# ``ggx_glass_Eavg``), by Gauss-Legendre: one row per roughness, one column per eta.
+def glass_average_albedo(roughness, etas, count, nodes=32):
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    mu, w = 0.5 * (x + 1.0), 0.5 * w
+    r = np.asarray(roughness, dtype=np.float64).reshape(-1)
+    lobe = _Lobe(np.tile(mu, r.size), np.repeat(r, nodes), count)
+    return np.stack([2.0 * np.sum(sum(glass_albedo(lobe, eta)).reshape(r.size, nodes) * mu * w, axis=-1)
+                     for eta in etas], axis=-1)
 
 
 # E(mu, alpha_x, alpha_y) = (2 / pi) integral over the view azimuth phi in [0, pi/2] of

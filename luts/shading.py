@@ -88,6 +88,33 @@ def dielectric_albedo(table, ior, NoV, roughness, tint=(1.0, 1.0, 1.0), specular
     return single * compensation_factor(table, Favg, NoV, roughness, compensation, variant)
 
 
+def glass(table, ior, NoV, roughness, base_color, tint=(1.0, 1.0, 1.0), specular_level=0.5):
+    """Cycles' Multiscatter GGX glass (its Principled's transmission): (reflection,
+    refraction). The Fresnel is the dielectric's, tinted at normal incidence; the refraction
+    is tinted c = sqrt(base colour); both scale by 1 + Fms (1/E_g - 1) with Fms from Favg = c
+    ("the transmissive tint makes up most of the overall colour", Cycles'
+    ``bsdf_microfacet_setup_fresnel_generalized_schlick``; the dielectric's Favg where c is
+    black) and the glass's own E_g, Eavg_g (``microfacet_ggx_preserve_energy``). The refraction
+    is E_g less the untinted reflection, T; a Specular Tint lowers F0 and Cycles refracts the
+    rest: T (1 - F0 tint) / (1 - F0) (as if the lobe's refraction saw the reflection's mean s)."""
+    F0 = dielectric_f0(ior, specular_level)
+    eta = (1.0 + np.sqrt(F0)) / (1.0 - np.sqrt(F0))
+    s = table.dielectric_s(NoV, roughness, eta)[..., None]
+    E = table.ess(NoV, roughness)[..., None]
+    F0 = np.asarray(F0)[..., None]
+    F0_tint = F0 * np.maximum(tint, 0.0)
+    reflected = E * (F0_tint * (1.0 - s) + s)
+    refracted = table.glass_albedo(NoV, roughness, eta)[..., None] - E * (F0 * (1.0 - s) + s)
+    refracted = refracted * np.maximum(1.0 - F0_tint, 0.0) / (1.0 - F0)
+    c = np.sqrt(np.clip(base_color, 0.0, 1.0))
+    s_avg = np.clip((dielectric_average(eta)[..., None] - F0) / (1.0 - F0), 0.0, 1.0)
+    Favg = np.where(np.any(c > 0.0, axis=-1, keepdims=True), c, F0_tint * (1.0 - s_avg) + s_avg)
+    Eg = np.maximum(table.glass_albedo(NoV, roughness, eta), E_MIN)[..., None]
+    Eavg = table.glass_average(roughness, eta)[..., None]
+    k = 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * (1.0 / Eg - 1.0)
+    return reflected * k, np.maximum(refracted, 0.0) * c * k
+
+
 def principled(table, NoV, base_color, metallic, roughness, ior=1.5, specular_level=0.5,
                specular_tint=(1.0, 1.0, 1.0), compensation=1.0, variant="KULLA_CONTY"):
     """Furnace albedo (uniform white world, no coat) and what the EEVEE closures receive.

@@ -10,7 +10,12 @@ Layout (one RGBA float image, rows listed bottom first as Blender stores them):
                       s = (D / E - F0) / (1 - F0), D the albedo of the real dielectric lobe;
                       B, A = R, G of the next row up (the block's top row: its own), so that
                       two texel fetches hold all eight values the trilinear s needs
-    block Z           R = C (the F82-tint moment), G = C of the next row up, B = A = 0
+    block Z           R = C (the F82-tint moment), G = C of the next row up; B = Eavg of the
+                      glass, Eavg_g(roughness, z), on columns z = i / (W - 1) (linear between
+                      the z slices), A = B of the next row up
+    block Z + 1 + k   R = E_g(z_k), G = E_g(z_k+1): the directional albedo of a GGX glass,
+                      reflection and refraction (Cycles' ``ggx_glass_E``), on the s blocks'
+                      axes; B, A = R, G of the next row up
 
 Grid nodes sit on the edges and the node samples texel centres with
 ``u = (x (W - 1) + 0.5) / W``, so NoV = 1 and roughness 0 and 1 are reached exactly.
@@ -25,7 +30,8 @@ import numpy as np
 from . import integrals
 from . import exr
 
-FORMAT_VERSION = 3  # 2: blocks 1 + k carry the next row's s in B, A; 3: block Z, the F82 moment
+FORMAT_VERSION = 4  # 2: blocks 1 + k carry the next row's s in B, A; 3: block Z, the F82 moment;
+# 4: the glass's E_g (blocks Z + 1 + k) and Eavg_g (block Z)
 NOV_MIN = 1e-3  # N.V floor: grazing 89.94 deg; back faces and silhouettes clamp here
 RESOLUTION = 64
 Z_SLICES = 16
@@ -123,6 +129,18 @@ class Table:
         """C at (NoV, roughness): the F82-tint term's moment, block Z."""
         return self._sample(self.z_slices, x_of_nov(NoV), y_of_roughness(roughness))[..., 0]
 
+    def glass_albedo(self, NoV, roughness, ior):
+        """E_g at (NoV, roughness, ior): the GGX glass's reflection and refraction, blocks Z + 1 + k."""
+        zk = z_of_ior(ior) * (self.z_slices - 1)
+        k = np.minimum(np.floor(zk), self.z_slices - 2)
+        c = self._sample(self.z_slices + 1 + k.astype(int), x_of_nov(NoV), y_of_roughness(roughness))
+        t = zk - k
+        return c[..., 0] * (1 - t) + c[..., 1] * t
+
+    def glass_average(self, roughness, ior):
+        """Eavg_g at (roughness, ior): block Z's B channel, z along the columns."""
+        return self._sample(self.z_slices, z_of_ior(ior), y_of_roughness(roughness))[..., 2]
+
     def dielectric_albedo(self, NoV, roughness, ior):
         """D = integral f F_dielectric(ior) N.L, as E (F0 + (1 - F0) s)."""
         F0 = f0_of_ior(ior)
@@ -143,6 +161,7 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     F0 = z ** 4
     A = np.empty(NoV.size); B = np.empty(NoV.size); Ee = np.empty(NoV.size); C = np.empty(NoV.size)
     s = np.empty((z_slices, NoV.size))
+    Eg = np.empty((z_slices, NoV.size))
     step = max(1, chunk // samples)
     for lo in range(0, NoV.size, step):
         part = slice(lo, lo + step)
@@ -152,13 +171,17 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
         C[part] = integrals.f82_moment(lobe)
         E = A[part] + B[part]
         for k in range(z_slices):
-            D = integrals.dielectric_albedo(lobe, eta[k])
+            D, T = integrals.glass_albedo(lobe, eta[k])  # D: the dielectric reflection alone
             ratio = np.divide(D, E, out=np.zeros_like(E), where=E > 0.0)
             s[k, part] = np.clip((ratio - F0[k]) / (1.0 - F0[k]), 0.0, 1.0)
+            Eg[k, part] = np.clip(D + T, 0.0, 1.0)
     s[-1] = 1.0  # eta -> infinity: F = 1 everywhere
     Eavg = integrals.average_albedo(x ** 2, samples)
+    # Eavg_g at the z slices, linear between them along block Z's columns
+    Eavg_slices = integrals.glass_average_albedo(x ** 2, eta, samples)
+    Eavg_g = np.stack([np.interp(x, np.linspace(0.0, 1.0, z_slices), row) for row in Eavg_slices])
     shape = (resolution, resolution)
-    rgba = np.zeros(((z_slices + 1) * resolution, resolution, 4), dtype=np.float32)
+    rgba = np.zeros((2 * z_slices * resolution, resolution, 4), dtype=np.float32)
     rgba[:resolution, :, 0] = A.reshape(shape)
     rgba[:resolution, :, 1] = B.reshape(shape)
     rgba[:resolution, :, 2] = Ee.reshape(shape)
@@ -167,15 +190,21 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
         rows = slice((1 + k) * resolution, (2 + k) * resolution)
         rgba[rows, :, 0] = s[k].reshape(shape)
         rgba[rows, :, 1] = s[k + 1].reshape(shape)
-    f82 = rgba[z_slices * resolution:]
+    for k in range(z_slices - 1):
+        rows = slice((z_slices + 1 + k) * resolution, (z_slices + 2 + k) * resolution)
+        rgba[rows, :, 0] = Eg[k].reshape(shape)
+        rgba[rows, :, 1] = Eg[k + 1].reshape(shape)
+    f82 = rgba[z_slices * resolution:(z_slices + 1) * resolution]
     f82[:, :, 0] = C.reshape(shape)
-    f82[:-1, :, 1] = f82[1:, :, 0]
-    f82[-1, :, 1] = f82[-1, :, 0]
+    f82[:, :, 2] = np.clip(Eavg_g, 0.0, 1.0)
+    f82[:-1, :, 1::2] = f82[1:, :, 0::2]
+    f82[-1, :, 1::2] = f82[-1, :, 0::2]
     pair_rows(rgba, resolution, z_slices)
     metadata = {
         "cpbr_format": FORMAT_VERSION,
         "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
-                       "blockZ=C at rows j and j+1",
+                       "blockZ=C at rows j and j+1, Eavg_g(z = column) at rows j and j+1; "
+                       "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1",
         "cpbr_axes": f"u=sqrt(NoV) from sqrt({NOV_MIN}) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": resolution,
@@ -190,8 +219,10 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
 
 
 def pair_rows(rgba, resolution, z_slices):
-    """Fill B, A of every block 1 + k with R, G of the row above, the block's top row with its own."""
-    for start in range(resolution, z_slices * resolution, resolution):
+    """Fill B, A of every block 1 + k and Z + 1 + k with R, G of the row above, the block's top
+    row with its own."""
+    for start in [*range(resolution, z_slices * resolution, resolution),
+                  *range((z_slices + 1) * resolution, 2 * z_slices * resolution, resolution)]:
         block = rgba[start:start + resolution]
         block[:-1, :, 2:4] = block[1:, :, 0:2]
         block[-1, :, 2:4] = block[-1, :, 0:2]
@@ -232,7 +263,7 @@ def validate(rgba, metadata, path):
         rows, z_slices = int(metadata["cpbr_resolution"]), int(metadata["cpbr_z_slices"])
     except (KeyError, ValueError):
         raise LUTError(path, "resolution metadata missing or not a number") from None
-    expected = (rows * (z_slices + 1), rows, 4)
+    expected = (rows * 2 * z_slices, rows, 4)
     if rgba.dtype != np.float32:
         raise LUTError(path, f"pixels are {rgba.dtype}, expected float32")
     if rgba.shape != expected:

@@ -8,10 +8,11 @@ from ..luts import thin_film
 
 VERSION = bpy.app.version
 
-# EEVEE 4.2 renders closures that come from separate nodes (a glass Principled beside a glossy
-# and a diffuse closure) otherwise than the same closures inside one Principled BSDF: a white
-# half-glass, half-metal sphere read 0.517 in a 0.5 grey furnace; 4.5 and later render them alike.
-EEVEE_ADDS_CLOSURES_OF_NODES = VERSION >= (4, 5, 0)
+# EEVEE draws a refraction closure of colour t (it squares it, for a solid's two interfaces) beside
+# a diffuse closure of colour d, in a white furnace: from 4.5 on as t t (a_t + a_d) / a_t, a the
+# mean of a colour (the two share a closure slot, drawn by mean weight); on 4.2 as 2 t t, d black
+# or not (drawn half and half). Measured: t 0.5 beside d 0.2 reads 0.55 on 4.5 to 5.3, 0.70 on 4.2.
+EEVEE_SHARES_REFRACTION_BY_WEIGHT = VERSION >= (4, 5, 0)
 
 # The sensitivity curves Cycles' thin film integrates against: Belcour & Barla's XYZ fit before
 # 5.0, tabulated Rec.709 curves from 5.0 (mirror renders: within 2e-6 of the first on 4.2 and

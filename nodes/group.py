@@ -24,12 +24,13 @@ import functools
 from .. import luts
 from . import compat, lobes
 from .layout import TreeBuilder
-from .lobes import coat, emission, sheen, specular, transmission
+from .lobes import coat, emission, ggx, sheen, specular, transmission
 
 GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
-# 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes; 5: thin film
-GROUP_VERSION = 5
+# 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes; 5: thin film;
+# 6: the glass compensated (table format 4)
+GROUP_VERSION = 6
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)
@@ -155,6 +156,20 @@ class Inputs:
     def __init__(self, b, frame, inputs, image, table, variant, carried):
         self.b, self.frame, self.inputs = b, frame, inputs
         self.image, self.table, self.variant, self.lobes = image, table, variant, carried
+
+    @functools.cached_property
+    def lobe(self):
+        """The base GGX lobe's table values at (N.V, roughness), shared by the layers that
+        read them (metal, dielectric, glass)."""
+        with self.b.new_frame("Base layer: table lookups"):
+            return ggx.lookup(self.b, self.image, self.table, self.NoV, self.roughness)
+
+    @functools.cached_property
+    def dielectric_lobe(self):
+        """``lobe`` with the dielectric Fresnel of the IOR (dielectric and glass)."""
+        lobe = self.lobe
+        with self.b.new_frame("Base layer: dielectric Fresnel lookups"):
+            return ggx.dielectric_fresnel(self.b, self.image, self.table, lobe, self.ior, self.specular_level)
 
     @_sanitized
     def geometry(self, b, inp):

@@ -36,6 +36,17 @@ class TreeBuilder:
         finally:
             self._frame = current
 
+    @contextmanager
+    def new_frame(self, label):
+        """Nodes created inside the ``with`` go into a new frame ``label``; then the current
+        frame again."""
+        current = self._frame
+        self.frame(label)
+        try:
+            yield
+        finally:
+            self._frame = current
+
     def node(self, bl_idname, label="", inputs=(), **props):
         node = self.nodes.new(bl_idname)
         if label:

@@ -10,7 +10,7 @@ Every variant keeps the whole interface, so a node switches variant by ``node.no
 import json
 from dataclasses import dataclass
 
-from .. import animation, compat
+from .. import animation
 
 # the subsurface lobe of each Principled subsurface method (the group's Cycles Principled and
 # EEVEE's subsurface closure use the method, so it is part of the variant)
@@ -92,14 +92,6 @@ def subsurface_lobe(lobes):
     return next((lobe for lobe in SUBSURFACE.values() if lobe in lobes), None)
 
 
-def glass_holds_the_base(lobes):
-    """Whether EEVEE's glass Principled also draws the metal and dielectric beside it,
-    uncompensated, as EEVEE's built-in does: on 4.2, which renders them otherwise as separate
-    closures (``compat.EEVEE_ADDS_CLOSURES_OF_NODES``)."""
-    return "transmission" in lobes and not compat.EEVEE_ADDS_CLOSURES_OF_NODES and \
-        bool({"metal", "dielectric"} & lobes)
-
-
 def describe(lobes):
     """``lobes`` in the order of LOBES, comma-separated: "metal, coat"."""
     return ", ".join(lobe for lobe in LOBES if lobe in lobes)
@@ -112,23 +104,32 @@ def parse(text):
 @dataclass
 class Layer:
     """What one lobe's builder hands the group: its closures, already weighted by what
-    reaches the lobe, what it lets through to the lobes beneath (None: all of it), and a
-    colour it adds to the diffuse closure beneath (EEVEE's sheen) or None."""
+    reaches the lobe, what it lets through to the lobes beneath (None: all of it), a colour
+    it adds to the diffuse closure beneath (EEVEE's sheen), an albedo it adds to the base
+    layer's glossy closure and the albedo of a refraction the base layer draws beside its
+    diffuse (the glass's, which shares the base lobe), or None."""
     shaders: list
     through: object = None
     diffuse: object = None
+    glossy: object = None
+    refraction: object = None
 
 
 @dataclass
 class Above:
-    """What the layers above leave a lobe: the colour weight reaching it (None: all of it)
-    and the colour they add to the diffuse closure (None: none)."""
+    """What the layers above leave a lobe: the colour weight reaching it (None: all of it),
+    the colour they add to the diffuse closure and the albedos they add to the base glossy
+    closure and refraction (None: none)."""
     reaching: object = None
     diffuse: object = None
+    glossy: object = None
+    refraction: object = None
 
     def beneath(self, layer):
+        def kept(name):
+            return getattr(self, name) if getattr(layer, name) is None else getattr(layer, name)
         return Above(self.reaching if layer.through is None else layer.through,
-                     self.diffuse if layer.diffuse is None else layer.diffuse)
+                     kept("diffuse"), kept("glossy"), kept("refraction"))
 
 
 def weighted(b, color, reaching, label):

@@ -7,8 +7,8 @@ from ...luts.shading import E_MIN, F0_MAX
 
 class Lobe:
     """Table values of one GGX lobe: A, B, E = A + B, E_eevee, Eavg, k = 1/E - 1, and the
-    texel cell they were read from; with ``dielectric_fresnel`` also the dielectric F0, the
-    table's s for it and sqrt F0."""
+    texel cell they were read from; with ``dielectric_fresnel`` also the dielectric F0, its
+    z = F0^(1/4) and slice (k, t between k and k + 1), the table's s for it and sqrt F0."""
 
 
 def lookup(b, image, table, NoV, roughness):
@@ -38,24 +38,58 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
     F0 = ((ior - 1) / (ior + 1))^2 * 2 level (Cycles' Specular IOR Level); z = F0^(1/4)
     indexes the slices. A texel of block 1 + k holds s at slices k and k + 1 for its row and
     the next (R, G and B, A), so columns i and i + 1 give all eight corners of the cell."""
-    R, H, Z = table.rows, table.height, table.z_slices
+    Z = table.z_slices
     q = b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0), label="(n-1)/(n+1)")
     F0 = b.math("MULTIPLY", b.math("MULTIPLY", q, q), b.math("MULTIPLY", specular_level, 2.0),
                 label="F0 (dielectric)")
     lobe.F0 = b.math("MINIMUM", F0, F0_MAX, label="F0 <= 0.99")
-    zk = b.math("MULTIPLY", b.math("POWER", lobe.F0, 0.25, label="z"), Z - 1, label="slice")
-    k = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
-    t = b.math("SUBTRACT", zk, k, label="between k and k+1")
-    # row j of block 1 + k: (1 + k) R + j, sampled at its centre
-    v = b.math("MULTIPLY_ADD", b.math("MULTIPLY_ADD", k, R, lobe.j), 1.0 / H, (R + 0.5) / H,
-               label="v (block 1 + k)")
-    along_x, alpha = _row_pair(b, image, lobe, v, "block 1 + k: s(k), s(k+1) at rows j, j+1")
-    rows = b.node("ShaderNodeSeparateColor", "s(k) j, s(k+1) j, s(k) j+1", [along_x]).outputs
-    s_k = b.mix("FLOAT", lobe.ty, rows[0], rows[2], label="s(k)")
-    s_k1 = b.mix("FLOAT", lobe.ty, rows[1], alpha, label="s(k+1)")
-    lobe.s = b.mix("FLOAT", t, s_k, s_k1, label="s")
+    lobe.z = b.math("POWER", lobe.F0, 0.25, label="z")
+    zk = b.math("MULTIPLY", lobe.z, Z - 1, label="slice")
+    lobe.slice = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
+    lobe.slice_t = b.math("SUBTRACT", zk, lobe.slice, label="between k and k+1")
+    lobe.s = _sliced(b, image, table, lobe, 1, "s")
     lobe.z2 = b.math("SQRT", lobe.F0, label="sqrt F0")
     return lobe
+
+
+def glass_albedo(b, image, table, lobe):
+    """E_g, the GGX glass's albedo (reflection and refraction) at ``lobe``'s (N.V, roughness)
+    and dielectric F0: two texel fetches from block Z + 1 + k (``dielectric_fresnel`` first)."""
+    return _sliced(b, image, table, lobe, table.z_slices + 1, "E_g")
+
+
+def glass_average(b, image, table, lobe):
+    """Eavg_g, the glass's average albedo at ``lobe``'s roughness and z: two texel fetches
+    from block Z, whose B and A hold it for a row and the next, z along the columns."""
+    W, R, H, Z = table.width, table.rows, table.height, table.z_slices
+    column = b.math("MULTIPLY", lobe.z, W - 1, label="column of z")
+    i = b.math("MINIMUM", b.math("FLOOR", column), W - 2, label="i (z)")
+    tz = b.math("SUBTRACT", column, i, label="tz")
+    v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (Z * R + 0.5) / H, label="v (block Z)")
+    texels = [b.node("ShaderNodeTexImage", f"block Z: Eavg_g at rows j, j+1 (z column {di})",
+                     [b.node("ShaderNodeCombineXYZ", f"texel (z {di}, j)",
+                             [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + di) / W, label=f"u (z {di})"),
+                              v, 0.0]).outputs[0]],
+                     image=image, interpolation="Closest", extension="EXTEND") for di in (0, 1)]
+    color = b.mix("RGBA", tz, texels[0].outputs["Color"], texels[1].outputs["Color"], label="Eavg_g, row j")
+    alpha = b.mix("FLOAT", tz, texels[0].outputs["Alpha"], texels[1].outputs["Alpha"], label="Eavg_g, row j+1")
+    row_j = b.node("ShaderNodeSeparateColor", "C j, C j+1, Eavg_g j", [color]).outputs[2]
+    return b.mix("FLOAT", lobe.ty, row_j, alpha, label="Eavg_g")
+
+
+def _sliced(b, image, table, lobe, first_block, name):
+    """A quantity tabulated on z slices, linear between slices k and k + 1 and bilinear in
+    (N.V, roughness): a texel of block ``first_block`` + k holds it at slices k and k + 1 for
+    its row and the next (R, G and B, A), so columns i and i + 1 give all eight corners."""
+    R, H = table.rows, table.height
+    # row j of block first + k: (first + k) R + j, sampled at its centre
+    v = b.math("MULTIPLY_ADD", b.math("MULTIPLY_ADD", lobe.slice, R, lobe.j), 1.0 / H,
+               (first_block * R + 0.5) / H, label=f"v (block {first_block} + k)")
+    along_x, alpha = _row_pair(b, image, lobe, v, f"block {first_block} + k: {name}(k), {name}(k+1) at rows j, j+1")
+    rows = b.node("ShaderNodeSeparateColor", f"{name}(k) j, {name}(k+1) j, {name}(k) j+1", [along_x]).outputs
+    at_k = b.mix("FLOAT", lobe.ty, rows[0], rows[2], label=f"{name}(k)")
+    at_k1 = b.mix("FLOAT", lobe.ty, rows[1], alpha, label=f"{name}(k+1)")
+    return b.mix("FLOAT", lobe.slice_t, at_k, at_k1, label=name)
 
 
 def f82_moment(b, image, table, lobe):
@@ -128,24 +162,48 @@ def compensation(b, F_single, Favg, lobe, amount, variant):
     return b.vmath("MULTIPLY_ADD", Fms, ck, (1.0, 1.0, 1.0), label="compensation factor")
 
 
-def dielectric_albedo(b, tint, lobe, amount, variant):
-    """Real dielectric Fresnel, tinted at normal incidence as Cycles' Principled does:
-    F = mix(F0 tint, 1, s), so the albedo is E (F0 tint (1 - s) + s).
-    Favg from Kulla & Conty's fit (eta - 1) / (4.08567 + 1.00071 eta), as Cycles."""
+def dielectric_single(b, tint, lobe):
+    """(F0 tint, the single-scattering albedo E (F0 tint (1 - s) + s))."""
     F0_tint = b.scale(tint, lobe.F0, label="F0 tint")
     one_minus_s = b.math("SUBTRACT", 1.0, lobe.s, label="1 - s")
     single = b.scale(b.vmath("MULTIPLY_ADD", F0_tint, one_minus_s, lobe.s, label="F0 tint (1 - s) + s"),
                      lobe.E, label="dielectric albedo 1x")
-    eta = b.math("DIVIDE", b.math("ADD", 1.0, lobe.z2), b.math("SUBTRACT", 1.0, lobe.z2),
-                 label="eta")
+    return F0_tint, single
+
+
+def dielectric_albedo(b, tint, lobe, amount, variant):
+    """Real dielectric Fresnel, tinted at normal incidence as Cycles' Principled does:
+    F = mix(F0 tint, 1, s), so the albedo is E (F0 tint (1 - s) + s)."""
+    F0_tint, single = dielectric_single(b, tint, lobe)
+    factor = compensation(b, F0_tint, dielectric_average(b, lobe, F0_tint), lobe, amount, variant)
+    return b.vmath("MULTIPLY", single, factor, label="dielectric albedo")
+
+
+def dielectric_eta(b, lobe):
+    """The IOR of ``lobe``'s F0, (1 + sqrt F0) / (1 - sqrt F0) (Cycles' ``ior_from_F0``)."""
+    return b.math("DIVIDE", b.math("ADD", 1.0, lobe.z2), b.math("SUBTRACT", 1.0, lobe.z2), label="eta")
+
+
+def dielectric_average(b, lobe, F0_tint):
+    """Favg of the tinted dielectric Fresnel: mix(F0 tint, 1, s) at the s of the untinted
+    Favg, Kulla & Conty's fit (eta - 1) / (4.08567 + 1.00071 eta), as Cycles."""
+    eta = dielectric_eta(b, lobe)
     Fss = b.math("DIVIDE", b.math("SUBTRACT", eta, 1.0),
                  b.math("MULTIPLY_ADD", eta, 1.00071, 4.08567), label="Favg (fit)")
     s_avg = b.math("DIVIDE", b.math("SUBTRACT", Fss, lobe.F0),
                    b.math("SUBTRACT", 1.0, lobe.F0), label="s of Favg", clamp=True)
-    Favg = b.vmath("MULTIPLY_ADD", F0_tint, b.math("SUBTRACT", 1.0, s_avg), s_avg,
+    return b.vmath("MULTIPLY_ADD", F0_tint, b.math("SUBTRACT", 1.0, s_avg), s_avg,
                    label="Favg (dielectric)")
-    factor = compensation(b, F0_tint, Favg, lobe, amount, variant)
-    return b.vmath("MULTIPLY", single, factor, label="dielectric albedo")
+
+
+def sqrt_color(b, color, label):
+    """Per channel (Vector Math has no Power before 4.3)."""
+    rgb = b.node("ShaderNodeSeparateXYZ", "", [color]).outputs
+    return b.node("ShaderNodeCombineXYZ", label, [b.math("SQRT", rgb[i]) for i in range(3)]).outputs[0]
+
+
+def mean_channel(b, color, label):
+    return b.vmath("DOT_PRODUCT", color, (1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0), label=f"mean {label}")
 
 
 def max_channel(b, color, label):

@@ -1,51 +1,78 @@
-"""The base layer: metal and dielectric specular in one GGX closure (EEVEE applies its albedo
-once), the diffuse (and subsurface) beneath the dielectric's specular, receiving what it does
-not reflect; the sheen's colour joins that diffuse closure, as in EEVEE's Principled."""
+"""The base layer: metal and dielectric specular and the glass's reflection in one GGX closure
+(EEVEE applies its albedo once), the diffuse (and subsurface) beneath the dielectric's
+specular, receiving what it does not reflect; the sheen's colour joins that diffuse closure,
+as in EEVEE's Principled; the glass's refraction beside them."""
 
 from ...luts.shading import F82_SCALE, F82_SCHLICK
-from . import Layer, anisotropy, ggx, glass_holds_the_base, subsurface, thin_film, weighted
+from .. import compat
+from . import Layer, anisotropy, ggx, subsurface, subsurface_lobe, thin_film, transmission, weighted
 
 
 def layer(b, s, above):
     metal, dielectric = "metal" in s.lobes, "dielectric" in s.lobes
-    if glass_holds_the_base(s.lobes):  # EEVEE 4.2: the glass Principled draws them (transmission.py)
-        metal = dielectric = False
     reaching, shaders = above.reaching, []
     if metal or dielectric:
         lobe, specular, dielectric_albedo = _albedo(b, s, metal, dielectric)
         if "anisotropic" in s.lobes:
             specular = b.scale(specular, anisotropy.factor(b, s), label="specular, stretched")
-        shaders.append(_glossy(b, s, lobe, specular, reaching, metal, dielectric))
-    diffuse_color = above.diffuse
+        shaders.append(_glossy(b, s, lobe, weighted(b, specular, reaching, "specular reaching"),
+                               above.glossy, metal, dielectric))
+    elif above.glossy is not None:  # a pure glass: its reflection alone
+        shaders.append(_glossy(b, s, s.lobe, None, above.glossy, False, False))
+    diffuse_color, beneath = above.diffuse, above.diffuse  # beneath: every diffuse colour
     if dielectric:
         kept = b.math("SUBTRACT", 1.0, ggx.max_channel(b, dielectric_albedo, "dielectric albedo"),
                       clamp=True, label="1 - specular")
         share = _dielectric_share(b, s)
         if share is not None:
             kept = b.math("MULTIPLY", kept, share, label="dielectric share, kept")
-        beneath = subsurface.diffuse_and_subsurface(b, s, kept, reaching)
-        if beneath is not None:
-            shaders.append(beneath)  # the sheen's colour, if any, stays a diffuse closure of its own
+        albedo = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
+        beneath = albedo if above.diffuse is None else b.vmath("ADD", albedo, above.diffuse, label="+ sheen")
+        if subsurface_lobe(s.lobes) is not None:
+            # the sheen's colour, if any, stays a diffuse closure of its own
+            shaders.append(subsurface.diffuse_and_subsurface(b, s, albedo))
         else:
-            diffuse_color = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
-            if above.diffuse is not None:
-                diffuse_color = b.vmath("ADD", diffuse_color, above.diffuse, label="+ sheen")
+            diffuse_color = beneath
     if diffuse_color is not None:
         b.frame("Base layer: diffuse closure")
         shaders.append(b.node("ShaderNodeBsdfDiffuse", "Diffuse", {"Color": diffuse_color, "Normal": s.N}).outputs[0])
+    if above.refraction is not None:
+        shaders.append(_refraction(b, s, above.refraction, beneath))
     return Layer(shaders)
+
+
+def _refraction(b, s, albedo, beside):
+    """The Refraction closure EEVEE renders at ``albedo`` beside a diffuse closure of colour
+    ``beside`` (None: no diffuse closure). EEVEE squares a refraction's colour t, and beside a
+    diffuse d draws t t (a_t + a_d) / a_t, a the mean of a colour, or on 4.2 2 t t
+    (``compat.EEVEE_SHARES_REFRACTION_BY_WEIGHT``; EEVEE's Principled feeds it sqrt(base colour)
+    for the square). So t = sqrt(albedo) / q: q = 1 alone; (beta + sqrt(beta^2 + 4)) / 2,
+    beta = a_d / mean(sqrt albedo), beside a diffuse; sqrt 2 beside one on 4.2."""
+    b.frame("Base layer: the glass's refraction (colour = what EEVEE renders at its albedo)")
+    color = ggx.sqrt_color(b, albedo, "sqrt refraction")
+    if beside is not None and not compat.EEVEE_SHARES_REFRACTION_BY_WEIGHT:
+        color = b.scale(color, 0.5 ** 0.5, label="sqrt refraction / sqrt 2")
+    elif beside is not None:
+        beta = b.math("DIVIDE", ggx.mean_channel(b, beside, "diffuse"),
+                      b.math("MAXIMUM", ggx.mean_channel(b, color, "sqrt refraction"), 1e-6), label="beta")
+        q = b.math("MULTIPLY", b.math("ADD", beta, b.math("SQRT", b.math("MULTIPLY_ADD", beta, beta, 4.0))), 0.5,
+                   label="q")
+        color = b.scale(color, b.math("DIVIDE", 1.0, q, label="1 / q"), label="sqrt refraction / q")
+    refraction = b.node("ShaderNodeBsdfRefraction", "Refraction (glass)",
+                        {"Color": color, "Roughness": s.roughness, "IOR": transmission.closure_ior(b, s, s.dielectric_lobe),
+                         "Normal": s.N}, distribution="GGX")
+    return refraction.outputs[0]
 
 
 def _albedo(b, s, metal, dielectric):
     """(the table values, the specular albedo of metal and dielectric together, the
     dielectric's own or None)."""
-    b.frame("Base layer: table lookups")
-    lobe = ggx.lookup(b, s.image, s.table, s.NoV, s.roughness)
-    if dielectric:
-        ggx.dielectric_fresnel(b, s.image, s.table, lobe, s.ior, s.specular_level)
+    lobe = s.dielectric_lobe if dielectric else s.lobe
     b.frame("Base layer: compensated metal and dielectric albedo")
     metal_albedo = _metal_albedo(b, s, lobe) if metal else None
     if not dielectric:
+        if "transmission" in s.lobes:  # a metal beside a glass (Transmission Weight 1): its share
+            metal_albedo = b.scale(metal_albedo, s.metallic, label="metallic x metal")
         return lobe, metal_albedo, None
     dielectric_albedo = ggx.dielectric_albedo(b, s.specular_tint, lobe, s.compensation, s.variant)
     if "thin film" in s.lobes:
@@ -59,11 +86,16 @@ def _albedo(b, s, metal, dielectric):
     return lobe, dielectric_part, dielectric_albedo
 
 
-def _glossy(b, s, lobe, specular, reaching, metal, dielectric):
+def _glossy(b, s, lobe, specular, glass, metal, dielectric):
+    """The one GGX closure of the base layer's ``specular`` and the ``glass``'s reflection
+    (albedos already weighted by what reaches them; either may be None)."""
     b.frame("Base layer: EEVEE closures (colour = target albedo / what EEVEE applies)")
-    glossy_color = weighted(b, b.vmath("DIVIDE", specular, lobe.E_eevee_floored, label="/ E_eevee"),
-                            reaching, "glossy colour")
-    carried = " + ".join(name for name, used in (("metal", metal), ("dielectric", dielectric)) if used)
+    target = glass if specular is None else specular
+    if specular is not None and glass is not None:
+        target = b.vmath("ADD", specular, glass, label="+ glass reflection")
+    glossy_color = b.vmath("DIVIDE", target, lobe.E_eevee_floored, label="glossy colour (/ E_eevee)")
+    carried = " + ".join(name for name, used in (("metal", metal), ("dielectric", dielectric),
+                                                 ("glass", glass is not None)) if used)
     return b.node("ShaderNodeBsdfGlossy", f"Specular ({carried})",
                   {"Color": glossy_color, "Roughness": s.roughness, "Normal": s.N}, distribution="GGX").outputs[0]
 

@@ -1,34 +1,63 @@
-"""Transmission (glass) beside the dielectric, as EEVEE's Principled renders it: a Principled
-BSDF holding only its glass branch (EEVEE's own reflection and refraction tables), weighted by
-(1 - metallic) x transmission x what reaches it; the dielectric and diffuse keep the rest
-(``specular.py``). EEVEE cannot take a coloured weight on a closure from nodes, so a tinted
-coat's colour reaches the refraction through the glass's tint (sqrt(base colour) in EEVEE:
-base colour x tint^2) and its reflection takes the tint's largest channel. On EEVEE 4.2, which
-renders a glass Principled beside separate glossy and diffuse closures otherwise, the glass
-Principled draws the metal and dielectric beside it too, uncompensated, as the built-in does."""
+"""Transmission (glass) beside the dielectric: Cycles' Multiscatter GGX glass, compensated with
+the glass's own tables (``luts/shading.glass``). With c = sqrt(base colour) the refraction's tint
+and k = 1 + Fms (1/E_g - 1), Fms = Favg Eavg_g / (1 - Favg (1 - Eavg_g)) (Cycles'
+``microfacet_ggx_preserve_energy``), Favg = c (the dielectric's Favg where c is black):
 
-from . import Layer, ggx, glass_holds_the_base
+    reflection  = E (F0 tint (1 - s) + s) k                      (the dielectric's Fresnel)
+    refraction  = (E_g - E (F0 (1 - s) + s)) (1 - F0 tint) / (1 - F0) c k
+
+at its surface. EEVEE's refraction closure stands for the whole solid, entering and leaving (it
+squares the closure's colour for that, and its Principled feeds it sqrt(base colour)), so the node
+tints the refraction c at both interfaces, c^2 = base colour; what the second interface reflects
+stays inside until it leaves, so it adds no Fresnel loss (a white glass in a furnace reads 1).
+
+each weighted by (1 - metallic) x transmission x what reaches it. The reflection joins the base
+layer's glossy closure (one GGX closure, as EEVEE's Principled builds it); the base layer draws
+the refraction beside its diffuse, since EEVEE renders a refraction closure's colour by what lies
+beside it (``specular.py``). The dielectric and diffuse keep the rest."""
+
+from types import SimpleNamespace
+
+from . import Layer, ggx
 
 
 def layer(b, s, above):
     if "transmission" not in s.lobes:
         return None
-    b.frame("Transmission: EEVEE's own glass, its share")
-    whole_base = glass_holds_the_base(s.lobes)
-    share = 1.0 if whole_base else s.transmission
-    if "metal" in s.lobes and not whole_base:
+    lobe = s.dielectric_lobe
+    b.frame("Transmission: compensated glass")
+    E_g = ggx.glass_albedo(b, s.image, s.table, lobe)
+    glass = SimpleNamespace(k=b.math("SUBTRACT", b.math("DIVIDE", 1.0, b.math("MAXIMUM", E_g, ggx.E_MIN),
+                                                         label="1/E_g"), 1.0, label="1/E_g - 1"),
+                            Eavg=ggx.glass_average(b, s.image, s.table, lobe))
+    tint = ggx.sqrt_color(b, s.clamped_base_color, "c = sqrt(base colour)")
+    F0_tint, reflected = ggx.dielectric_single(b, s.specular_tint, lobe)
+    # Favg = c, the dielectric's where c is black (Cycles' generalized Schlick set-up)
+    black = b.math("LESS_THAN", ggx.max_channel(b, tint, "c"), 1e-8, label="c black")
+    Favg = b.mix("VECTOR", black, tint, ggx.dielectric_average(b, lobe, F0_tint), label="Favg (glass)")
+    k = ggx.compensation(b, tint, Favg, glass, s.compensation, s.variant)
+    untinted = b.math("MULTIPLY", lobe.E, b.math("MULTIPLY_ADD", lobe.F0, b.math("SUBTRACT", 1.0, lobe.s), lobe.s),
+                      label="reflection, untinted")
+    refracted = b.math("SUBTRACT", E_g, untinted, clamp=True, label="T = E_g - reflection")
+    # a Specular Tint lowers F0, and what it does not reflect refracts: T (1 - F0 tint) / (1 - F0)
+    not_reflected = b.vmath("MAXIMUM", b.vmath("MULTIPLY_ADD", F0_tint, (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0)),
+                            (0.0, 0.0, 0.0), label="1 - F0 tint >= 0")
+    kept = b.vmath("DIVIDE", not_reflected, b.math("SUBTRACT", 1.0, lobe.F0), label="(1 - F0 tint) / (1 - F0)")
+    # EEVEE's refraction closure stands for the solid, both its interfaces: tinted c at each
+    refracted = b.vmath("MULTIPLY", b.scale(kept, refracted), s.clamped_base_color, label="refraction x c^2")
+    share = s.transmission
+    if "metal" in s.lobes:
         share = b.math("MULTIPLY", share, s.not_metallic, label="(1 - metallic) t")
-    base = s.base_color if whole_base else s.clamped_base_color
+    weight = b.scale(k, share, label="k x share")
     if above.reaching is not None:
-        largest = ggx.max_channel(b, above.reaching, "reaching")
-        share = b.math("MULTIPLY", share, largest, label="glass share")
-        hue = b.vmath("DIVIDE", above.reaching, largest, label="reaching / max")
-        base = b.vmath("MULTIPLY", base, b.vmath("MULTIPLY", hue, hue), label="base x hue^2")
-    inputs = {"Base Color": base, "Roughness": s.roughness, "IOR": s.ior, "Specular Tint": s.specular_tint,
-              "Normal": s.N, "Transmission Weight": 1.0}
-    if whole_base:
-        inputs.update({"Transmission Weight": s.transmission, "Metallic": s.metallic,
-                       "Specular IOR Level": s.specular_level})
-    glass = b.node("ShaderNodeBsdfPrincipled", "Glass (EEVEE's Principled)", inputs, distribution="MULTI_GGX")
-    weighted_glass = b.node("ShaderNodeMixShader", "Glass share", [share, None, glass.outputs[0]])
-    return Layer([weighted_glass.outputs[0]])
+        weight = b.vmath("MULTIPLY", weight, above.reaching, label="k x share x reaching")
+    return Layer([], glossy=b.vmath("MULTIPLY", reflected, weight, label="glass reflection"),
+                 refraction=b.vmath("MULTIPLY", refracted, weight, label="glass refraction"))
+
+
+def closure_ior(b, s, lobe):
+    """The IOR Cycles refracts with: from F0, so Specular IOR Level moves it as it moves the
+    Fresnel; below 1 where the IOR input is (Cycles' ``ior_from_F0``, then 1/eta)."""
+    eta = ggx.dielectric_eta(b, lobe)
+    inside = b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1")
+    return b.mix("FLOAT", inside, eta, b.math("DIVIDE", 1.0, eta, label="1 / eta"), label="refraction IOR")

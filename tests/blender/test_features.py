@@ -15,13 +15,21 @@ from test_render import BAND_NOV
 # features EEVEE does not render at all (its built-in ignores them too) and the node does not
 # compensate: its EEVEE output must be what it is without them
 IGNORED_BY_EEVEE = {"Rough diffuse": {"Diffuse Roughness": 0.0}}
-# a lobe alone (black base, no specular): the sheen reads Cycles' albedo, the subsurface closure
-# is the built-in's; a pure glass the node hands to EEVEE's own Principled
-ALONE = {
+# rows checked on their own beside the coverage scene's: a lobe alone (black base, no specular):
+# the sheen reads Cycles' albedo, the subsurface closure is the built-in's
+EXTRA = {
     "Sheen alone": ({"Base Color": (0.0, 0.0, 0.0, 1.0), "Specular IOR Level": 0.0, "Sheen Weight": 1.0,
                      "Sheen Roughness": 0.6}, {}),
     "Subsurface alone": ({"Base Color": (0.9, 0.5, 0.3, 1.0), "Specular IOR Level": 0.0,
                           "Subsurface Weight": 1.0, "Subsurface Scale": 0.05}, {}),
+}
+# glasses beside the coverage scene's, in a scene of their own (rows added to the coverage grid
+# move its spheres and EEVEE's noise with them): the glass's tint (c = sqrt(base colour) at each
+# interface, Favg = c), and its refraction beside a diffuse, which EEVEE draws by what lies
+# beside it (nodes/compat.py)
+GLASSES = {
+    "Tinted glass": ({"Base Color": (0.8, 0.3, 0.1, 1.0), "Transmission Weight": 1.0}, {}),
+    "Glass beside diffuse": ({"Base Color": (1.0, 1.0, 1.0, 1.0), "Transmission Weight": 0.5}, {}),
 }
 
 
@@ -33,7 +41,7 @@ def coverage(addon):
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     convert = importlib.import_module(ADDON + ".nodes.convert")
-    features = dict(coverage_scene.available(), **ALONE)
+    features = dict(coverage_scene.available(), **EXTRA)
     scene, grid = coverage_scene.build_scene(features, lambert=True)
     keys = [(name, "ANY") for name in features] + [("Lambert", "ANY")]
     materials = sorted({slot.material for obj in scene.objects for slot in obj.material_slots}, key=lambda m: m.name)
@@ -73,7 +81,7 @@ def errors(measurement, reference, rows, floor=True):
 
 def test_eevee_moves_towards_cycles_and_nowhere_further_than_half_a_percent(coverage):
     features, _, before, after, _, _ = coverage
-    names = [name for name in features if name not in ALONE]
+    names = [name for name in features if name not in EXTRA]
     rows = [list(features).index(name) for name in names]
     ours, builtin = errors(after, before, rows), errors(before, before, rows)
     raw_ours, raw_builtin = errors(after, before, rows, floor=False), errors(before, before, rows, floor=False)
@@ -100,15 +108,52 @@ def test_sheen_alone_lands_on_cycles_sheen(coverage):
     assert ours.max() <= 0.02 and builtin.max() >= 0.25
 
 
-def test_subsurface_alone_and_pure_glass_render_as_eevee_s_principled(coverage):
+def test_subsurface_alone_renders_as_eevee_s_principled(coverage):
     features, grid, before, after, _, _ = coverage
-    for name in ("Subsurface alone", "Glass"):
-        row = list(features).index(name)
-        for column in range(len(grid.roughness)):
-            ours = grid.cell(after.pixels["EEVEE"], row, column)
-            builtin = grid.cell(before.pixels["EEVEE"], row, column)
-            assert ours.max() > 0.05, name
-            assert np.abs(ours - builtin).max() <= 2e-3, (name, column, np.abs(ours - builtin).max())
+    row = list(features).index("Subsurface alone")
+    for column in range(len(grid.roughness)):
+        ours = grid.cell(after.pixels["EEVEE"], row, column)
+        builtin = grid.cell(before.pixels["EEVEE"], row, column)
+        assert ours.max() > 0.05
+        assert np.abs(ours - builtin).max() <= 2e-3, (column, np.abs(ours - builtin).max())
+
+
+def test_glass_lands_on_cycles_glass(coverage):
+    """A white glass is invisible in Cycles' furnace; EEVEE's built-in squares its refraction's
+    colour, the Fresnel's transmittance included, and reads 3.6% dark on average (4.9% at most),
+    more beside a diffuse. A tinted glass: the furnace's Cycles (spheres seen by the camera only)
+    refracts at one interface, EEVEE's refraction stands for the solid's two, so EEVEE should read
+    Cycles' surface with its refraction (luts/shading.glass) tinted c once more."""
+    coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    luts = importlib.import_module(ADDON + ".luts")
+    shading = importlib.import_module(ADDON + ".luts.shading")
+    scene, grid = coverage_scene.build_scene(GLASSES, lambert=True)
+    keys = [(name, "ANY") for name in GLASSES] + [("Lambert", "ANY")]
+    glasses = {obj.material_slots[0].material for obj in scene.objects
+               if obj.type == "MESH" and not obj.name.startswith("Lambert")}
+    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
+    convert.convert(sorted(glasses, key=lambda m: m.name))
+    after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
+    importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
+    tinted = list(GLASSES).index("Tinted glass")
+    base = np.array(GLASSES["Tinted glass"][0]["Base Color"][:3])
+    for band, NoV in BAND_NOV.items():  # Cycles' surface, its refraction tinted c once more
+        _, refraction = shading.glass(luts.load(), 1.5, NoV, np.array(grid.roughness), base)
+        before.means["CYCLES"][band][tinted] += refraction * (np.sqrt(base) - 1.0)
+    features, _, coverage_before, coverage_after, _, _ = coverage
+    found = {}
+    for name, (ours, builtin) in {
+            "Glass": [errors(m, coverage_before, [list(features).index("Glass")])
+                      for m in (coverage_after, coverage_before)],
+            **{name: [errors(m, before, [k]) for m in (after, before)] for k, name in enumerate(GLASSES)}}.items():
+        print(f"{name}, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
+              f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
+        found[name] = ours.max(), builtin.mean()
+    assert found["Glass"][0] <= 0.005 and found["Glass"][1] >= 0.03
+    assert found["Tinted glass"][0] <= 0.01 and found["Tinted glass"][1] >= 0.02
+    assert found["Glass beside diffuse"][0] <= 0.005 and found["Glass beside diffuse"][1] >= 0.015
 
 
 def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):

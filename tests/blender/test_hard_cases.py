@@ -26,6 +26,9 @@ CASES = [  # label, Principled inputs, in range (when roughness is in [0, 1])
     ("glass, IOR 1", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 1.0, "IOR": 1.0}, True),
     ("white, half glass, half metal", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 0.5,
                                        "Metallic": 0.5}, True),
+    ("white metal beside a glass", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 1.0, "Metallic": 0.5}, True),
+    ("black glass", {"Base Color": (0, 0, 0, 1), "Transmission Weight": 1.0}, True),
+    ("glass, IOR 0.75", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 1.0, "IOR": 0.75}, True),
     ("white metal, anisotropy 1", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0, "Anisotropic": 1.0,
                                    "Anisotropic Rotation": 0.3}, True),
     ("white, thin film 1e5 nm", {"Base Color": (1, 1, 1, 1), "Thin Film Thickness": 1e5}, True),
@@ -35,6 +38,8 @@ CASES = [  # label, Principled inputs, in range (when roughness is in [0, 1])
     ("metal, edge tint 3", {"Base Color": (0.5, 0.5, 0.5, 1), "Metallic": 1.0,
                             "Specular Tint": (3, 3, 3, 1)}, False),
     ("IOR 0.5", {"Base Color": (1, 1, 1, 1), "IOR": 0.5}, False),
+    ("glass, IOR 100, tint 3", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 1.0, "IOR": 100.0,
+                                "Specular Tint": (3, 3, 3, 1)}, False),
     ("negative inputs", {"Base Color": (-1, 0.5, 2, 1), "Metallic": -1.0, "IOR": -2.0,
                          "Coat Weight": 1.5, "Specular IOR Level": -1.0}, False),
 ]

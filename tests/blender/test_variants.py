@@ -29,11 +29,10 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 m
     "Sheen": ({"Sheen Weight": 0.5}, {"sheen", "dielectric"}, 6),
     "Black sheen": ({"Sheen Weight": 0.5, "Sheen Tint": (0.0, 0.0, 0.0, 1.0)}, {"dielectric"}, 6),
     "Skin": ({"Subsurface Weight": 1.0}, {"dielectric", "subsurface"}, 6),
-    "Glass": ({"Transmission Weight": 1.0}, {"transmission"}, 0),  # EEVEE's own glass: no lookups
-    # on 4.2 EEVEE's glass Principled draws the dielectric beside it too (lobes/transmission.py)
-    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"},
-                   6 if bpy.app.version >= (4, 5, 0) else 0),
-    "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 0),
+    # the glass reads E_g and Eavg_g beside the dielectric's lookups, which it shares
+    "Glass": ({"Transmission Weight": 1.0}, {"transmission"}, 10),
+    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 10),
+    "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 10),
     "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
     "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 12),  # 2 more lookups
     "Negative anisotropy": (dict(GOLD, Anisotropic=-0.5), {"metal"}, 4),  # Cycles clamps it to 0

@@ -45,7 +45,8 @@ class Samples:
         sin_theta = np.sqrt(np.clip(1.0 - z * z, 0.0, 1.0))
         hx, hy, hz = alpha * (sin_theta * np.cos(phi) + vh[0]), alpha * sin_theta * np.sin(phi), z + vh[2]
         length = np.sqrt(hx * hx + hy * hy + hz * hz)
-        self.NoV = NoV
+        self.NoV, self.V = NoV, np.array([sin_v, 0.0, NoV])
+        self.H = np.stack([hx, hy, hz]) / length
         self.VoH = (sin_v * hx + NoV * hz) / length
         self.NoL = 2.0 * self.VoH * hz / length - NoV
         self.ok = self.NoL > 0.0
@@ -70,3 +71,21 @@ def average(function, nodes=24):
     x, w = np.polynomial.legendre.leggauss(nodes)
     mu, w = 0.5 * (x + 1.0), 0.5 * w
     return 2.0 * sum(function(m) * m * wi for m, wi in zip(mu, w))
+
+
+def glass_albedo(NoV, roughness, eta, count=1 << 18):
+    """R + T of a GGX glass entering a denser medium: each visible normal reflects with the
+    exact Fresnel F and refracts -V by Snell's law in vector form (GLSL's ``refract``) with the
+    rest, 1 - F, weighted by height-correlated masking on |N.L| over G1(V)."""
+    samples = Samples(NoV, roughness, count)
+    VoH = np.clip(samples.VoH, 0.0, 1.0)
+    F = fresnel_exact(VoH, eta)
+    reflected = samples.mean(F)
+    r = 1.0 / eta
+    k = 1.0 - r * r * (1.0 - VoH * VoH)
+    T = -r * samples.V[:, None] + (r * VoH - np.sqrt(np.maximum(k, 0.0))) * samples.H
+    NoL = -T[2]
+    ok = NoL > 0.0
+    lv, ll = smith_lambda(NoV, samples.alpha), smith_lambda(np.where(ok, NoL, 1.0), samples.alpha)
+    refracted = float(np.mean(np.where(ok, (1.0 - F) * (1.0 + lv) / (1.0 + lv + ll), 0.0)))
+    return reflected + refracted

@@ -85,6 +85,17 @@ def test_dielectric_albedo_matches_an_independent_integral():
             assert table == pytest.approx(expected, abs=2e-3), (ior, NoV, roughness)  # z slices interpolate
 
 
+def test_glass_albedo_matches_an_independent_integral():
+    for ior in (1.33, 1.5, 2.4):
+        for NoV, roughness in ((0.3, 0.5), (0.8, 0.2), (1.0, 1.0), (0.1, 0.9)):
+            expected = reference.glass_albedo(NoV, roughness, ior)
+            table = TABLE.glass_albedo(np.array(NoV), np.array(roughness), ior)
+            assert table == pytest.approx(expected, abs=2e-3), (ior, NoV, roughness)  # z slices interpolate
+        for roughness in (0.2, 0.6, 1.0):
+            expected = reference.average(lambda mu: reference.glass_albedo(mu, roughness, ior, count=1 << 14))
+            assert TABLE.glass_average(np.array(roughness), ior) == pytest.approx(expected, abs=2e-3)
+
+
 def test_closed_forms():
     for ior in (1.0, 1.33, 1.5, 2.4, 0.75):
         n = ior if ior >= 1.0 else 1.0 / ior  # Cycles mirrors IOR below 1
@@ -159,7 +170,7 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
     """Each channel of each block at the nodes, against the independent references: what
     the shipped-table comparison above holds too, in a second instead of half a minute."""
     small = luts.bake(resolution=5, z_slices=3, samples=4096, chunk=4096 * 3)  # 3 texels a chunk
-    assert small.rgba.shape == (20, 5, 4) and small.metadata["cpbr_samples"] == "4096"
+    assert small.rgba.shape == (30, 5, 4) and small.metadata["cpbr_samples"] == "4096"
     nodes = np.linspace(0.0, 1.0, 5)
     z = np.clip(np.linspace(0.0, 1.0, 3), 1e-3, 1.0 - 1e-7)
     etas = (1.0 + z * z) / (1.0 - z * z)
@@ -190,6 +201,17 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
                 if k + 1 < len(etas) - 1:
                     assert s_next == small.rgba[5 * (2 + k) + j, i, 0]
             assert small.rgba[5 * 2 + j, i, 1] == 1.0  # the last slice: F = 1 everywhere
+            for k, eta in enumerate(etas[:-1]):  # blocks Z + 1 + k: the glass's E_g at slices k, k + 1
+                E_g, E_g_next = small.rgba[5 * (4 + k) + j, i, :2]
+                assert E_g == pytest.approx(reference.glass_albedo(NoV, roughness, eta, count=1 << 16), abs=2e-3)
+                assert E_g_next == small.rgba[5 * (5 + k) + j, i, 0] if k + 1 < len(etas) - 1 else True
+                assert small.rgba[5 * (4 + k) + j, i, 2] == small.rgba[5 * (4 + k) + min(j + 1, 4), i, 0]
+        # block Z, B: the glass's Eavg_g on columns z = i / 4, the slices at columns 0, 2, 4
+        for column, eta in zip((0, 2, 4), etas):
+            expected = reference.average(lambda mu: reference.glass_albedo(mu, roughness, eta, count=1 << 14))
+            assert small.rgba[15 + j, column, 2] == pytest.approx(expected, abs=2e-3), (j, column)
+            assert small.rgba[15 + j, column, 3] == small.rgba[15 + min(j + 1, 4), column, 2]
+        assert small.rgba[15 + j, 1, 2] == pytest.approx(small.rgba[15 + j, [0, 2], 2].mean(), abs=1e-6)
 
 
 def test_bake_rejects_degenerate_sizes():
@@ -428,11 +450,11 @@ def test_validate_names_each_problem():
     luts.validate(rgba, meta, "t.exr")  # the shipped table is valid
     cases = [
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_format"}, "no 'cpbr_format' metadata: not a Compensated PBR table"),
-        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 3)"),
+        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 4)"),
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_z_slices"}, "resolution metadata missing or not a number"),
         (rgba, dict(meta, cpbr_resolution="sixty-four"), "resolution metadata missing or not a number"),
         (rgba.astype(np.float64), meta, "pixels are float64, expected float32"),
-        (rgba[:, :, :3], meta, "size 64x1088 with 3 channels does not match its metadata (64x1088, RGBA)"),
+        (rgba[:, :, :3], meta, "size 64x2048 with 3 channels does not match its metadata (64x2048, RGBA)"),
         (rgba - 0.5, meta, "values outside [0, 1] (min -0.5, max 0.5)"),
         (rgba + 0.01, meta, "values outside [0, 1] (min 0.01, max 1.01)"),
     ]
@@ -519,16 +541,20 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
     chunked = luts.bake(resolution=5, z_slices=3, samples=64, chunk=64 * 3)  # texels 3 at a time
     assert np.array_equal(small.rgba, chunked.rgba)
     assert small.metadata == {
-        "cpbr_format": "3",
+        "cpbr_format": "4",
         "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
-                       "blockZ=C at rows j and j+1",
+                       "blockZ=C at rows j and j+1, Eavg_g(z = column) at rows j and j+1; "
+                       "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1",
         "cpbr_axes": "u=sqrt(NoV) from sqrt(0.001) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": "5", "cpbr_z_slices": "3", "cpbr_samples": "64",
         "cpbr_method": "vndf-hammersley", "cpbr_nov_min": "0.001"}
     luts.validate(small.rgba, small.metadata, "small")
-    assert np.all(small.rgba[15:, :, 2:] == 0.0)  # block Z: B, A unused
-    for block in (small.rgba[5:10], small.rgba[10:15]):  # IOR blocks: B, A = R, G one row up
+    block_Z = small.rgba[15:20]  # G, A: R, B one row up
+    assert np.array_equal(block_Z[:-1, :, 1::2], block_Z[1:, :, 0::2])
+    assert np.array_equal(block_Z[-1, :, 1::2], block_Z[-1, :, 0::2])
+    # IOR blocks (s, then E_g): B, A = R, G one row up
+    for block in (small.rgba[5:10], small.rgba[10:15], small.rgba[20:25], small.rgba[25:30]):
         assert np.array_equal(block[:-1, :, 2:], block[1:, :, :2])
         assert np.array_equal(block[-1, :, 2:], block[-1, :, :2])
     assert 0.0 < small.bake_seconds < 60.0
@@ -626,10 +652,10 @@ def test_dielectric_compensation_on_a_constant_table(ior):
 def test_complete_files_are_told_from_truncated_ones():
     with open(luts.SHIPPED_PATH, "rb") as f:
         data = f.read()
-    exr.check_complete(data)  # 1088 lines, ZIP: 68 chunks of 16, all inside
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 67 of 68 ends past the file\)$"):
+    exr.check_complete(data)  # 2048 lines, ZIP: 128 chunks of 16, all inside
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 127 of 128 ends past the file\)$"):
         exr.check_complete(data[:-1])
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk [1-9]\d* of 68 ends past the file\)$"):
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk [1-9]\d* of 128 ends past the file\)$"):
         exr.check_complete(data[:len(data) // 2])  # a cut through the pixels, past the first chunk
     offsets = data.index(b"\0", data.index(b"cpbr_z_slices")) + 1  # inside the last attribute
     with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged \("):
@@ -808,3 +834,24 @@ def test_the_film_stays_a_reflectance_in_hard_cases(thickness, film_ior, ior):
         ratio = thin_film.albedo_ratio(mu, 0.7, thickness, film_ior, ior, model=model)
         assert np.isfinite(film).all() and film.min() >= 0.0 and film.max() <= 1.0
         assert np.isfinite(ratio).all() and ratio.min() >= 0.0
+
+
+# Cycles' furnace albedo of its Principled glass (Multiscatter GGX, Transmission Weight 1) on flat
+# quads seen only by the camera: rows (N.V, IOR, base, specular tinted, roughness, R, G, B), 256
+# samples (tools/glass_albedo.py, TINT (1, 0.5, 0.25) where tinted), Blender 5.3.0
+GLASS_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "glass_cycles_5.3.npy"))
+
+
+def test_the_glass_lands_on_cycles_glass():
+    """Reflection and refraction, compensated by the glass's E_g and Eavg_g with Favg the
+    transmission tint: within 0.0025 of Cycles (a grazing mirror of IOR 2), where the glass's
+    single scattering is 0.30 away and the white lobe's E and Eavg in place of the glass's 2.0."""
+    NoV, ior, base, tinted, roughness = GLASS_CYCLES[:, :5].T
+    tint = np.where(tinted[:, None] > 0, np.array((1.0, 0.5, 0.25)), 1.0)
+    reflection, refraction = shading.glass(TABLE, ior, NoV, roughness, base[:, None] * np.ones(3), tint)
+    cycles = GLASS_CYCLES[:, 5:]
+    assert np.abs(reflection + refraction - cycles).max() <= 0.003
+    white = (base == 1.0) & (tinted == 0.0)
+    assert np.abs(cycles[white] - 1.0).max() <= 0.003  # what a white glass is: invisible
+    # a Specular Tint lowers the reflection and Cycles refracts the rest: a white rough glass gains
+    assert cycles[(tinted > 0) & (base == 1.0)].max() >= 1.01
