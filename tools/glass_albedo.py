@@ -18,7 +18,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sheen_albedo import tilted_quad  # noqa: E402
+from sheen_albedo import quad_albedos  # noqa: E402
 
 ADDON = "bl_ext.user_default.compensated_pbr"
 furnace = importlib.import_module(ADDON + ".scenes.furnace")
@@ -42,16 +42,9 @@ def measure(spp, cell_px):
 
     keys = [(NoV, *spec) for NoV in NOV for spec in MATERIALS]
     rows = [(f"N.V {NoV:.2f} {ior} {base} {tinted}", material(ior, base, tinted)) for NoV, ior, base, tinted in keys]
-    scene, grid = furnace.build_scene("Glass albedo", rows, ROUGHNESS, cell_px=cell_px)
-    for obj in [obj for obj in scene.objects if obj.type == "MESH"]:
-        obj.data = tilted_quad(float(obj.name.split(" ")[1]))
-    pixels = furnace.render(scene, "CYCLES", spp)
-    furnace.remove_scene(scene)
-    middle = slice(cell_px // 4, cell_px - cell_px // 4)
-    return np.array([(NoV, ior, base, float(tinted), r,
-                      *grid.cell(pixels, row, column)[middle, middle, :3].reshape(-1, 3).mean(axis=0))
+    albedo = quad_albedos("Glass albedo", rows, ROUGHNESS, spp, cell_px)
+    return np.array([(NoV, ior, base, float(tinted), r, *albedo[row, column])
                      for row, (NoV, ior, base, tinted) in enumerate(keys) for column, r in enumerate(ROUGHNESS)])
-
 
 def model(samples, table):
     """shading.glass for each row: reflection + refraction, R G B."""

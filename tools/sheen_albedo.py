@@ -53,19 +53,26 @@ def tilted_quad(NoV):
     return mesh
 
 
-def measure(spp, cell_px):
-    """(N.V, roughness, albedo): a furnace grid whose rows are N.V and columns roughness, each
-    cell a flat quad at that N.V, read over the cell's middle."""
-    rows = [(f"N.V {NoV:.2f}", sheen_material) for NoV in NOV]
-    scene, grid = furnace.build_scene("Sheen albedo", rows, list(ROUGHNESS), cell_px=cell_px)
+def quad_albedos(name, rows, roughness, spp, cell_px):
+    """Cycles' furnace albedo of flat quads: a grid of ``rows`` (label "N.V x.xx ...",
+    material_for(roughness)) by ``roughness``, each cell a quad at its row's N.V, read over the
+    cell's middle. Returns (rows, roughness, RGB)."""
+    scene, grid = furnace.build_scene(name, rows, list(roughness), cell_px=cell_px)
     for obj in [obj for obj in scene.objects if obj.type == "MESH"]:
         obj.data = tilted_quad(float(obj.name.split(" ")[1]))
     pixels = furnace.render(scene, "CYCLES", spp)
     furnace.remove_scene(scene)
     middle = slice(cell_px // 4, cell_px - cell_px // 4)
-    samples = [(NoV, r, grid.cell(pixels, row, column)[middle, middle, 0].mean())
-               for row, NoV in enumerate(NOV) for column, r in enumerate(ROUGHNESS)]
-    return np.array(samples)
+    return np.array([[grid.cell(pixels, row, column)[middle, middle, :3].reshape(-1, 3).mean(axis=0)
+                      for column in range(len(roughness))] for row in range(len(rows))])
+
+
+def measure(spp, cell_px):
+    """(N.V, roughness, albedo): rows N.V, columns roughness (quad_albedos)."""
+    albedo = quad_albedos("Sheen albedo", [(f"N.V {NoV:.2f}", sheen_material) for NoV in NOV], ROUGHNESS,
+                          spp, cell_px)
+    return np.array([(NoV, r, albedo[row, column, 0])
+                     for row, NoV in enumerate(NOV) for column, r in enumerate(ROUGHNESS)])
 
 
 def fit(samples, iterations=400):

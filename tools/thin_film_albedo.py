@@ -17,7 +17,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sheen_albedo import tilted_quad  # noqa: E402
+from sheen_albedo import quad_albedos  # noqa: E402
 
 ADDON = "bl_ext.user_default.compensated_pbr"
 furnace = importlib.import_module(ADDON + ".scenes.furnace")
@@ -35,16 +35,10 @@ def measure(spp, cell_px, base):
                  f"Film {t:.0f} {r:.1f}", {"Base Color": (base, base, base, 1.0), "Thin Film Thickness": t},
                  r, "MULTI_GGX"))(t))
             for NoV in NOV for t in THICKNESS]
-    scene, grid = furnace.build_scene("Thin film albedo", rows, ROUGHNESS, cell_px=cell_px)
-    for obj in [obj for obj in scene.objects if obj.type == "MESH"]:
-        obj.data = tilted_quad(float(obj.name.split(" ")[1]))
-    pixels = furnace.render(scene, "CYCLES", spp)
-    furnace.remove_scene(scene)
-    middle = slice(cell_px // 4, cell_px - cell_px // 4)
-    return np.array([(NoV, t, r, *grid.cell(pixels, row, column)[middle, middle, :3].reshape(-1, 3).mean(axis=0))
+    albedo = quad_albedos("Thin film albedo", rows, ROUGHNESS, spp, cell_px)
+    return np.array([(NoV, t, r, *albedo[row, column])
                      for row, (NoV, t) in enumerate((NoV, t) for NoV in NOV for t in THICKNESS)
                      for column, r in enumerate(ROUGHNESS)])
-
 
 def main():
     parser = argparse.ArgumentParser(prog="tools/thin_film_albedo.py")
