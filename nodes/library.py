@@ -11,6 +11,7 @@ import json
 
 import bpy
 
+from .. import luts
 from . import animation, group, lobes, lut_image
 
 
@@ -67,9 +68,15 @@ def carried(tree):
 def ensure_group(variant="KULLA_CONTY", wanted=lobes.ALL):
     """The group for ``variant`` holding the lobes ``wanted``: an unedited current one is
     reused, an unedited older one is rebuilt in place (so every material using it upgrades),
-    an edited one is kept."""
+    an edited one is kept. When the file's table is repacked in a newer format, every unedited
+    group an older add-on built is rebuilt too: its lookups address the old layout."""
+    older_table = (lut_image.find_image() or {}).get(lut_image.TAG, luts.FORMAT_VERSION) != luts.FORMAT_VERSION
     image = lut_image.ensure_image()
     table = lut_image.shipped_table()
+    if older_table:
+        for tree in [t for t in bpy.data.node_groups if is_ours(t) and not is_edited(t)
+                     and t["cpbr_version"] != group.GROUP_VERSION]:
+            _build(tree, image, table, tree.get("cpbr_variant", "KULLA_CONTY"), carried(tree))
     candidates = [tree for tree in bpy.data.node_groups
                   if is_ours(tree) and tree.get("cpbr_variant") == variant and carried(tree) == wanted
                   and not is_edited(tree)]

@@ -240,6 +240,29 @@ def old_interface_group(nodes):
     return old
 
 
+def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(nodes):
+    """A file from an older add-on: its groups address the older table's layout, so the first
+    group this add-on makes there (the Add menu's, a switched variant's) repacks the table and
+    rebuilds them; a group edited by hand is left as it is."""
+    import bpy
+    m = material("Old glass", {"Transmission Weight": 1.0}, on_object=True)
+    nodes.convert.convert([m])
+    old = nodes.library.group_nodes(m)[0].node_tree
+    edited = nodes.library.ensure_group(wanted=frozenset({"metal"}))
+    for tree in (old, edited):
+        tree["cpbr_version"] = 5
+        tree["cpbr_fingerprint"] = nodes.library.fingerprint(tree)
+    edited.nodes.new("ShaderNodeMath")  # edited since
+    image = nodes.lut_image.find_image()
+    image[nodes.lut_image.TAG] = 3
+    nodes.library.ensure_group(wanted=frozenset({"dielectric"}))
+    assert image[nodes.lut_image.TAG] == importlib.import_module(ADDON + ".luts").FORMAT_VERSION
+    assert old["cpbr_version"] == nodes.group.GROUP_VERSION and not nodes.library.is_edited(old)
+    assert nodes.library.group_nodes(m)[0].node_tree == old
+    assert edited["cpbr_version"] == 5
+    assert len([t for t in bpy.data.node_groups if nodes.library.is_ours(t)]) == 3
+
+
 def test_a_node_leaving_an_older_group_keeps_links_values_and_keyframes_by_name(nodes):
     import bpy
     old = old_interface_group(nodes)
