@@ -103,8 +103,10 @@ def glass(table, ior, NoV, roughness, base_color, tint=(1.0, 1.0, 1.0), specular
     E = table.ess(NoV, roughness)[..., None]
     F0 = np.asarray(F0)[..., None]
     F0_tint = F0 * np.maximum(tint, 0.0)
-    reflected = E * (F0_tint * (1.0 - s) + s)
-    refracted = table.glass_albedo(NoV, roughness, eta)[..., None] - E * (F0 * (1.0 - s) + s)
+    untinted = E * (F0 * (1.0 - s) + s)
+    inside = inside_reflection(untinted, ior, NoV, roughness)
+    reflected = E * (F0_tint * (1.0 - s) + s) + inside - untinted
+    refracted = table.glass_albedo(NoV, roughness, eta)[..., None] - inside
     refracted = refracted * np.maximum(1.0 - F0_tint, 0.0) / (1.0 - F0)
     c = np.sqrt(np.clip(base_color, 0.0, 1.0))
     s_avg = np.clip((dielectric_average(eta)[..., None] - F0) / (1.0 - F0), 0.0, 1.0)
@@ -113,6 +115,22 @@ def glass(table, ior, NoV, roughness, base_color, tint=(1.0, 1.0, 1.0), specular
     Eavg = table.glass_average(roughness, eta)[..., None]
     k = 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * (1.0 / Eg - 1.0)
     return reflected * k, np.maximum(refracted, 0.0) * c * k
+
+
+def inside_reflection(table_reflection, ior, NoV, roughness):
+    """A glass's reflection where its IOR is below 1 (light leaving the denser side): the table
+    holds the IOR's inverse, which misses total internal reflection, so the reflection moves
+    linearly in roughness from the exact Fresnel at N.V (at 0) to the table's (at 1); a
+    heuristic, Cycles tabulating that side apart. ``table_reflection`` is (..., 1)."""
+    ior, NoV = np.asarray(ior, dtype=np.float64), np.clip(NoV, 0.0, 1.0)
+    eta = np.minimum(ior, 1.0)
+    sin_t2 = (1.0 - NoV * NoV) / (eta * eta)
+    cos_t = np.sqrt(np.clip(1.0 - sin_t2, 0.0, 1.0))
+    rs = (NoV - eta * cos_t) / np.maximum(NoV + eta * cos_t, 1e-6)
+    rp = (cos_t - eta * NoV) / np.maximum(cos_t + eta * NoV, 1e-6)
+    F = np.where(sin_t2 > 1.0, 1.0, 0.5 * (rs * rs + rp * rp))
+    weight = np.where(ior < 1.0, 1.0 - np.clip(roughness, 0.0, 1.0), 0.0)
+    return table_reflection + (weight * (F - table_reflection[..., 0]))[..., None]
 
 
 def principled(table, NoV, base_color, metallic, roughness, ior=1.5, specular_level=0.5,

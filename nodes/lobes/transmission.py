@@ -21,6 +21,7 @@ from types import SimpleNamespace
 from . import Layer, ggx
 
 
+
 def layer(b, s, above):
     if "transmission" not in s.lobes:
         return None
@@ -38,6 +39,9 @@ def layer(b, s, above):
     k = ggx.compensation(b, tint, Favg, glass, s.compensation, s.variant)
     untinted = b.math("MULTIPLY", lobe.E, b.math("MULTIPLY_ADD", lobe.F0, b.math("SUBTRACT", 1.0, lobe.s), lobe.s),
                       label="reflection, untinted")
+    inside = _inside_reflection(b, s, untinted)
+    reflected = b.vmath("ADD", reflected, b.math("SUBTRACT", inside, untinted), label="+ total internal reflection")
+    untinted = inside
     refracted = b.math("SUBTRACT", E_g, untinted, clamp=True, label="T = E_g - reflection")
     # a Specular Tint lowers F0, and what it does not reflect refracts: T (1 - F0 tint) / (1 - F0)
     not_reflected = b.vmath("MAXIMUM", b.vmath("MULTIPLY_ADD", F0_tint, (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0)),
@@ -53,6 +57,32 @@ def layer(b, s, above):
         weight = b.vmath("MULTIPLY", weight, above.reaching, label="k x share x reaching")
     return Layer([], glossy=b.vmath("MULTIPLY", reflected, weight, label="glass reflection"),
                  refraction=b.vmath("MULTIPLY", refracted, weight, label="glass refraction"))
+
+
+def _inside_reflection(b, s, table_reflection):
+    """The reflection of a glass of IOR below 1 (light leaving the denser side). The table holds
+    the IOR's inverse, which misses total internal reflection; the exact Fresnel at N.V (Walter
+    et al. 2007, eq. 22, cos_t^2 = 1 - (1 - N.V^2) / IOR^2, 1 where that is negative) is the
+    smooth surface's. The reflection moves from the second at roughness 0 to the first at 1,
+    linearly: a heuristic (Cycles tabulates that side apart), against the lobe integral with
+    total internal reflection a mean error of 0.085 at IOR 0.75 (0.035 at 0.9, 0.135 at 0.6;
+    the table alone 0.37, 0.21, 0.48), 0.34 at most."""
+    NoV = b.math("MAXIMUM", s.NoV, 0.0, clamp=True, label="N.V in [0, 1]")
+    eta = b.math("MINIMUM", s.ior, 1.0, label="IOR <= 1")
+    sin_t2 = b.math("DIVIDE", b.math("SUBTRACT", 1.0, b.math("MULTIPLY", NoV, NoV)), b.math("MULTIPLY", eta, eta),
+                    label="sin_t^2")
+    cos_t = b.math("SQRT", b.math("SUBTRACT", 1.0, sin_t2, clamp=True), label="cos_t")
+    # the IOR is the far medium's over the near one's: r_s = (N.V - IOR cos_t) / (N.V + IOR cos_t),
+    # r_p = (IOR N.V - cos_t) / (IOR N.V + cos_t)
+    a, c = b.math("MULTIPLY", eta, NoV), b.math("MULTIPLY", eta, cos_t)
+    rp = b.math("DIVIDE", b.math("SUBTRACT", cos_t, a), b.math("MAXIMUM", b.math("ADD", cos_t, a), 1e-6), label="r_p")
+    rs = b.math("DIVIDE", b.math("SUBTRACT", NoV, c), b.math("MAXIMUM", b.math("ADD", NoV, c), 1e-6), label="r_s")
+    F = b.math("MULTIPLY", b.math("ADD", b.math("MULTIPLY", rs, rs), b.math("MULTIPLY", rp, rp)), 0.5, label="F")
+    F = b.mix("FLOAT", b.math("GREATER_THAN", sin_t2, 1.0, label="total internal reflection"), F, 1.0,
+              label="F (IOR below 1)")
+    smooth = b.math("SUBTRACT", 1.0, s.roughness, label="1 - roughness")
+    weight = b.math("MULTIPLY", smooth, b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1"), label="exact share")
+    return b.mix("FLOAT", weight, table_reflection, F, label="reflection (IOR below 1)")
 
 
 def closure_ior(b, s, lobe):

@@ -156,6 +156,30 @@ def test_glass_lands_on_cycles_glass(coverage):
     assert found["Glass beside diffuse"][0] <= 0.005 and found["Glass beside diffuse"][1] >= 0.015
 
 
+def test_a_glass_of_ior_below_1_keeps_its_total_internal_reflection(addon):
+    """Light leaving the denser side (IOR 0.75): a smooth glass reflects all of it beyond the
+    critical angle, which the table (holding IOR 1 / 0.75) misses: the ring read 94% dark before
+    the exact Fresnel joined. Roughness 0 included: there EEVEE's floor, which a mirror does not
+    see, makes 1.6% of the error."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    inputs = {"Base Color": (1.0, 1.0, 1.0, 1.0), "Transmission Weight": 1.0, "IOR": 0.75}
+    rows = [("Glass, IOR 0.75", lambda r: furnace.principled_material(f"Inside glass {r:.1f}", inputs, r, "MULTI_GGX")),
+            ("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
+    scene, grid = furnace.build_scene("Inside glass", rows, [0.0, 0.2, 0.5], cell_px=64)
+    keys = [("Glass, IOR 0.75", "ANY"), ("Lambert", "ANY")]
+    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
+    convert.convert([obj.material_slots[0].material for obj in scene.objects
+                     if obj.type == "MESH" and obj.name.startswith("Glass")])
+    after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
+    furnace.remove_scene(scene)
+    ours, builtin = errors(after, before, [0]), errors(before, before, [0])
+    print(f"glass, IOR 0.75, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
+          f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
+    assert ours.max() <= 0.02 and builtin.max() >= 0.1
+
+
 def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
     """The node draws what it draws without thin film or diffuse roughness, as EEVEE's built-in
     does; Cycles gets them through its own Principled."""

@@ -96,6 +96,22 @@ def test_glass_albedo_matches_an_independent_integral():
             assert TABLE.glass_average(np.array(roughness), ior) == pytest.approx(expected, abs=2e-3)
 
 
+def test_a_glass_of_ior_below_1_reflects_what_total_internal_reflection_keeps():
+    """The heuristic bridge (the exact Fresnel at N.V at roughness 0 to the table's inverse IOR
+    at 1) against the lobe integral with total internal reflection (reference.fresnel_exact):
+    mean error 0.085 at IOR 0.75, 0.34 at most, where the table alone is 0.37 off; a mirror
+    is exact."""
+    NoV, roughness = (g.ravel() for g in np.meshgrid(np.linspace(0.05, 1.0, 20), [0.0, 0.1, 0.2, 0.35, 0.5, 0.7, 0.9, 1.0]))
+    truth = np.array([reference.albedo(mu, r, count=1 << 12, fresnel=lambda c: reference.fresnel_exact(c, 0.75))
+                      for mu, r in zip(NoV, roughness)])
+    table = TABLE.dielectric_albedo(NoV, roughness, 1.0 / 0.75)[:, None]
+    ours = shading.inside_reflection(table, 0.75, NoV, roughness)[:, 0]
+    assert np.abs(ours - truth).mean() <= 0.09 and np.abs(ours - truth).max() <= 0.35
+    assert np.abs(table[:, 0] - truth).mean() >= 0.3
+    assert np.abs(ours - truth)[roughness == 0.0].max() <= 2e-3
+    assert np.array_equal(shading.inside_reflection(table, 1.5, NoV, roughness), table)
+
+
 def test_closed_forms():
     for ior in (1.0, 1.33, 1.5, 2.4, 0.75):
         n = ior if ior >= 1.0 else 1.0 / ior  # Cycles mirrors IOR below 1
