@@ -64,15 +64,10 @@ def glass_average(b, image, table, lobe):
     W, R, H, Z = table.width, table.rows, table.height, table.z_slices
     column = b.math("MULTIPLY", lobe.z, W - 1, label="column of z")
     i = b.math("MINIMUM", b.math("FLOOR", column), W - 2, label="i (z)")
-    tz = b.math("SUBTRACT", column, i, label="tz")
+    u = [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u (z {d})") for d in (0, 1)]
     v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (Z * R + 0.5) / H, label="v (block Z)")
-    texels = [b.node("ShaderNodeTexImage", f"block Z: Eavg_g at rows j, j+1 (z column {di})",
-                     [b.node("ShaderNodeCombineXYZ", f"texel (z {di}, j)",
-                             [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + di) / W, label=f"u (z {di})"),
-                              v, 0.0]).outputs[0]],
-                     image=image, interpolation="Closest", extension="EXTEND") for di in (0, 1)]
-    color = b.mix("RGBA", tz, texels[0].outputs["Color"], texels[1].outputs["Color"], label="Eavg_g, row j")
-    alpha = b.mix("FLOAT", tz, texels[0].outputs["Alpha"], texels[1].outputs["Alpha"], label="Eavg_g, row j+1")
+    color, alpha = _texel_pair(b, image, u, b.math("SUBTRACT", column, i, label="tz"), v,
+                               "block Z: Eavg_g at rows j, j+1")
     row_j = b.node("ShaderNodeSeparateColor", "C j, C j+1, Eavg_g j", [color]).outputs[2]
     return b.mix("FLOAT", lobe.ty, row_j, alpha, label="Eavg_g")
 
@@ -85,7 +80,8 @@ def _sliced(b, image, table, lobe, first_block, name):
     # row j of block first + k: (first + k) R + j, sampled at its centre
     v = b.math("MULTIPLY_ADD", b.math("MULTIPLY_ADD", lobe.slice, R, lobe.j), 1.0 / H,
                (first_block * R + 0.5) / H, label=f"v (block {first_block} + k)")
-    along_x, alpha = _row_pair(b, image, lobe, v, f"block {first_block} + k: {name}(k), {name}(k+1) at rows j, j+1")
+    along_x, alpha = _texel_pair(b, image, lobe.u, lobe.tx, v,
+                                 f"block {first_block} + k: {name}(k), {name}(k+1) at rows j, j+1")
     rows = b.node("ShaderNodeSeparateColor", f"{name}(k) j, {name}(k+1) j, {name}(k) j+1", [along_x]).outputs
     at_k = b.mix("FLOAT", lobe.ty, rows[0], rows[2], label=f"{name}(k)")
     at_k1 = b.mix("FLOAT", lobe.ty, rows[1], alpha, label=f"{name}(k+1)")
@@ -97,22 +93,22 @@ def f82_moment(b, image, table, lobe):
     block Z, whose texels hold C for their row and the next (R, G)."""
     R, H, Z = table.rows, table.height, table.z_slices
     v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (Z * R + 0.5) / H, label="v (block Z)")
-    along_x, _ = _row_pair(b, image, lobe, v, "block Z: C at rows j, j+1", alpha=False)
+    along_x, _ = _texel_pair(b, image, lobe.u, lobe.tx, v, "block Z: C at rows j, j+1", alpha=False)
     rows = b.node("ShaderNodeSeparateColor", "C j, C j+1", [along_x]).outputs
     return b.mix("FLOAT", lobe.ty, rows[0], rows[1], label="C")
 
 
-def _row_pair(b, image, lobe, v, label, alpha=True):
-    """Columns i and i + 1 of ``lobe``'s cell at texel row ``v`` of a block whose texels hold
-    their row and the next: two Closest lookups, mixed along N.V. Returns (colour, alpha or
-    None when the block's alpha holds nothing)."""
+def _texel_pair(b, image, u, t, v, label, alpha=True):
+    """The texels at columns ``u`` (two texel-centre coordinates: a cell's i and i + 1) of texel
+    row ``v`` of a block whose texels hold their row and the next: two Closest lookups mixed by
+    ``t``. Returns (colour, alpha or None when the block's alpha holds nothing)."""
     texels = [b.node("ShaderNodeTexImage", f"{label} ({di}, j)",
-                     [b.node("ShaderNodeCombineXYZ", f"texel ({di}, j)", [lobe.u[di], v, 0.0]).outputs[0]],
+                     [b.node("ShaderNodeCombineXYZ", f"texel ({di}, j)", [u[di], v, 0.0]).outputs[0]],
                      image=image, interpolation="Closest", extension="EXTEND") for di in (0, 1)]
-    color = b.mix("RGBA", lobe.tx, texels[0].outputs["Color"], texels[1].outputs["Color"], label=label)
+    color = b.mix("RGBA", t, texels[0].outputs["Color"], texels[1].outputs["Color"], label=label)
     if not alpha:
         return color, None
-    return color, b.mix("FLOAT", lobe.tx, texels[0].outputs["Alpha"], texels[1].outputs["Alpha"],
+    return color, b.mix("FLOAT", t, texels[0].outputs["Alpha"], texels[1].outputs["Alpha"],
                         label=f"{label} alpha")
 
 
