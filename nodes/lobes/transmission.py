@@ -21,7 +21,6 @@ from types import SimpleNamespace
 from . import Layer, ggx
 
 
-
 def layer(b, s, above):
     if "transmission" not in s.lobes:
         return None
@@ -39,10 +38,9 @@ def layer(b, s, above):
     k = ggx.compensation(b, tint, Favg, glass, s.compensation, s.variant)
     untinted = b.math("MULTIPLY", lobe.E, b.math("MULTIPLY_ADD", lobe.F0, b.math("SUBTRACT", 1.0, lobe.s), lobe.s),
                       label="reflection, untinted")
-    inside = _inside_reflection(b, s, untinted)
-    reflected = b.vmath("ADD", reflected, b.math("SUBTRACT", inside, untinted), label="+ total internal reflection")
-    untinted = inside
-    refracted = b.math("SUBTRACT", E_g, untinted, clamp=True, label="T = E_g - reflection")
+    reflection = _inside_reflection(b, s, untinted)
+    reflected = b.vmath("ADD", reflected, b.math("SUBTRACT", reflection, untinted), label="+ total internal reflection")
+    refracted = b.math("SUBTRACT", E_g, reflection, clamp=True, label="T = E_g - reflection")
     # a Specular Tint lowers F0, and what it does not reflect refracts: T (1 - F0 tint) / (1 - F0)
     not_reflected = b.vmath("MAXIMUM", b.vmath("MULTIPLY_ADD", F0_tint, (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0)),
                             (0.0, 0.0, 0.0), label="1 - F0 tint >= 0")
