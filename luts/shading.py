@@ -83,9 +83,14 @@ def dielectric_albedo(table, ior, NoV, roughness, tint=(1.0, 1.0, 1.0), specular
     E = np.maximum(table.ess(NoV, roughness), E_MIN)[..., None]
     F0_tint = np.asarray(F0)[..., None] * np.maximum(tint, 0.0)
     single = E * (F0_tint * (1.0 - s) + s)
-    s_avg = np.clip((dielectric_average(eta_table) - F0) / (1.0 - F0), 0.0, 1.0)[..., None]
-    Favg = F0_tint if variant == "ARTICLE" else F0_tint * (1.0 - s_avg) + s_avg
+    Favg = F0_tint if variant == "ARTICLE" else tinted_dielectric_average(F0, F0_tint, eta_table)
     return single * compensation_factor(table, Favg, NoV, roughness, compensation, variant)
+
+
+def tinted_dielectric_average(F0, F0_tint, eta):
+    """Favg of the Fresnel mix(F0 tint, 1, s): the tint's mix at the s of the untinted Favg."""
+    s_avg = np.clip((dielectric_average(eta) - F0) / (1.0 - F0), 0.0, 1.0)
+    return F0_tint * (1.0 - s_avg[..., None]) + s_avg[..., None]
 
 
 def glass(table, ior, NoV, roughness, base_color, tint=(1.0, 1.0, 1.0), specular_level=0.5):
@@ -106,14 +111,13 @@ def glass(table, ior, NoV, roughness, base_color, tint=(1.0, 1.0, 1.0), specular
     untinted = E * (F0 * (1.0 - s) + s)
     inside = inside_reflection(untinted, ior, NoV, roughness)
     reflected = E * (F0_tint * (1.0 - s) + s) + inside - untinted
-    refracted = table.glass_albedo(NoV, roughness, eta)[..., None] - inside
-    refracted = refracted * np.maximum(1.0 - F0_tint, 0.0) / (1.0 - F0)
+    E_g = table.glass_albedo(NoV, roughness, eta)[..., None]
+    refracted = (E_g - inside) * np.maximum(1.0 - F0_tint, 0.0) / (1.0 - F0)
     c = np.sqrt(np.clip(base_color, 0.0, 1.0))
-    s_avg = np.clip((dielectric_average(eta)[..., None] - F0) / (1.0 - F0), 0.0, 1.0)
-    Favg = np.where(np.any(c > 0.0, axis=-1, keepdims=True), c, F0_tint * (1.0 - s_avg) + s_avg)
-    Eg = np.maximum(table.glass_albedo(NoV, roughness, eta), E_MIN)[..., None]
+    Favg = np.where(np.any(c > 0.0, axis=-1, keepdims=True), c,
+                    tinted_dielectric_average(F0[..., 0], F0_tint, eta))
     Eavg = table.glass_average(roughness, eta)[..., None]
-    k = 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * (1.0 / Eg - 1.0)
+    k = 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * (1.0 / np.maximum(E_g, E_MIN) - 1.0)
     return reflected * k, np.maximum(refracted, 0.0) * c * k
 
 

@@ -118,12 +118,17 @@ class Table:
     def eavg(self, roughness):
         return self._sample(0, 1.0, y_of_roughness(roughness))[..., 3]
 
-    def dielectric_s(self, NoV, roughness, ior):
+    def _sliced(self, first_block, NoV, roughness, ior):
+        """A quantity on the IOR slices: blocks ``first_block`` + k hold slices k and k + 1 in
+        R and G; linear between them."""
         zk = z_of_ior(ior) * (self.z_slices - 1)
         k = np.minimum(np.floor(zk), self.z_slices - 2)
-        c = self._sample(1 + k.astype(int), x_of_nov(NoV), y_of_roughness(roughness))
+        c = self._sample(first_block + k.astype(int), x_of_nov(NoV), y_of_roughness(roughness))
         t = zk - k
         return c[..., 0] * (1 - t) + c[..., 1] * t
+
+    def dielectric_s(self, NoV, roughness, ior):
+        return self._sliced(1, NoV, roughness, ior)
 
     def f82_moment(self, NoV, roughness):
         """C at (NoV, roughness): the F82-tint term's moment, block Z."""
@@ -131,11 +136,7 @@ class Table:
 
     def glass_albedo(self, NoV, roughness, ior):
         """E_g at (NoV, roughness, ior): the GGX glass's reflection and refraction, blocks Z + 1 + k."""
-        zk = z_of_ior(ior) * (self.z_slices - 1)
-        k = np.minimum(np.floor(zk), self.z_slices - 2)
-        c = self._sample(self.z_slices + 1 + k.astype(int), x_of_nov(NoV), y_of_roughness(roughness))
-        t = zk - k
-        return c[..., 0] * (1 - t) + c[..., 1] * t
+        return self._sliced(self.z_slices + 1, NoV, roughness, ior)
 
     def glass_average(self, roughness, ior):
         """Eavg_g at (roughness, ior): block Z's B channel, z along the columns."""
@@ -186,14 +187,11 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     rgba[:resolution, :, 1] = B.reshape(shape)
     rgba[:resolution, :, 2] = Ee.reshape(shape)
     rgba[:resolution, :, 3] = Eavg[:, None]
-    for k in range(z_slices - 1):
-        rows = slice((1 + k) * resolution, (2 + k) * resolution)
-        rgba[rows, :, 0] = s[k].reshape(shape)
-        rgba[rows, :, 1] = s[k + 1].reshape(shape)
-    for k in range(z_slices - 1):
-        rows = slice((z_slices + 1 + k) * resolution, (z_slices + 2 + k) * resolution)
-        rgba[rows, :, 0] = Eg[k].reshape(shape)
-        rgba[rows, :, 1] = Eg[k + 1].reshape(shape)
+    for first_block, slices in ((1, s), (z_slices + 1, Eg)):  # block first + k: slices k, k + 1
+        for k in range(z_slices - 1):
+            rows = slice((first_block + k) * resolution, (first_block + 1 + k) * resolution)
+            rgba[rows, :, 0] = slices[k].reshape(shape)
+            rgba[rows, :, 1] = slices[k + 1].reshape(shape)
     f82 = rgba[z_slices * resolution:(z_slices + 1) * resolution]
     f82[:, :, 0] = C.reshape(shape)
     f82[:, :, 2] = np.clip(Eavg_g, 0.0, 1.0)
