@@ -33,21 +33,27 @@ GLASSES = {
 }
 
 
+def converted_renders(scene, grid, keys, materials, after_engines=("EEVEE",)):
+    """``scene`` rendered in both engines (EEVEE 16 samples, Cycles 64), its ``materials``
+    converted, then rendered again in ``after_engines``: (before, after, conversion report)."""
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
+    report = convert.convert(sorted(materials, key=lambda m: m.name))
+    return before, measure.render_all(scene, grid, keys, after_engines, 16, 64), report
+
+
 @pytest.fixture(scope="module")
 def coverage(addon):
     """The coverage scene with a white Lambert row, rendered before and after converting it."""
     import bpy
     bpy.ops.wm.read_homefile(use_empty=True)
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
-    measure = importlib.import_module(ADDON + ".scenes.measure")
-    convert = importlib.import_module(ADDON + ".nodes.convert")
     features = dict(coverage_scene.available(), **EXTRA)
     scene, grid = coverage_scene.build_scene(features, lambert=True)
     keys = [(name, "ANY") for name in features] + [("Lambert", "ANY")]
-    materials = sorted({slot.material for obj in scene.objects for slot in obj.material_slots}, key=lambda m: m.name)
-    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
-    report = convert.convert(materials)
-    after = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
+    materials = {slot.material for obj in scene.objects for slot in obj.material_slots}
+    before, after, report = converted_renders(scene, grid, keys, materials, ("EEVEE", "CYCLES"))
     yield features, grid, before, after, report, scene
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
 
@@ -125,17 +131,13 @@ def test_glass_lands_on_cycles_glass(coverage):
     refracts at one interface, EEVEE's refraction stands for the solid's two, so EEVEE should read
     Cycles' surface with its refraction (luts/shading.glass) tinted c once more."""
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
-    measure = importlib.import_module(ADDON + ".scenes.measure")
-    convert = importlib.import_module(ADDON + ".nodes.convert")
     luts = importlib.import_module(ADDON + ".luts")
     shading = importlib.import_module(ADDON + ".luts.shading")
     scene, grid = coverage_scene.build_scene(GLASSES, lambert=True)
     keys = [(name, "ANY") for name in GLASSES] + [("Lambert", "ANY")]
     glasses = {obj.material_slots[0].material for obj in scene.objects
                if obj.type == "MESH" and not obj.name.startswith("Lambert")}
-    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
-    convert.convert(sorted(glasses, key=lambda m: m.name))
-    after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
+    before, after, _ = converted_renders(scene, grid, keys, glasses)
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
     tinted = list(GLASSES).index("Tinted glass")
     base = np.array(GLASSES["Tinted glass"][0]["Base Color"][:3])
@@ -162,17 +164,14 @@ def test_a_glass_of_ior_below_1_keeps_its_total_internal_reflection(addon):
     the exact Fresnel joined. Roughness 0 included: there EEVEE's floor, which a mirror does not
     see, makes 1.6% of the error."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
-    measure = importlib.import_module(ADDON + ".scenes.measure")
-    convert = importlib.import_module(ADDON + ".nodes.convert")
     inputs = {"Base Color": (1.0, 1.0, 1.0, 1.0), "Transmission Weight": 1.0, "IOR": 0.75}
     rows = [("Glass, IOR 0.75", lambda r: furnace.principled_material(f"Inside glass {r:.1f}", inputs, r, "MULTI_GGX")),
             ("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
     scene, grid = furnace.build_scene("Inside glass", rows, [0.0, 0.2, 0.5], cell_px=64)
     keys = [("Glass, IOR 0.75", "ANY"), ("Lambert", "ANY")]
-    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
-    convert.convert([obj.material_slots[0].material for obj in scene.objects
-                     if obj.type == "MESH" and obj.name.startswith("Glass")])
-    after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
+    glasses = {obj.material_slots[0].material for obj in scene.objects
+               if obj.type == "MESH" and obj.name.startswith("Glass")}
+    before, after, _ = converted_renders(scene, grid, keys, glasses)
     furnace.remove_scene(scene)
     ours, builtin = errors(after, before, [0]), errors(before, before, [0])
     print(f"glass, IOR 0.75, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
