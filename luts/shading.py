@@ -26,6 +26,24 @@ def compensation_factor(table, Favg, NoV, roughness, compensation=1.0, variant="
     return 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * k
 
 
+# Eavg(roughness) = 2 integral_0^1 E(mu, roughness) mu dmu (Kulla & Conty 2017, the lobe's average
+# albedo), as a polynomial in roughness, highest power first: least squares through block 0's
+# Eavg at the table's rows (fit_average_albedo), within 1e-4 of them. The node evaluates it, a
+# function of one variable being cheaper computed than fetched (nodes/lobes/ggx.py).
+EAVG_POLYNOMIAL = (-1.58635, 4.33762, -3.023, -0.320969, 0.00112986, 0.000625809, 0.999997)
+
+
+def average_albedo(roughness):
+    return np.clip(np.polyval(EAVG_POLYNOMIAL, np.clip(roughness, 0.0, 1.0)), 0.0, 1.0)
+
+
+def fit_average_albedo(table, degree=len(EAVG_POLYNOMIAL) - 1):
+    """EAVG_POLYNOMIAL from ``table``: (coefficients, the rows' roughness, their Eavg)."""
+    roughness = np.linspace(0.0, 1.0, table.rows) ** 2
+    Eavg = table.rgba[:table.rows, 0, 3].astype(np.float64)
+    return np.polyfit(roughness, Eavg, degree), roughness, Eavg
+
+
 # Favg = 2 integral_0^1 (F0 + (1 - F0) (1 - mu)^5) mu dmu = F0 + (1 - F0) / 21
 # (Kulla & Conty 2017, slide 19: Schlick's Fresnel averaged over the hemisphere).
 def schlick_average(F0):

@@ -16,6 +16,14 @@ Layout (one RGBA float image, rows listed bottom first as Blender stores them):
     block Z + 1 + k   R = E_g(z_k), G = E_g(z_k+1): the directional albedo of a GGX glass,
                       reflection and refraction (Cycles' ``ggx_glass_E``), on the s blocks'
                       axes; B, A = R, G of the next row up
+    block 2 Z         E = A + B at the texel's cell corners: R, G at columns i, i + 1 of its
+                      row, B, A of the next row up (the last column and row repeat their own)
+    block 2 Z + 1     E_eevee at the cell corners, as block 2 Z
+
+Each texel fetch costs the node about 1% of EEVEE's render time on software OpenGL (measured:
+nine fewer fetches took the anisotropic metal from 1.10 to 1.03 of the built-in), so a lobe
+that needs E and E_eevee only (a dielectric, the coat, the glass, the anisotropic lobe's
+albedos) reads them from the corner blocks, one fetch each; a metal reads block 0 (four).
 
 Grid nodes sit on the edges and the node samples texel centres with
 ``u = (x (W - 1) + 0.5) / W``, so NoV = 1 and roughness 0 and 1 are reached exactly.
@@ -30,8 +38,8 @@ import numpy as np
 from . import integrals
 from . import exr
 
-FORMAT_VERSION = 4  # 2: blocks 1 + k carry the next row's s in B, A; 3: block Z, the F82 moment;
-# 4: the glass's E_g (blocks Z + 1 + k) and Eavg_g (block Z)
+FORMAT_VERSION = 5  # 2: blocks 1 + k carry the next row's s in B, A; 3: block Z, the F82 moment;
+# 4: the glass's E_g (blocks Z + 1 + k) and Eavg_g (block Z); 5: E and E_eevee at cell corners
 NOV_MIN = 1e-3  # N.V floor: grazing 89.94 deg; back faces and silhouettes clamp here
 RESOLUTION = 64
 Z_SLICES = 16
@@ -69,6 +77,11 @@ def z_of_ior(ior):
     return np.sqrt((eta - 1.0) / (eta + 1.0))
 
 
+def block_count(z_slices):
+    """Blocks in a table of ``z_slices`` IOR slices: 0, 1 + k, Z, Z + 1 + k, 2 Z, 2 Z + 1."""
+    return 2 * z_slices + 2
+
+
 def f0_of_ior(ior):
     z = z_of_ior(ior)
     return z ** 4
@@ -87,6 +100,27 @@ class Table:
     @property
     def height(self):
         return self.rgba.shape[0]
+
+    @property
+    def e_block(self):
+        """The block of E at cell corners (2 Z); E_eevee's is the next."""
+        return 2 * self.z_slices
+
+    def _corners(self, block, x, y):
+        """Bilinear lookup in a corner block, as the node does it: one texel, at the cell's
+        lower corner, holds all four corners."""
+        fx, fy = np.asarray(x) * (self.width - 1), np.asarray(y) * (self.rows - 1)
+        i, j = np.floor(fx).astype(int), np.floor(fy).astype(int)
+        tx, ty = fx - i, fy - j
+        c = self.rgba[block * self.rows + j, i]
+        return ((c[..., 0] * (1 - tx) + c[..., 1] * tx) * (1 - ty)
+                + (c[..., 2] * (1 - tx) + c[..., 3] * tx) * ty)
+
+    def ess_from_corners(self, NoV, roughness):
+        return self._corners(self.e_block, x_of_nov(NoV), y_of_roughness(roughness))
+
+    def eevee_albedo_from_corners(self, NoV, roughness):
+        return self._corners(self.e_block + 1, x_of_nov(NoV), y_of_roughness(roughness))
 
     def _sample(self, block, x, y):
         """Bilinear texel-centre lookup at ``x``, ``y`` in [0, 1] (x_of_nov and y_of_roughness
@@ -182,7 +216,7 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     Eavg_slices = integrals.glass_average_albedo(x ** 2, eta, samples)
     Eavg_g = np.stack([np.interp(x, np.linspace(0.0, 1.0, z_slices), row) for row in Eavg_slices])
     shape = (resolution, resolution)
-    rgba = np.zeros((2 * z_slices * resolution, resolution, 4), dtype=np.float32)
+    rgba = np.zeros((block_count(z_slices) * resolution, resolution, 4), dtype=np.float32)
     rgba[:resolution, :, 0] = A.reshape(shape)
     rgba[:resolution, :, 1] = B.reshape(shape)
     rgba[:resolution, :, 2] = Ee.reshape(shape)
@@ -198,11 +232,13 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     f82[:-1, :, 1::2] = f82[1:, :, 0::2]
     f82[-1, :, 1::2] = f82[-1, :, 0::2]
     pair_rows(rgba, resolution, z_slices)
+    corner_blocks(rgba, resolution, z_slices)
     metadata = {
         "cpbr_format": FORMAT_VERSION,
         "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
                        "blockZ=C at rows j and j+1, Eavg_g(z = column) at rows j and j+1; "
-                       "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1",
+                       "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1; "
+                       "block2Z=E=A+B, block2Z+1=E_eevee at (i,j),(i+1,j),(i,j+1),(i+1,j+1)",
         "cpbr_axes": f"u=sqrt(NoV) from sqrt({NOV_MIN}) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": resolution,
@@ -224,6 +260,17 @@ def pair_rows(rgba, resolution, z_slices):
         block = rgba[start:start + resolution]
         block[:-1, :, 2:4] = block[1:, :, 0:2]
         block[-1, :, 2:4] = block[-1, :, 0:2]
+
+
+def corner_blocks(rgba, resolution, z_slices):
+    """Fill blocks 2 Z and 2 Z + 1 with block 0's E = A + B and E_eevee at each texel's cell
+    corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1); the last column and row repeat."""
+    block0 = rgba[:resolution]
+    for offset, values in enumerate((block0[..., 0] + block0[..., 1], block0[..., 2])):
+        padded = np.pad(values, ((0, 1), (0, 1)), mode="edge")
+        block = rgba[(2 * z_slices + offset) * resolution:(2 * z_slices + offset + 1) * resolution]
+        block[..., 0], block[..., 1] = padded[:-1, :-1], padded[:-1, 1:]
+        block[..., 2], block[..., 3] = padded[1:, :-1], padded[1:, 1:]
 
 
 def save(table, path):
@@ -261,7 +308,7 @@ def validate(rgba, metadata, path):
         rows, z_slices = int(metadata["cpbr_resolution"]), int(metadata["cpbr_z_slices"])
     except (KeyError, ValueError):
         raise LUTError(path, "resolution metadata missing or not a number") from None
-    expected = (rows * 2 * z_slices, rows, 4)
+    expected = (rows * block_count(z_slices), rows, 4)
     if rgba.dtype != np.float32:
         raise LUTError(path, f"pixels are {rgba.dtype}, expected float32")
     if rgba.shape != expected:

@@ -29,8 +29,9 @@ from .lobes import coat, emission, ggx, sheen, specular, transmission
 GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
 # 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes; 5: thin film;
-# 6: the glass compensated (table format 4)
-GROUP_VERSION = 6
+# 6: the glass compensated (table format 4); 7: E and E_eevee from the corner blocks, Eavg a
+# polynomial (table format 5: fewer texel fetches)
+GROUP_VERSION = 7
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)
@@ -160,9 +161,9 @@ class Inputs:
     @functools.cached_property
     def lobe(self):
         """The base GGX lobe's table values at (N.V, roughness), shared by the layers that
-        read them (metal, dielectric, glass)."""
+        read them (metal, dielectric, glass); a metal's moments A, B with them."""
         with self.b.new_frame("Base layer: table lookups"):
-            return ggx.lookup(self.b, self.image, self.table, self.NoV, self.roughness)
+            return ggx.lookup(self.b, self.image, self.table, self.NoV, self.roughness, moments="metal" in self.lobes)
 
     @functools.cached_property
     def dielectric_lobe(self):

@@ -1,9 +1,13 @@
 """The coverage scene (scenes/coverage.py) under one of Blender's studio-light HDRIs: EEVEE
 (built-in Principled, then converted) against Cycles, each sphere's light averaged over its disc:
-./dev run tools/feature_parity.py [--world forest.exr] [--matched] [--metals] [--cycles-samples N]
+./dev run tools/feature_parity.py [--world forest.exr] [--matched] [--metals] [--solid]
+    [--cycles-samples N]
 
 With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders);
-with --metals the rows are plain gold, the edge-tinted gold and a white metal instead.
+with --metals the rows are plain gold, the edge-tinted gold and a white metal instead. With
+--solid, the rows with transmission are also compared with Cycles rendering each such sphere as
+a solid (visible to its own glossy and transmission rays, so it refracts in and out, as EEVEE's
+refraction closure draws it; its neighbours stay invisible to it), rows "(solid)".
 Prints, per feature, the mean and max per-channel relative error over roughness 0.2 / 0.5 / 0.9
 and the worst sphere against the built-in.
 """
@@ -20,6 +24,7 @@ coverage = importlib.import_module(ADDON + ".scenes.coverage")
 furnace = importlib.import_module(ADDON + ".scenes.furnace")
 measure = importlib.import_module(ADDON + ".scenes.measure")
 readout = importlib.import_module(ADDON + ".scenes.readout")
+pixels = importlib.import_module(ADDON + ".scenes.pixels")
 compat = importlib.import_module(ADDON + ".nodes.compat")
 convert = importlib.import_module(ADDON + ".nodes.convert")
 
@@ -38,11 +43,38 @@ def hdri_world(name):
     return world
 
 
+def solid_references(scene, grid, rows, samples):
+    """{(row, column): Cycles' disc mean of that sphere rendered as a solid}: one sphere at a time
+    made visible to glossy and transmission rays, 64 bounces, only its cell rendered."""
+    spheres = {(r, c): obj for obj in scene.objects if obj.type == "MESH"
+               for r, c in [(grid.rows.index(obj.name.rsplit(" r", 1)[0]),
+                             [f"{x:.2f}" for x in grid.roughness].index(obj.name.rsplit(" r", 1)[1]))]}
+    furnace.configure(scene, "CYCLES", samples)
+    cycles = scene.cycles
+    cycles.max_bounces = cycles.glossy_bounces = cycles.transmission_bounces = 64
+    render = scene.render
+    render.use_border, render.use_crop_to_border = True, False
+    found = {}
+    for row in rows:
+        for column in range(len(grid.roughness)):
+            obj = spheres[row, column]
+            obj.visible_glossy = obj.visible_transmission = True
+            y, x = grid.top + row * grid.cell_px, grid.left + column * grid.cell_px
+            render.border_min_x, render.border_max_x = x / grid.width, (x + grid.cell_px) / grid.width
+            render.border_min_y = 1.0 - (y + grid.cell_px) / grid.height
+            render.border_max_y = 1.0 - y / grid.height
+            found[row, column] = pixels.render_pixels(scene)
+            obj.visible_glossy = obj.visible_transmission = False
+    render.use_border = False
+    return found
+
+
 def main():
     parser = argparse.ArgumentParser(prog="tools/feature_parity.py")
     parser.add_argument("--world", default="forest.exr")
     parser.add_argument("--matched", action="store_true")
     parser.add_argument("--metals", action="store_true")
+    parser.add_argument("--solid", action="store_true")
     parser.add_argument("--cycles-samples", type=int, default=256)
     args = parser.parse_args()
     features = METALS if args.metals else coverage.available()
@@ -57,19 +89,29 @@ def main():
     convert.convert(sorted({s.material for o in scene.objects for s in o.material_slots if s.material},
                            key=lambda m: m.name))
     after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, args.cycles_samples)
+    transmissive = [row for row, spec in enumerate(features.values()) if spec[0].get("Transmission Weight", 0.0) > 0.0]
+    solid = solid_references(scene, grid, transmissive, args.cycles_samples) if args.solid else {}
     inside = readout.disc_mask(grid.cell_px, grid.radius_px)
 
-    def disc(pixels, row, column):
-        return grid.cell(pixels, row, column)[..., :3][inside].mean(axis=0)
+    def disc(image, row, column):
+        return grid.cell(image, row, column)[..., :3][inside].mean(axis=0)
     lighting = "matched lighting" if args.matched else "EEVEE's defaults"
     print(f"| feature ({args.world}, {lighting}, Blender {bpy.app.version_string}) | node mean / max | "
           "built-in mean / max | worst sphere against the built-in |\n|---|---|---|---|")
-    for row, name in enumerate(features):
-        cycles = [disc(before.pixels["CYCLES"], row, c) for c in range(len(coverage.ROUGHNESS))]
-        ours = np.abs([disc(after.pixels["EEVEE"], row, c) / cycles[c] - 1 for c in range(len(cycles))])
-        builtin = np.abs([disc(before.pixels["EEVEE"], row, c) / cycles[c] - 1 for c in range(len(cycles))])
+    columns = range(len(coverage.ROUGHNESS))
+    references = [(row, name, [before.pixels["CYCLES"]] * len(columns)) for row, name in enumerate(features)]
+    references += [(row, f"{list(features)[row]} (solid)", [solid[row, c] for c in columns]) for row in transmissive]
+    for row, name, reference in references:
+        cycles = [disc(reference[c], row, c) for c in columns]
+        signed = {side: np.array([disc(image, row, c) / cycles[c] - 1 for c in columns])
+                  for side, image in (("node", after.pixels["EEVEE"]), ("built-in", before.pixels["EEVEE"]))}
+        ours, builtin = np.abs(signed["node"]), np.abs(signed["built-in"])
         print(f"| {name} | {ours.mean():.2%} / {ours.max():.2%} | {builtin.mean():.2%} / {builtin.max():.2%} | "
               f"{(ours - builtin).max():+.2%} |")
+        if args.solid and row in transmissive:
+            for side, errors in signed.items():
+                print(f"|   {side}, per roughness (R, G, B) | " + " / ".join(
+                    " ".join(f"{e:+.1%}" for e in column) for column in errors) + " | | |")
     furnace.remove_scene(scene)
 
 

@@ -31,6 +31,7 @@ VARIANTS = {  # variant: the Principled inputs of one colour's row
     "metal": lambda c: {"Base Color": (*c, 1.0), "Metallic": 1.0},
     "dielectric": lambda c: {"Base Color": (*c, 1.0), "Metallic": 0.0},
     "metal, dielectric": lambda c: {"Base Color": (*c, 1.0), "Metallic": 0.5},
+    "metal, anisotropic": lambda c: {"Base Color": (*c, 1.0), "Metallic": 1.0, "Anisotropic": 0.8},
     "metal, edge tint": lambda c: {"Base Color": (*c, 1.0), "Metallic": 1.0, "Specular Tint": (0.9, 0.5, 0.2, 1.0)},
     "dielectric, coat": lambda c: {"Base Color": (*c, 1.0), "Coat Weight": 0.5, "Coat Roughness": 0.1},
     "dielectric, emission": lambda c: {"Base Color": (*c, 1.0), "Emission Color": (*c, 1.0),

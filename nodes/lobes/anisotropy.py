@@ -4,7 +4,7 @@ alpha_y = r^2 aspect, aspect = sqrt(1 - 0.9 a), each clamped to 1, and compensat
 isotropic lobe of r' = (alpha_x alpha_y)^(1/4). The stretched lobe reflects less than the
 isotropic one: the node scales the specular albedo by E(N.V, r_eff) / E(N.V, r'), r_eff the
 roughness of the isotropic lobe whose albedo matches the stretched one's, averaged over the
-view's azimuth against the tangent (``luts/shading.anisotropic_factor``): two more lookups."""
+view's azimuth against the tangent (``luts/shading.anisotropic_factor``): two more texel fetches."""
 
 from ...luts.shading import ANISOTROPY_P
 from . import ggx
@@ -20,6 +20,6 @@ def factor(b, s):
     mean = b.math("MULTIPLY", b.math("ADD", b.math("POWER", alpha_x, ANISOTROPY_P),
                                      b.math("POWER", alpha_y, ANISOTROPY_P)), 0.5)
     r_eff = b.math("POWER", mean, 0.5 / ANISOTROPY_P, label="r_eff = ((ax^p + ay^p) / 2)^(1/2p)")
-    stretched = ggx.lookup(b, s.image, s.table, s.NoV, r_eff)
-    compensated_as = ggx.lookup(b, s.image, s.table, s.NoV, r_prime)
-    return b.math("DIVIDE", stretched.E, compensated_as.E, label="E(r_eff) / E(r')")
+    stretched = ggx.albedo(b, s.image, s.table, s.NoV, r_eff)
+    compensated_as = ggx.albedo(b, s.image, s.table, s.NoV, r_prime)
+    return b.math("DIVIDE", stretched, compensated_as, label="E(r_eff) / E(r')")

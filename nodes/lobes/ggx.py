@@ -2,35 +2,49 @@
 every specular lobe (metal, dielectric, coat) computes its albedo from."""
 
 from ... import luts
-from ...luts.shading import E_MIN, F0_MAX
+from ...luts.shading import E_MIN, EAVG_POLYNOMIAL, F0_MAX
 
 
 class Lobe:
-    """Table values of one GGX lobe: A, B, E = A + B, E_eevee, Eavg, k = 1/E - 1, and the
-    texel cell they were read from; with ``dielectric_fresnel`` also the dielectric F0, its
-    z = F0^(1/4) and slice (k, t between k and k + 1), the table's s for it and sqrt F0."""
+    """Table values of one GGX lobe: E, E_eevee, Eavg, k = 1/E - 1 (and with ``moments`` A, B,
+    E = A + B) and the texel cell they were read from; with ``dielectric_fresnel`` also the
+    dielectric F0, its z = F0^(1/4) and slice (k, t between k and k + 1), the table's s for it
+    and sqrt F0."""
 
 
-def lookup(b, image, table, NoV, roughness):
-    """Block 0 of the table at (N.V, roughness): four texel fetches."""
-    lobe = Lobe()
-    W, R = table.width, table.rows
-    x_min = luts.NOV_MIN ** 0.5
-    # texel coordinates: column x (W - 1) with x = (sqrt(NoV) - x_min) / (1 - x_min),
-    # row block R + y (R - 1) with y = sqrt(roughness)
-    NoV = b.math("MAXIMUM", NoV, luts.NOV_MIN, clamp=True, label="N.V floored")
-    lobe.column = b.math("MULTIPLY_ADD", b.math("SQRT", NoV, label="sqrt N.V"),
-                         (W - 1) / (1 - x_min), -x_min * (W - 1) / (1 - x_min), label="column")
-    lobe.row = b.math("MULTIPLY", b.math("SQRT", roughness, label="sqrt roughness"), R - 1, label="row")
-    _cell(b, table, lobe)
-    moments, lobe.Eavg = _bilinear(b, image, lobe, "block 0: A, B, E_eevee | Eavg")
-    split = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [moments])
-    lobe.A, lobe.B, lobe.E_eevee = split.outputs
-    E = b.math("ADD", lobe.A, lobe.B, label="E = A + B")
+def lookup(b, image, table, NoV, roughness, moments=False):
+    """The lobe at (N.V, roughness): E and E_eevee from the corner blocks (two texel fetches),
+    Eavg computed; with ``moments`` (a metal's F0 A + B) A, B, E_eevee and Eavg from block 0
+    instead (four)."""
+    lobe = _cell(b, table, NoV, roughness)
+    if moments:
+        block0, lobe.Eavg = _bilinear(b, image, lobe, "block 0: A, B, E_eevee | Eavg")
+        lobe.A, lobe.B, lobe.E_eevee = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [block0]).outputs
+        E = b.math("ADD", lobe.A, lobe.B, label="E = A + B")
+    else:
+        E = _corners(b, image, table, lobe, table.e_block, "E")
+        lobe.E_eevee = _corners(b, image, table, lobe, table.e_block + 1, "E_eevee")
+        lobe.Eavg = _average_albedo(b, roughness)
     lobe.E = b.math("MAXIMUM", E, E_MIN, label="E floored")
     lobe.E_eevee_floored = b.math("MAXIMUM", lobe.E_eevee, E_MIN, label="E_eevee floored")
     lobe.k = b.math("SUBTRACT", b.math("DIVIDE", 1.0, lobe.E, label="1/E"), 1.0, label="1/E - 1")
     return lobe
+
+
+def albedo(b, image, table, NoV, roughness):
+    """E alone at (N.V, roughness), floored: one texel fetch."""
+    E = _corners(b, image, table, _cell(b, table, NoV, roughness), table.e_block, "E")
+    return b.math("MAXIMUM", E, E_MIN, label="E floored")
+
+
+def _average_albedo(b, roughness):
+    """Eavg(roughness), the polynomial ``luts.shading.EAVG_POLYNOMIAL`` by Horner's rule: a
+    function of one variable is cheaper computed than fetched."""
+    first, *rest = EAVG_POLYNOMIAL
+    value = first
+    for c in rest:
+        value = b.math("MULTIPLY_ADD", value, roughness, c)
+    return b.math("ADD", value, 0.0, clamp=True, label="Eavg (fit)")
 
 
 def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
@@ -112,16 +126,40 @@ def _texel_pair(b, image, u, t, v, label, alpha=True):
                         label=f"{label} alpha")
 
 
-def _cell(b, table, lobe):
-    """The texel cell around (column, row) in block 0: its corner indices i, j, the texel-centre
-    coordinates u of columns i and i + 1 and v of rows j and j + 1, and the weights tx, ty."""
-    W, H = table.width, table.height
-    i = b.math("FLOOR", lobe.column, label="i")
-    lobe.j = b.math("FLOOR", lobe.row, label="j")
-    lobe.tx = b.math("SUBTRACT", lobe.column, i, label="tx")
-    lobe.ty = b.math("SUBTRACT", lobe.row, lobe.j, label="ty")
+def _cell(b, table, NoV, roughness):
+    """A Lobe holding the texel cell around (N.V, roughness) in block 0: its corner indices
+    i, j, the texel-centre coordinates u of columns i and i + 1 and v of rows j and j + 1, and
+    the weights tx, ty."""
+    lobe = Lobe()
+    W, R, H = table.width, table.rows, table.height
+    x_min = luts.NOV_MIN ** 0.5
+    # texel coordinates: column x (W - 1) with x = (sqrt(NoV) - x_min) / (1 - x_min),
+    # row block R + y (R - 1) with y = sqrt(roughness)
+    NoV = b.math("MAXIMUM", NoV, luts.NOV_MIN, clamp=True, label="N.V floored")
+    column = b.math("MULTIPLY_ADD", b.math("SQRT", NoV, label="sqrt N.V"),
+                    (W - 1) / (1 - x_min), -x_min * (W - 1) / (1 - x_min), label="column")
+    row = b.math("MULTIPLY", b.math("SQRT", roughness, label="sqrt roughness"), R - 1, label="row")
+    i = b.math("FLOOR", column, label="i")
+    lobe.j = b.math("FLOOR", row, label="j")
+    lobe.tx = b.math("SUBTRACT", column, i, label="tx")
+    lobe.ty = b.math("SUBTRACT", row, lobe.j, label="ty")
     lobe.u = [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)]
     lobe.v = [b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
+    return lobe
+
+
+def _corners(b, image, table, lobe, block, name):
+    """Bilinear ``name`` from one texel of a corner block: it holds the value at the cell's
+    corners (i, j), (i + 1, j) in R, G and (i, j + 1), (i + 1, j + 1) in B, A."""
+    R, H = table.rows, table.height
+    v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (block * R + 0.5) / H, label=f"v (block {block})")
+    texel = b.node("ShaderNodeTexImage", f"block {block}: {name} at the cell's corners",
+                   [b.node("ShaderNodeCombineXYZ", f"texel (i, j), {name}", [lobe.u[0], v, 0.0]).outputs[0]],
+                   image=image, interpolation="Closest", extension="EXTEND")
+    corners = b.node("ShaderNodeSeparateColor", f"{name} (i, j), (i+1, j), (i, j+1)", [texel.outputs["Color"]]).outputs
+    row_j = b.mix("FLOAT", lobe.tx, corners[0], corners[1], label=f"{name} row j")
+    row_j1 = b.mix("FLOAT", lobe.tx, corners[2], texel.outputs["Alpha"], label=f"{name} row j+1")
+    return b.mix("FLOAT", lobe.ty, row_j, row_j1, label=name)
 
 
 def _bilinear(b, image, lobe, label):

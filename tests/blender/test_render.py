@@ -357,3 +357,63 @@ def test_animated_and_driven_inputs_render_the_same_at_two_frames(addon):
     assert np.abs(cycles[0] - cycles[1]).max() > 0.01
     window.scene = previous
     furnace.remove_scene(scene)
+
+
+LOOKUPS = {  # row: what the node computes (nodes/lobes/ggx.py), and the same from luts/table.py
+    "E, corner block": (lambda b, lobes: lobes["corners"].E, lambda t, NoV, r: t.ess_from_corners(NoV, r)),
+    "E_eevee, corner block": (lambda b, lobes: lobes["corners"].E_eevee,
+                              lambda t, NoV, r: t.eevee_albedo_from_corners(NoV, r)),
+    "Eavg, computed": (lambda b, lobes: lobes["corners"].Eavg, lambda t, NoV, r: 0 * NoV + shading_of().average_albedo(r)),
+    "E, block 0": (lambda b, lobes: lobes["block 0"].E, lambda t, NoV, r: t.ess(NoV, r)),
+    "E_eevee, block 0": (lambda b, lobes: lobes["block 0"].E_eevee, lambda t, NoV, r: t.eevee_albedo(NoV, r)),
+    "Eavg, block 0": (lambda b, lobes: lobes["block 0"].Eavg, lambda t, NoV, r: 0 * NoV + t.eavg(r)),
+}
+
+
+def shading_of():
+    return importlib.import_module(ADDON + ".luts.shading")
+
+
+def test_the_node_reads_the_table_as_numpy_does(addon):
+    """Each table value the node reads, drawn as an emission beside the N.V the shader used for it,
+    against the numpy lookup at that N.V (EEVEE, one sample, no pixel filter: each pixel is one
+    shading point): within 7e-4 (half-float colours); two corners swapped in the corner blocks'
+    interpolation read 2e-3 off, the polynomial's first term dropped 0.4."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
+    nodes = importlib.import_module(ADDON + ".nodes")
+    ggx, layout = nodes.lobes.ggx, nodes.layout
+    image, table = nodes.lut_image.ensure_image(), nodes.lut_image.shipped_table()
+    roughness = [0.1, 0.45, 0.8]
+
+    def material(name, value, r):
+        m = bpy.data.materials.new(f"{name} {r}")
+        m.use_nodes = True
+        m.node_tree.nodes.clear()
+        b = layout.TreeBuilder(m.node_tree)
+        b.frame(name)
+        geometry = b.node("ShaderNodeNewGeometry", "Geometry").outputs
+        NoV = b.vmath("DOT_PRODUCT", geometry["Normal"], geometry["Incoming"], label="N.V")
+        lobes = {"corners": ggx.lookup(b, image, table, NoV, r),
+                 "block 0": ggx.lookup(b, image, table, NoV, r, moments=True)}
+        color = b.node("ShaderNodeCombineXYZ", "N.V, value", [NoV, value(b, lobes), 0.0]).outputs[0]
+        emission = b.node("ShaderNodeEmission", "Emission", {"Color": color})
+        b.links.new(emission.outputs[0], b.node("ShaderNodeOutputMaterial", "Output").inputs["Surface"])
+        return m
+
+    rows = [(name, (lambda name, value: lambda r: material(name, value, r))(name, value))
+            for name, (value, _) in LOOKUPS.items()]
+    scene, grid = furnace.build_scene("Lookups", rows, roughness, cell_px=64)
+    furnace.configure(scene, "EEVEE", 1)
+    scene.render.filter_size = 0.0
+    pixels = importlib.import_module(ADDON + ".scenes.pixels").render_pixels(scene)
+    furnace.remove_scene(scene)
+    inside = readout.disc_mask(grid.cell_px, 0.9 * grid.radius_px)
+    worst = {}
+    for row, (name, (_, expected)) in enumerate(LOOKUPS.items()):
+        for column, r in enumerate(roughness):
+            NoV, value = grid.cell(pixels, row, column)[inside][:, :2].T
+            found = np.abs(value - np.maximum(expected(table, NoV, np.full_like(NoV, r)), shading_of().E_MIN))
+            worst[name] = max(worst.get(name, 0.0), float(found.max()))
+    print("node lookups against numpy, max |difference|: " + ", ".join(f"{k} {v:.2e}" for k, v in worst.items()))
+    assert max(worst.values()) <= 1e-3

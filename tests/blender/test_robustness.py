@@ -40,7 +40,7 @@ def write_bad(tmp_path, kind):
         rgba[0, 0, 0] = np.nan
         message = "values are NaN"
     else:  # a valid table of another size
-        rgba, meta["cpbr_resolution"] = rgba[:16 * 2 * table.z_slices, :16], "16"
+        rgba, meta["cpbr_resolution"] = rgba[:16 * luts.table.block_count(table.z_slices), :16], "16"
         message = "differs from the node group's"
     try:
         import OpenEXR  # noqa: F401 (the writer needs it; Blender's Python lacks it)

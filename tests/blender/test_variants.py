@@ -11,32 +11,32 @@ import pytest
 from conftest import ADDON
 
 GOLD = {"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}
-CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 per GGX lobe, 2 more for its dielectric
-    # Fresnel, 2 for the F82 edge tint)
+CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 for a metal's GGX lobe (block 0), else 2
+    # (E and E_eevee at cell corners), 2 more for its dielectric Fresnel, 2 for the F82 edge tint)
     "Gold": (GOLD, {"metal"}, 4),
-    "White": ({"Metallic": 0.0}, {"dielectric"}, 6),
+    "White": ({"Metallic": 0.0}, {"dielectric"}, 4),
     "Half metal": ({"Metallic": 0.5}, {"metal", "dielectric"}, 6),
     "Tinted gold": (dict(GOLD, **{"Specular Tint": (0.9, 0.5, 0.2, 1.0)}), {"metal", "edge tint"}, 6),
-    "Tinted white": ({"Specular Tint": (0.9, 0.5, 0.2, 1.0)}, {"dielectric"}, 6),  # tints F0 only
-    "Coated": ({"Coat Weight": 0.3}, {"dielectric", "coat"}, 12),
-    "Coated gold": (dict(GOLD, **{"Coat Weight": 1.0}), {"metal", "coat"}, 10),
+    "Tinted white": ({"Specular Tint": (0.9, 0.5, 0.2, 1.0)}, {"dielectric"}, 4),  # tints F0 only
+    "Coated": ({"Coat Weight": 0.3}, {"dielectric", "coat"}, 8),
+    "Coated gold": (dict(GOLD, **{"Coat Weight": 1.0}), {"metal", "coat"}, 8),
     "Emissive": ({"Emission Strength": 2.0, "Emission Color": (1.0, 0.5, 0.0, 1.0)},
-                 {"dielectric", "emission"}, 6),
+                 {"dielectric", "emission"}, 4),
     "Black emission": ({"Emission Strength": 2.0, "Emission Color": (0.0, 0.0, 0.0, 1.0)},
-                       {"dielectric"}, 6),
-    "Cut-out": ({"Alpha": 0.4}, {"dielectric", "alpha"}, 6),
+                       {"dielectric"}, 4),
+    "Cut-out": ({"Alpha": 0.4}, {"dielectric", "alpha"}, 4),
     "NaN metallic": ({"Metallic": float("nan")}, {"metal", "dielectric"}, 6),
-    "Sheen": ({"Sheen Weight": 0.5}, {"sheen", "dielectric"}, 6),
-    "Black sheen": ({"Sheen Weight": 0.5, "Sheen Tint": (0.0, 0.0, 0.0, 1.0)}, {"dielectric"}, 6),
-    "Skin": ({"Subsurface Weight": 1.0}, {"dielectric", "subsurface"}, 6),
+    "Sheen": ({"Sheen Weight": 0.5}, {"sheen", "dielectric"}, 4),
+    "Black sheen": ({"Sheen Weight": 0.5, "Sheen Tint": (0.0, 0.0, 0.0, 1.0)}, {"dielectric"}, 4),
+    "Skin": ({"Subsurface Weight": 1.0}, {"dielectric", "subsurface"}, 4),
     # the glass reads E_g and Eavg_g beside the dielectric's lookups, which it shares
-    "Glass": ({"Transmission Weight": 1.0}, {"transmission"}, 10),
-    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 10),
-    "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 10),
+    "Glass": ({"Transmission Weight": 1.0}, {"transmission"}, 8),
+    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 8),
+    "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 8),
     "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
-    "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 12),  # 2 more lookups
+    "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 6),  # E at 2 more roughnesses
     "Negative anisotropy": (dict(GOLD, Anisotropic=-0.5), {"metal"}, 4),  # Cycles clamps it to 0
-    "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric", "thin film"}, 6),
+    "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric", "thin film"}, 4),
 }
 
 
@@ -194,7 +194,11 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
         whole = furnace.render(scene, "EEVEE", 4)
     furnace.remove_scene(scene)
     assert variant.max() > 0.1
-    assert np.abs(variant - whole).max() <= 1e-5
+    # a dielectric alone reads E from the corner blocks, the whole group (a metal's moments)
+    # sums block 0's A + B: the same to float rounding, which moves some half-float colours one
+    # step (measured, 5.3: 224 of 57344 values, 0.11% at most)
+    moved = np.abs(variant - whole) / np.maximum(whole, 1e-3)
+    assert moved.max() <= 2.0 ** -9 and np.mean(moved > 1e-5) <= 0.01
 
 
 def test_the_subsurface_method_is_part_of_the_variant(nodes):

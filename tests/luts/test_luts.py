@@ -175,6 +175,25 @@ def test_lookups_beyond_the_domain_clamp():
     assert TABLE.ess(0.5, 2.0) == TABLE.ess(0.5, 1.0)
 
 
+def test_the_corner_blocks_interpolate_as_block_0():
+    """E and E_eevee read from one texel of the corner blocks, as the node reads them for a
+    dielectric, the coat, the glass and the anisotropic lobe, equal block 0's bilinear lookups."""
+    NoV, roughness = np.meshgrid(np.linspace(-0.1, 1.1, 57), np.linspace(-0.1, 1.1, 53))
+    assert np.abs(TABLE.ess_from_corners(NoV, roughness) - TABLE.ess(NoV, roughness)).max() <= 1e-6
+    assert np.abs(TABLE.eevee_albedo_from_corners(NoV, roughness) - TABLE.eevee_albedo(NoV, roughness)).max() <= 1e-6
+
+
+def test_the_average_albedo_fit_is_what_its_constants_say():
+    """EAVG_POLYNOMIAL, which the node evaluates for Eavg: refitted from the table, within 1e-4 of
+    its rows, and between them of the table's linear interpolation."""
+    fitted, roughness, Eavg = shading.fit_average_albedo(TABLE)
+    assert np.abs(fitted - np.array(shading.EAVG_POLYNOMIAL)).max() <= 1e-4 * np.abs(fitted).max()
+    assert np.abs(shading.average_albedo(roughness) - Eavg).max() <= 1e-4
+    between = np.linspace(0.0, 1.0, 1001)
+    assert np.abs(shading.average_albedo(between) - TABLE.eavg(between)).max() <= 5e-4
+    assert shading.average_albedo(-1.0) == shading.average_albedo(0.0) <= 1.0
+
+
 @pytest.mark.slow  # a full bake, half a minute; ./dev mutate leaves it out
 def test_shipped_table_is_reproducible():
     rebaked = luts.bake()
@@ -186,7 +205,7 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
     """Each channel of each block at the nodes, against the independent references: what
     the shipped-table comparison above holds too, in a second instead of half a minute."""
     small = luts.bake(resolution=5, z_slices=3, samples=4096, chunk=4096 * 3)  # 3 texels a chunk
-    assert small.rgba.shape == (30, 5, 4) and small.metadata["cpbr_samples"] == "4096"
+    assert small.rgba.shape == (40, 5, 4) and small.metadata["cpbr_samples"] == "4096"
     nodes = np.linspace(0.0, 1.0, 5)
     z = np.clip(np.linspace(0.0, 1.0, 3), 1e-3, 1.0 - 1e-7)
     etas = (1.0 + z * z) / (1.0 - z * z)
@@ -466,11 +485,11 @@ def test_validate_names_each_problem():
     luts.validate(rgba, meta, "t.exr")  # the shipped table is valid
     cases = [
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_format"}, "no 'cpbr_format' metadata: not a Compensated PBR table"),
-        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 4)"),
+        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 5)"),
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_z_slices"}, "resolution metadata missing or not a number"),
         (rgba, dict(meta, cpbr_resolution="sixty-four"), "resolution metadata missing or not a number"),
         (rgba.astype(np.float64), meta, "pixels are float64, expected float32"),
-        (rgba[:, :, :3], meta, "size 64x2048 with 3 channels does not match its metadata (64x2048, RGBA)"),
+        (rgba[:, :, :3], meta, "size 64x2176 with 3 channels does not match its metadata (64x2176, RGBA)"),
         (rgba - 0.5, meta, "values outside [0, 1] (min -0.5, max 0.5)"),
         (rgba + 0.01, meta, "values outside [0, 1] (min 0.01, max 1.01)"),
     ]
@@ -557,10 +576,11 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
     chunked = luts.bake(resolution=5, z_slices=3, samples=64, chunk=64 * 3)  # texels 3 at a time
     assert np.array_equal(small.rgba, chunked.rgba)
     assert small.metadata == {
-        "cpbr_format": "4",
+        "cpbr_format": "5",
         "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
                        "blockZ=C at rows j and j+1, Eavg_g(z = column) at rows j and j+1; "
-                       "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1",
+                       "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1; "
+                       "block2Z=E=A+B, block2Z+1=E_eevee at (i,j),(i+1,j),(i,j+1),(i+1,j+1)",
         "cpbr_axes": "u=sqrt(NoV) from sqrt(0.001) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": "5", "cpbr_z_slices": "3", "cpbr_samples": "64",
@@ -573,6 +593,14 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
     for block in (small.rgba[5:10], small.rgba[10:15], small.rgba[20:25], small.rgba[25:30]):
         assert np.array_equal(block[:-1, :, 2:], block[1:, :, :2])
         assert np.array_equal(block[-1, :, 2:], block[-1, :, :2])
+    # corner blocks (2 Z, 2 Z + 1): block 0's E = A + B and E_eevee at (i, j), (i + 1, j),
+    # (i, j + 1), (i + 1, j + 1), the last column and row repeating their own
+    for block, values in ((small.rgba[30:35], small.rgba[:5, :, 0] + small.rgba[:5, :, 1]),
+                          (small.rgba[35:40], small.rgba[:5, :, 2])):
+        for j in range(5):
+            for i in range(5):
+                i1, j1 = min(i + 1, 4), min(j + 1, 4)
+                assert block[j, i].tolist() == [values[j, i], values[j, i1], values[j1, i], values[j1, i1]]
     assert 0.0 < small.bake_seconds < 60.0
 
 
@@ -668,10 +696,10 @@ def test_dielectric_compensation_on_a_constant_table(ior):
 def test_complete_files_are_told_from_truncated_ones():
     with open(luts.SHIPPED_PATH, "rb") as f:
         data = f.read()
-    exr.check_complete(data)  # 2048 lines, ZIP: 128 chunks of 16, all inside
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 127 of 128 ends past the file\)$"):
+    exr.check_complete(data)  # 2176 lines, ZIP: 136 chunks of 16, all inside
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 135 of 136 ends past the file\)$"):
         exr.check_complete(data[:-1])
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk [1-9]\d* of 128 ends past the file\)$"):
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk [1-9]\d* of 136 ends past the file\)$"):
         exr.check_complete(data[:len(data) // 2])  # a cut through the pixels, past the first chunk
     offsets = data.index(b"\0", data.index(b"cpbr_z_slices")) + 1  # inside the last attribute
     with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged \("):
