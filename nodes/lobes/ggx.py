@@ -18,7 +18,7 @@ def lookup(b, image, table, NoV, roughness, moments=False):
     instead (four)."""
     lobe = _cell(b, table, NoV, roughness)
     if moments:
-        block0, lobe.Eavg = _bilinear(b, image, lobe, "block 0: A, B, E_eevee | Eavg")
+        block0, lobe.Eavg = _bilinear(b, image, table, lobe, "block 0: A, B, E_eevee | Eavg")
         lobe.A, lobe.B, lobe.E_eevee = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [block0]).outputs
         E = b.math("ADD", lobe.A, lobe.B, label="E = A + B")
     else:
@@ -127,11 +127,10 @@ def _texel_pair(b, image, u, t, v, label, alpha=True):
 
 
 def _cell(b, table, NoV, roughness):
-    """A Lobe holding the texel cell around (N.V, roughness) in block 0: its corner indices
-    i, j, the texel-centre coordinates u of columns i and i + 1 and v of rows j and j + 1, and
-    the weights tx, ty."""
+    """A Lobe holding the texel cell around (N.V, roughness): its row index j in a block, the
+    texel-centre coordinates u of columns i and i + 1, and the weights tx, ty."""
     lobe = Lobe()
-    W, R, H = table.width, table.rows, table.height
+    W, R = table.width, table.rows
     x_min = luts.NOV_MIN ** 0.5
     # texel coordinates: column x (W - 1) with x = (sqrt(NoV) - x_min) / (1 - x_min),
     # row block R + y (R - 1) with y = sqrt(roughness)
@@ -144,7 +143,6 @@ def _cell(b, table, NoV, roughness):
     lobe.tx = b.math("SUBTRACT", column, i, label="tx")
     lobe.ty = b.math("SUBTRACT", row, lobe.j, label="ty")
     lobe.u = [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)]
-    lobe.v = [b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
     return lobe
 
 
@@ -162,14 +160,16 @@ def _corners(b, image, table, lobe, block, name):
     return b.mix("FLOAT", lobe.ty, row_j, row_j1, label=name)
 
 
-def _bilinear(b, image, lobe, label):
+def _bilinear(b, image, table, lobe, label):
     """Bilinear interpolation between the four texels of ``lobe``'s cell in block 0, from four
     Closest lookups: GPU filtering of the image would add mipmaps, which at silhouettes
     blend rows of different blocks. Returns (colour, alpha)."""
+    H = table.height
+    v = [b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
     texels = {}
     for dj in (0, 1):
         for di in (0, 1):
-            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [lobe.u[di], lobe.v[dj], 0.0])
+            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [lobe.u[di], v[dj], 0.0])
             texels[di, dj] = b.node("ShaderNodeTexImage", f"{label} ({di}, {dj})", [uv.outputs[0]],
                                     image=image, interpolation="Closest", extension="EXTEND")
     rows = [b.mix("RGBA", lobe.tx, texels[0, dj].outputs["Color"], texels[1, dj].outputs["Color"],
