@@ -44,11 +44,8 @@ def hdri_world(name):
 
 
 def solid_references(scene, grid, rows, samples):
-    """{(row, column): Cycles' disc mean of that sphere rendered as a solid}: one sphere at a time
+    """{(row, column): Cycles' render of the grid with that sphere a solid}: one sphere at a time
     made visible to glossy and transmission rays, 64 bounces, only its cell rendered."""
-    spheres = {(r, c): obj for obj in scene.objects if obj.type == "MESH"
-               for r, c in [(grid.rows.index(obj.name.rsplit(" r", 1)[0]),
-                             [f"{x:.2f}" for x in grid.roughness].index(obj.name.rsplit(" r", 1)[1]))]}
     furnace.configure(scene, "CYCLES", samples)
     cycles = scene.cycles
     cycles.max_bounces = cycles.glossy_bounces = cycles.transmission_bounces = 64
@@ -57,7 +54,7 @@ def solid_references(scene, grid, rows, samples):
     found = {}
     for row in rows:
         for column in range(len(grid.roughness)):
-            obj = spheres[row, column]
+            obj = scene.objects[f"{grid.rows[row]} r{grid.roughness[column]:.2f}"]  # furnace.build_scene's name
             obj.visible_glossy = obj.visible_transmission = True
             y, x = grid.top + row * grid.cell_px, grid.left + column * grid.cell_px
             render.border_min_x, render.border_max_x = x / grid.width, (x + grid.cell_px) / grid.width
