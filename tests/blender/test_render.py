@@ -359,19 +359,15 @@ def test_animated_and_driven_inputs_render_the_same_at_two_frames(addon):
     furnace.remove_scene(scene)
 
 
-LOOKUPS = {  # row: what the node computes (nodes/lobes/ggx.py), and the same from luts/table.py
-    "E, corner block": (lambda b, lobes: lobes["corners"].E, lambda t, NoV, r: t.ess_from_corners(NoV, r)),
-    "E_eevee, corner block": (lambda b, lobes: lobes["corners"].E_eevee,
-                              lambda t, NoV, r: t.eevee_albedo_from_corners(NoV, r)),
-    "Eavg, computed": (lambda b, lobes: lobes["corners"].Eavg, lambda t, NoV, r: 0 * NoV + shading_of().average_albedo(r)),
-    "E, block 0": (lambda b, lobes: lobes["block 0"].E, lambda t, NoV, r: t.ess(NoV, r)),
-    "E_eevee, block 0": (lambda b, lobes: lobes["block 0"].E_eevee, lambda t, NoV, r: t.eevee_albedo(NoV, r)),
-    "Eavg, block 0": (lambda b, lobes: lobes["block 0"].Eavg, lambda t, NoV, r: 0 * NoV + t.eavg(r)),
+LOOKUPS = {  # row: what the node computes (nodes/lobes/ggx.py), and the same from luts/ (shading, table)
+    "E, corner block": (lambda lobes: lobes["corners"].E, lambda t, s, NoV, r: t.ess_from_corners(NoV, r)),
+    "E_eevee, corner block": (lambda lobes: lobes["corners"].E_eevee,
+                              lambda t, s, NoV, r: t.eevee_albedo_from_corners(NoV, r)),
+    "Eavg, computed": (lambda lobes: lobes["corners"].Eavg, lambda t, s, NoV, r: s.average_albedo(r)),
+    "E, block 0": (lambda lobes: lobes["block 0"].E, lambda t, s, NoV, r: t.ess(NoV, r)),
+    "E_eevee, block 0": (lambda lobes: lobes["block 0"].E_eevee, lambda t, s, NoV, r: t.eevee_albedo(NoV, r)),
+    "Eavg, block 0": (lambda lobes: lobes["block 0"].Eavg, lambda t, s, NoV, r: t.eavg(r)),
 }
-
-
-def shading_of():
-    return importlib.import_module(ADDON + ".luts.shading")
 
 
 def test_the_node_reads_the_table_as_numpy_does(addon):
@@ -382,6 +378,7 @@ def test_the_node_reads_the_table_as_numpy_does(addon):
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     readout = importlib.import_module(ADDON + ".scenes.readout")
     nodes = importlib.import_module(ADDON + ".nodes")
+    shading = importlib.import_module(ADDON + ".luts.shading")
     ggx, layout = nodes.lobes.ggx, nodes.layout
     image, table = nodes.lut_image.ensure_image(), nodes.lut_image.shipped_table()
     roughness = [0.1, 0.45, 0.8]
@@ -396,7 +393,7 @@ def test_the_node_reads_the_table_as_numpy_does(addon):
         NoV = b.vmath("DOT_PRODUCT", geometry["Normal"], geometry["Incoming"], label="N.V")
         lobes = {"corners": ggx.lookup(b, image, table, NoV, r),
                  "block 0": ggx.lookup(b, image, table, NoV, r, moments=True)}
-        color = b.node("ShaderNodeCombineXYZ", "N.V, value", [NoV, value(b, lobes), 0.0]).outputs[0]
+        color = b.node("ShaderNodeCombineXYZ", "N.V, value", [NoV, value(lobes), 0.0]).outputs[0]
         emission = b.node("ShaderNodeEmission", "Emission", {"Color": color})
         b.links.new(emission.outputs[0], b.node("ShaderNodeOutputMaterial", "Output").inputs["Surface"])
         return m
@@ -413,7 +410,7 @@ def test_the_node_reads_the_table_as_numpy_does(addon):
     for row, (name, (_, expected)) in enumerate(LOOKUPS.items()):
         for column, r in enumerate(roughness):
             NoV, value = grid.cell(pixels, row, column)[inside][:, :2].T
-            found = np.abs(value - np.maximum(expected(table, NoV, np.full_like(NoV, r)), shading_of().E_MIN))
+            found = np.abs(value - np.maximum(expected(table, shading, NoV, np.full_like(NoV, r)), shading.E_MIN))
             worst[name] = max(worst.get(name, 0.0), float(found.max()))
     print("node lookups against numpy, max |difference|: " + ", ".join(f"{k} {v:.2e}" for k, v in worst.items()))
     assert max(worst.values()) <= 1e-3
