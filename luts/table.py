@@ -77,9 +77,14 @@ def z_of_ior(ior):
     return np.sqrt((eta - 1.0) / (eta + 1.0))
 
 
+def corner_block(z_slices):
+    """The first corner block (E; E_eevee's is the next) of a table of ``z_slices`` IOR slices."""
+    return 2 * z_slices
+
+
 def block_count(z_slices):
     """Blocks in a table of ``z_slices`` IOR slices: 0, 1 + k, Z, Z + 1 + k, 2 Z, 2 Z + 1."""
-    return 2 * z_slices + 2
+    return corner_block(z_slices) + 2
 
 
 def f0_of_ior(ior):
@@ -104,7 +109,7 @@ class Table:
     @property
     def e_block(self):
         """The block of E at cell corners (2 Z); E_eevee's is the next."""
-        return 2 * self.z_slices
+        return corner_block(self.z_slices)
 
     def _corners(self, block, x, y):
         """Bilinear lookup in a corner block, as the node does it: one texel, at the cell's
@@ -268,7 +273,8 @@ def corner_blocks(rgba, resolution, z_slices):
     block0 = rgba[:resolution]
     for offset, values in enumerate((block0[..., 0] + block0[..., 1], block0[..., 2])):
         padded = np.pad(values, ((0, 1), (0, 1)), mode="edge")
-        block = rgba[(2 * z_slices + offset) * resolution:(2 * z_slices + offset + 1) * resolution]
+        first = (corner_block(z_slices) + offset) * resolution
+        block = rgba[first:first + resolution]
         block[..., 0], block[..., 1] = padded[:-1, :-1], padded[:-1, 1:]
         block[..., 2], block[..., 3] = padded[1:, :-1], padded[1:, 1:]
 

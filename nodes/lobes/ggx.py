@@ -75,11 +75,11 @@ def glass_albedo(b, image, table, lobe):
 def glass_average(b, image, table, lobe):
     """Eavg_g, the glass's average albedo at ``lobe``'s roughness and z: two texel fetches
     from block Z, whose B and A hold it for a row and the next, z along the columns."""
-    W, R, H, Z = table.width, table.rows, table.height, table.z_slices
+    W = table.width
     column = b.math("MULTIPLY", lobe.z, W - 1, label="column of z")
     i = b.math("MINIMUM", b.math("FLOOR", column), W - 2, label="i (z)")
     u = [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u (z {d})") for d in (0, 1)]
-    v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (Z * R + 0.5) / H, label="v (block Z)")
+    v = _texel_row(b, table, lobe, table.z_slices, "v (block Z)")
     color, alpha = _texel_pair(b, image, u, b.math("SUBTRACT", column, i, label="tz"), v,
                                "block Z: Eavg_g at rows j, j+1")
     row_j = b.node("ShaderNodeSeparateColor", "C j, C j+1, Eavg_g j", [color]).outputs[2]
@@ -105,8 +105,7 @@ def _sliced(b, image, table, lobe, first_block, name):
 def f82_moment(b, image, table, lobe):
     """C, the F82-tint term's moment, at ``lobe``'s (N.V, roughness): two texel fetches from
     block Z, whose texels hold C for their row and the next (R, G)."""
-    R, H, Z = table.rows, table.height, table.z_slices
-    v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (Z * R + 0.5) / H, label="v (block Z)")
+    v = _texel_row(b, table, lobe, table.z_slices, "v (block Z)")
     along_x, _ = _texel_pair(b, image, lobe.u, lobe.tx, v, "block Z: C at rows j, j+1", alpha=False)
     rows = b.node("ShaderNodeSeparateColor", "C j, C j+1", [along_x]).outputs
     return b.mix("FLOAT", lobe.ty, rows[0], rows[1], label="C")
@@ -146,11 +145,16 @@ def _cell(b, table, NoV, roughness):
     return lobe
 
 
+def _texel_row(b, table, lobe, block, label, next_row=0):
+    """The texture coordinate v of row j (+ ``next_row``) of ``block``, at the texel's centre."""
+    H = table.height
+    return b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (block * table.rows + next_row + 0.5) / H, label=label)
+
+
 def _corners(b, image, table, lobe, block, name):
     """Bilinear ``name`` from one texel of a corner block: it holds the value at the cell's
     corners (i, j), (i + 1, j) in R, G and (i, j + 1), (i + 1, j + 1) in B, A."""
-    R, H = table.rows, table.height
-    v = b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (block * R + 0.5) / H, label=f"v (block {block})")
+    v = _texel_row(b, table, lobe, block, f"v (block {block})")
     texel = b.node("ShaderNodeTexImage", f"block {block}: {name} at the cell's corners",
                    [b.node("ShaderNodeCombineXYZ", f"texel (i, j), {name}", [lobe.u[0], v, 0.0]).outputs[0]],
                    image=image, interpolation="Closest", extension="EXTEND")
@@ -164,8 +168,7 @@ def _bilinear(b, image, table, lobe, label):
     """Bilinear interpolation between the four texels of ``lobe``'s cell in block 0, from four
     Closest lookups: GPU filtering of the image would add mipmaps, which at silhouettes
     blend rows of different blocks. Returns (colour, alpha)."""
-    H = table.height
-    v = [b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (0.5 + d) / H, label=f"v{d}") for d in (0, 1)]
+    v = [_texel_row(b, table, lobe, 0, f"v{d}", next_row=d) for d in (0, 1)]
     texels = {}
     for dj in (0, 1):
         for di in (0, 1):
