@@ -204,7 +204,7 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
               "(CI draws 200)."]
     lines += ["", "## 6. Matched lighting", "",
               "`Match Cycles Lighting` under Blender's shipped HDRIs and a Sky Texture (multiple scattering, sun "
-              "20 deg up): six materials x six roughness values, spheres that see only the world, each sphere's "
+              "20 deg up, ahead of the grid's camera, to its side and behind it): six materials x six roughness values, spheres that see only the world, each sphere's "
               "light averaged over its disc, against Cycles' Multiscatter GGX (EEVEE 16 samples). Render time: "
               "the second EEVEE render of the grid (the first extracts the sun and fills the probe).", "",
               "| world | defaults, node: mean / max | matched, node | matched, built-in | render s defaults | "
@@ -335,7 +335,7 @@ def lighting_study(quick):
     """Match Cycles Lighting under Blender's HDRIs and a Sky Texture: accuracy and what the
     matched settings cost in EEVEE render time (tools/lighting_parity.py)."""
     import lighting_parity
-    worlds = ["city", "courtyard"] if quick else ["city", "forest", "courtyard", "sky"]
+    worlds = ["city", "courtyard"] if quick else ["city", "forest", "courtyard", *lighting_parity.SKY_SUN_ROTATION]
     return [lighting_parity.study(name, 64 if quick else 128, 16) for name in worlds]
 
 

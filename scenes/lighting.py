@@ -19,12 +19,19 @@ from . import pixels, world_light
 BAKE_SIZE = (1024, 512)
 BAKE_SAMPLES = 16
 PROBE_RESOLUTION = "2048"
-# Measured (tools/lighting_parity.py, 5.3.0, Sky Texture multiple scattering, sun 20 deg up,
-# against Cycles at 1024 samples): with its sun extracted (any threshold from 10 to 1000, any
-# angle from 0.55 to 4.2 deg) EEVEE lights metals of roughness 0.4 to 0.6 +70% to +85%; left in
-# the world probe with the clamp off, +270% at roughness 1; the defaults are the closest found.
-SKY_SUN = ("EEVEE lights a Sky Texture's sun too brightly under every setting tried, so the "
-           "world's settings and the clamp are left as they are")
+# A Sky Texture's sun disc is a fraction of a degree: the world probe at EEVEE's default 1024
+# samples it too coarsely and the extracted sun reads 17% dim (white dielectrics under the sky,
+# sun behind the camera: -17% at 1024, -1% at 2048; tools/lighting_parity.py --worlds sky-behind,
+# 5.3.0). Seen against the light, EEVEE draws a sun's highlights on rough glossy surfaces far too
+# brightly (a lone sun lamp ahead of the camera: a roughness-0.4 metal 23 times Cycles), so there
+# the sun's full energy makes matters worse (--worlds sky: 21.2% -> 25.3%, where the sun 48 deg
+# or more off the view gains: 20.3% -> 19.2% at 48 deg, 21.6% -> 9.2% at 90).
+SKY_SUN_THRESHOLD = 10.0  # EEVEE's lowest: the disc and its glow go to the sun
+FACING_SUN_DEG = 30.0
+SKY_AHEAD = ("the active camera looks towards the Sky Texture's sun, where EEVEE draws sun "
+             "highlights on rough glossy surfaces too brightly and the settings that give the sun "
+             "its full energy would brighten them further, so the world's settings and the clamp "
+             "are left as they are")
 
 
 class LightingError(Exception):
@@ -126,6 +133,23 @@ def _renderable(scene):
                                                     "POINTCLOUD", "VOLUME"} and not o.hide_render]
 
 
+def _sky_sun_size(world):
+    """The Sun Size (radians) of the world's Sky Texture when it draws a sun disc, else None."""
+    for node in world.node_tree.nodes:
+        if node.bl_idname == "ShaderNodeTexSky" and node.sky_type not in {"PREETHAM", "HOSEK_WILKIE"} and node.sun_disc:
+            return node.sun_size
+    return None
+
+
+def _degrees_from_view(scene, direction):
+    """The angle between the active camera's view and ``direction``; None without a camera."""
+    if scene.camera is None:
+        return None
+    scene.view_layers[0].update()  # a scene not in the window has no up-to-date matrix_world
+    view = -np.array(scene.camera.matrix_world.to_3x3().col[2])
+    return float(np.degrees(np.arccos(np.clip(view @ direction / np.linalg.norm(view), -1.0, 1.0))))
+
+
 def choices(scene):
     """What EEVEE should use for ``scene``, each Choice with its reason. Raises LightingError
     (before anything is changed) when the world cannot be read."""
@@ -140,25 +164,31 @@ def choices(scene):
     seen_by_glossy = [o for o in objects if o.visible_glossy]
     lamps = [o for o in scene.objects if o.type == "LIGHT" and not o.hide_render and o.data.use_shadow]
     found = []
-    sky = any(n.bl_idname == "ShaderNodeTexSky" for n in world.node_tree.nodes)
-    if sky:
+    sky = _sky_sun_size(world) if light.sun is not None else None
+    facing = _degrees_from_view(scene, light.sun.direction) if sky is not None else None
+    ahead = facing is not None and facing < FACING_SUN_DEG
+    if ahead:
         found.append(Choice(world, "sun_threshold", world.sun_threshold,
-                            f"{SKY_SUN} (the world's sun: {light.reason}, {source})"))
+                            f"{SKY_AHEAD} (the sun {facing:.0f} deg off the camera's view; {light.reason}, {source})"))
     elif light.sun is None:
         found.append(Choice(world, "sun_threshold", 0.0, f"sun not extracted: {light.reason} ({source})"))
     else:
-        found.append(Choice(world, "sun_threshold", light.sun.threshold, f"sun extracted: {light.reason} ({source})"))
-        found.append(Choice(world, "sun_angle", float(light.sun.angle),
+        threshold, angle = (SKY_SUN_THRESHOLD, sky) if sky is not None else (light.sun.threshold, light.sun.angle)
+        found.append(Choice(world, "sun_threshold", threshold,
+                            f"sun extracted: the Sky Texture's sun disc above {threshold:g}, its glow with it "
+                            f"(the world's bright region: {light.reason}, {source})" if sky is not None else
+                            f"sun extracted: {light.reason} ({source})"))
+        found.append(Choice(world, "sun_angle", float(angle), "the Sky Texture's Sun Size" if sky else
                             "the size of the region above the threshold"))
         found.append(Choice(world, "use_sun_shadow", bool(occluders),
                             f"{len(occluders)} object(s) cast shadows" if occluders else
                             "no object casts shadows"))
-    if not sky and not light.uniform:
+    if not ahead and not light.uniform:
         found.append(Choice(world, "probe_resolution", PROBE_RESOLUTION,
                             "the world probe at its finest, as Cycles samples the world itself"))
         found.append(Choice(scene.eevee, "clamp_surface_indirect", float(scene.cycles.sample_clamp_direct),
                             "as Cycles clamps the world's light on surfaces (Cycles' direct clamp)"))
-    sun = world.sun_threshold > 0.0 if sky else light.sun is not None
+    sun = world.sun_threshold > 0.0 if ahead else light.sun is not None
     found.append(Choice(scene.eevee, "use_shadows", bool(occluders) and (bool(lamps) or sun),
                         f"{len(occluders)} shadow caster(s), {len(lamps)} lamp(s) with shadows"
                         + (", an extracted sun" if sun else "")))

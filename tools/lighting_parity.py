@@ -1,6 +1,6 @@
 """EEVEE against Cycles under real worlds, with EEVEE's defaults and with matched lighting.
 
-    ./dev run tools/lighting_parity.py [--worlds city forest courtyard sky] [--out DIR]
+    ./dev run tools/lighting_parity.py [--worlds city forest courtyard sky sky-side sky-behind] [--out DIR]
         [--cycles-samples 256] [--eevee-samples 16] [--cell 64]
 
 Six materials x six roughness values, built-in Multiscatter GGX and Compensated PBR rows,
@@ -24,6 +24,9 @@ import numpy as np
 ADDON = "bl_ext.user_default.compensated_pbr"
 PRESETS = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric"]
 ROUGHNESS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+# Sky Textures (multiple scattering, sun 20 deg up), named by where the sun is for the grid's
+# camera, which looks along +Y: ahead of it (20 deg off its view), to its side, behind it
+SKY_SUN_ROTATION = {"sky": 0.0, "sky-side": 90.0, "sky-behind": 180.0}
 
 
 def studio_world(name):
@@ -32,11 +35,12 @@ def studio_world(name):
     compat.enable_node_tree(world)
     tree = world.node_tree
     background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
-    if name == "sky":
+    if name in SKY_SUN_ROTATION:
         texture = tree.nodes.new("ShaderNodeTexSky")
         kinds = [i.identifier for i in texture.bl_rna.properties["sky_type"].enum_items]
         texture.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
         texture.sun_elevation = np.radians(20.0)
+        texture.sun_rotation = np.radians(SKY_SUN_ROTATION[name])
     else:
         texture = tree.nodes.new("ShaderNodeTexEnvironment")
         folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
@@ -108,7 +112,7 @@ def study(name, cycles_samples, eevee_samples, cell_px=64, presets=PRESETS, roug
 
 def main(argv):
     parser = argparse.ArgumentParser(prog="tools/lighting_parity.py")
-    parser.add_argument("--worlds", nargs="+", default=["city", "forest", "courtyard", "sky"])
+    parser.add_argument("--worlds", nargs="+", default=["city", "forest", "courtyard", *SKY_SUN_ROTATION])
     parser.add_argument("--out", default="out/lighting")
     parser.add_argument("--cycles-samples", type=int, default=256)
     parser.add_argument("--eevee-samples", type=int, default=16)

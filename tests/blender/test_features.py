@@ -101,8 +101,42 @@ def test_eevee_moves_towards_cycles_and_nowhere_further_than_half_a_percent(cove
     assert ours.mean() < builtin.mean()
     # the issue asks 0.5%; two spheres where the built-in lands on Cycles by its own errors
     # cancelling read more (ring, roughness 0.9): the sheen fabric's blue 0.65% (4.2: 0.94%), the
-    # thin film's red 0.84% (5.0: 0.70%), where the built-in's film-less Fresnel is 0.15% off
+    # thin film's red 0.84% (5.0: 0.70%), where the built-in's film-less Fresnel is 0.15% off;
+    # EEVEE's deferred closure store puts them there (the next test)
     assert (ours - builtin).max() <= 0.01
+
+
+def test_the_two_spheres_over_the_bar_are_eevee_s_deferred_colour_store(addon):
+    """EEVEE's deferred pipeline (the default, Dithered render method) keeps each closure's
+    colour a little under what it is given: a diffuse 0.1 reads 0.1 x the floor less 0.00046
+    (5.3; 4.2 0.00034, 4.5 and 5.0 0.00033), every closure alike, node or built-in. On the sheen fabric and the thin film (albedo about
+    0.1, two closures) that is 0.7-0.9% of the light, which puts the node's ring at roughness 0.9
+    over the bar where the built-in's own errors cancel. Rendered forward (Blended: no closure
+    store), the diffuse reads 0.1 x the floor and the node is the nearer on every sphere."""
+    coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
+    rows = ["Sheen fabric", "Thin-film dielectric"]
+    features = {name: coverage_scene.FEATURES[name] for name in rows}
+    features["Diffuse 0.1"] = ({"Base Color": (0.1, 0.1, 0.1, 1.0), "Specular IOR Level": 0.0}, {})
+    scene, grid = coverage_scene.build_scene(features, lambert=True)
+    keys = [(name, "ANY") for name in features] + [("Lambert", "ANY")]
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    deferred = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
+    materials = {slot.material for obj in scene.objects for slot in obj.material_slots}
+    for material in materials:
+        material.surface_render_method = "BLENDED"
+    before, after, _ = converted_renders(scene, grid, keys, materials)
+    importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
+    diffuse = list(features).index("Diffuse 0.1")
+    for band in BAND_NOV:
+        for measurement, low, high in ((deferred, 2e-4, 6e-4), (before, -3e-5, 3e-5)):
+            floor = measurement.means["EEVEE"][band][-1].mean(axis=0)
+            deficit = 0.1 * floor - measurement.means["EEVEE"][band][diffuse]
+            print(f"diffuse 0.1, {band}, {'deferred' if measurement is deferred else 'forward'}: "
+                  f"0.1 x floor less {deficit.mean():.6f}")
+            assert low <= deficit.min() and deficit.max() <= high
+    ours, builtin = errors(after, before, [0, 1]), errors(before, before, [0, 1])
+    print(f"forward, sheen fabric and thin film: worst sphere against the built-in {(ours - builtin).max():+.4f}")
+    assert (ours - builtin).max() <= 0.005
 
 
 def test_sheen_alone_lands_on_cycles_sheen(coverage):

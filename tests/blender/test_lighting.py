@@ -185,7 +185,11 @@ def test_a_rendered_world_is_laid_out_as_an_environment_texture_reads_its_image(
     assert np.median(error) <= 0.05 and np.median(turned) >= 0.2 and np.median(mirrored) >= 0.2
 
 
-def test_a_procedural_sky_is_rendered_then_analysed_and_left_as_it_is(lighting):
+@pytest.mark.parametrize("camera", ["none", "sun behind", "sun ahead"])
+def test_a_procedural_sky_is_rendered_then_its_sun_disc_extracted_unless_the_camera_faces_it(lighting, camera):
+    """Its sun (0.55 deg) extracted at 10 with the Sky Texture's own Sun Size and the probe at
+    2048, where EEVEE's default 1024 leaves the sun 17% dim; all left as it is when the camera
+    looks towards the sun, where EEVEE's highlights of a sun are too bright already."""
     scene = bpy.context.scene
     world = bpy.data.worlds.new("Sky")
     if world.node_tree is None:
@@ -193,18 +197,32 @@ def test_a_procedural_sky_is_rendered_then_analysed_and_left_as_it_is(lighting):
     sky = world.node_tree.nodes.new("ShaderNodeTexSky")
     kinds = [i.identifier for i in sky.bl_rna.properties["sky_type"].enum_items]
     sky.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
-    sky.sun_elevation = math.radians(20.0)
+    sky.sun_elevation = math.radians(20.0)  # sun_rotation 0: towards +Y
     world.node_tree.links.new(sky.outputs["Color"], world.node_tree.nodes["Background"].inputs["Color"])
     scene.world = world
+    if camera != "none":
+        obj = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+        obj.rotation_euler = (math.pi / 2, 0.0, 0.0 if camera == "sun ahead" else math.pi)  # looking along +Y / -Y
+        scene.collection.objects.link(obj)
+        scene.camera = obj
     scenes, objects = len(bpy.data.scenes), len(bpy.data.objects)
     before = (world.sun_threshold, world.sun_angle, world.probe_resolution, scene.eevee.clamp_surface_indirect)
     rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene)}
-    # EEVEE over-lights a Sky Texture's sun whatever is set: its world settings stay
-    assert (world.sun_threshold, world.sun_angle, world.probe_resolution, scene.eevee.clamp_surface_indirect) == before
-    assert set(rows) == {"world.sun_threshold", "eevee.use_shadows", "eevee.use_raytracing"}
-    assert rows["world.sun_threshold"][2].startswith(f"{lighting.SKY_SUN} (the world's sun: ")
-    assert rows["world.sun_threshold"][2].endswith(" of the world's energy, rendered by Cycles)")
     assert (len(bpy.data.scenes), len(bpy.data.objects)) == (scenes, objects)  # the bake scene is gone
+    if camera == "sun ahead":
+        assert (world.sun_threshold, world.sun_angle, world.probe_resolution, scene.eevee.clamp_surface_indirect) == before
+        assert set(rows) == {"world.sun_threshold", "eevee.use_shadows", "eevee.use_raytracing"}
+        assert re.fullmatch(re.escape(lighting.SKY_AHEAD) + r" \(the sun 2\d deg off the camera's view; "
+                            r"\d\.\d deg above \d+, \d+% of the world's energy, rendered by Cycles\)",
+                            rows["world.sun_threshold"][2]), rows["world.sun_threshold"][2]
+        return
+    assert (world.sun_threshold, world.probe_resolution, scene.eevee.clamp_surface_indirect) == (10.0, "2048", 0.0)
+    assert world.sun_angle == pytest.approx(sky.sun_size)
+    assert rows["world.sun_threshold"][2].startswith("sun extracted: the Sky Texture's sun disc above 10, its glow "
+                                                     "with it (the world's bright region: ")
+    assert rows["world.sun_angle"][2] == "the Sky Texture's Sun Size"
+    again = lighting.match(scene)
+    assert all(old == new for _, old, new, _ in again), "a second run changes nothing"
 
 
 @pytest.mark.parametrize("case", ["no world", "no output", "no image", "missing file", "black", "nan"])
