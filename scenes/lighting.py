@@ -24,8 +24,9 @@ PROBE_RESOLUTION = "2048"
 # sun behind the camera: -17% at 1024, -1% at 2048; tools/lighting_parity.py --worlds sky-behind,
 # 5.3.0). Seen against the light, EEVEE draws a sun's highlights on rough glossy surfaces far too
 # brightly (a lone sun lamp ahead of the camera: a roughness-0.4 metal 23 times Cycles), so there
-# the sun's full energy makes matters worse (--worlds sky: 21.2% -> 25.3%, where the sun 48 deg
-# or more off the view gains: 20.3% -> 19.2% at 48 deg, 21.6% -> 9.2% at 90).
+# the sun's full energy makes matters worse (--worlds sky, the sun 20 deg off the view: 21.50% ->
+# 25.54%), where from 48 deg off it gains (20.3% -> 19.2%, 64-pixel spheres; sky-side 21.57% ->
+# 9.75%, sky-behind 24.07% -> 10.01%).
 SKY_SUN_THRESHOLD = 10.0  # EEVEE's lowest: the disc and its glow go to the sun
 FACING_SUN_DEG = 30.0
 SKY_AHEAD = ("the active camera looks towards the Sky Texture's sun, where EEVEE draws sun "
@@ -178,7 +179,7 @@ def choices(scene):
                             f"sun extracted: the Sky Texture's sun disc above {threshold:g}, its glow with it "
                             f"(the world's bright region: {light.reason}, {source})" if sky is not None else
                             f"sun extracted: {light.reason} ({source})"))
-        found.append(Choice(world, "sun_angle", float(angle), "the Sky Texture's Sun Size" if sky else
+        found.append(Choice(world, "sun_angle", float(angle), "the Sky Texture's Sun Size" if sky is not None else
                             "the size of the region above the threshold"))
         found.append(Choice(world, "use_sun_shadow", bool(occluders),
                             f"{len(occluders)} object(s) cast shadows" if occluders else
