@@ -174,13 +174,15 @@ def choices(scene):
     elif light.sun is None:
         found.append(Choice(world, "sun_threshold", 0.0, f"sun not extracted: {light.reason} ({source})"))
     else:
-        threshold, angle = (SKY_SUN_THRESHOLD, sky) if sky is not None else (light.sun.threshold, light.sun.angle)
-        found.append(Choice(world, "sun_threshold", threshold,
-                            f"sun extracted: the Sky Texture's sun disc above {threshold:g}, its glow with it "
-                            f"(the world's bright region: {light.reason}, {source})" if sky is not None else
-                            f"sun extracted: {light.reason} ({source})"))
-        found.append(Choice(world, "sun_angle", float(angle), "the Sky Texture's Sun Size" if sky is not None else
-                            "the size of the region above the threshold"))
+        if sky is not None:
+            threshold, angle = SKY_SUN_THRESHOLD, sky
+            why = (f"sun extracted: the Sky Texture's sun disc above {threshold:g}, its glow with it "
+                   f"(the world's bright region: {light.reason}, {source})", "the Sky Texture's Sun Size")
+        else:
+            threshold, angle = light.sun.threshold, light.sun.angle
+            why = (f"sun extracted: {light.reason} ({source})", "the size of the region above the threshold")
+        found.append(Choice(world, "sun_threshold", threshold, why[0]))
+        found.append(Choice(world, "sun_angle", float(angle), why[1]))
         found.append(Choice(world, "use_sun_shadow", bool(occluders),
                             f"{len(occluders)} object(s) cast shadows" if occluders else
                             "no object casts shadows"))
