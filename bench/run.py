@@ -204,8 +204,9 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
               "(CI draws 200)."]
     lines += ["", "## 6. Matched lighting", "",
               "`Match Cycles Lighting` under Blender's shipped HDRIs and a Sky Texture (multiple scattering, sun "
-              "20 deg up, ahead of the grid's camera, to its side and behind it): six materials x six roughness values, spheres that see only the world, each sphere's "
-              "light averaged over its disc, against Cycles' Multiscatter GGX (EEVEE 16 samples). Render time: "
+              "20 deg up, ahead of the grid's camera, to its side and behind it): six materials x six "
+              "roughness values, spheres that see only the world, each sphere's light averaged over its "
+              "disc, against Cycles' Multiscatter GGX (EEVEE 16 samples). Render time: "
               "the second EEVEE render of the grid (the first extracts the sun and fills the probe).", "",
               "| world | defaults, node: mean / max | matched, node | matched, built-in | render s defaults | "
               "render s matched | ratio | Cycles: max pixel change |", "|---|---|---|---|---|---|---|---|"]

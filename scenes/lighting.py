@@ -165,8 +165,8 @@ def choices(scene):
     seen_by_glossy = [o for o in objects if o.visible_glossy]
     lamps = [o for o in scene.objects if o.type == "LIGHT" and not o.hide_render and o.data.use_shadow]
     found = []
-    sky = _sky_sun_size(world) if light.sun is not None else None
-    facing = _degrees_from_view(scene, light.sun.direction) if sky is not None else None
+    sky_sun_size = _sky_sun_size(world) if light.sun is not None else None
+    facing = _degrees_from_view(scene, light.sun.direction) if sky_sun_size is not None else None
     ahead = facing is not None and facing < FACING_SUN_DEG
     if ahead:
         found.append(Choice(world, "sun_threshold", world.sun_threshold,
@@ -174,8 +174,8 @@ def choices(scene):
     elif light.sun is None:
         found.append(Choice(world, "sun_threshold", 0.0, f"sun not extracted: {light.reason} ({source})"))
     else:
-        if sky is not None:
-            threshold, angle = SKY_SUN_THRESHOLD, sky
+        if sky_sun_size is not None:
+            threshold, angle = SKY_SUN_THRESHOLD, sky_sun_size
             why = (f"sun extracted: the Sky Texture's sun disc above {threshold:g}, its glow with it "
                    f"(the world's bright region: {light.reason}, {source})", "the Sky Texture's Sun Size")
         else:

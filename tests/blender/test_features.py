@@ -109,9 +109,9 @@ def test_eevee_moves_towards_cycles_and_nowhere_further_than_half_a_percent(cove
 def test_the_two_spheres_over_the_bar_are_eevee_s_deferred_colour_store(addon):
     """EEVEE's deferred pipeline (the default, Dithered render method) keeps each closure's
     colour a little under what it is given: a diffuse 0.1 reads 0.1 x the floor less 0.00046
-    (5.3; 4.2 0.00034, 4.5 and 5.0 0.00033), every closure alike, node or built-in. On the sheen fabric and the thin film (albedo about
-    0.1, two closures) that is 0.7-0.9% of the light, which puts the node's ring at roughness 0.9
-    over the bar where the built-in's own errors cancel. Rendered forward (Blended: no closure
+    (5.3; 4.2 0.00034, 4.5 and 5.0 0.00033), every closure alike, node or built-in. On the sheen
+    fabric and the thin film (albedo about 0.1, two closures) that is 0.7-0.9% of the light, which
+    puts the node's ring at roughness 0.9 over the bar where the built-in's own errors cancel. Rendered forward (Blended: no closure
     store), the diffuse reads 0.1 x the floor and the node is the nearer on every sphere."""
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
     rows = ["Sheen fabric", "Thin-film dielectric"]
@@ -128,11 +128,10 @@ def test_the_two_spheres_over_the_bar_are_eevee_s_deferred_colour_store(addon):
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
     diffuse = list(features).index("Diffuse 0.1")
     for band in BAND_NOV:
-        for measurement, low, high in ((deferred, 2e-4, 6e-4), (before, -3e-5, 3e-5)):
+        for pipeline, measurement, low, high in (("deferred", deferred, 2e-4, 6e-4), ("forward", before, -3e-5, 3e-5)):
             floor = measurement.means["EEVEE"][band][-1].mean(axis=0)
             deficit = 0.1 * floor - measurement.means["EEVEE"][band][diffuse]
-            print(f"diffuse 0.1, {band}, {'deferred' if measurement is deferred else 'forward'}: "
-                  f"0.1 x floor less {deficit.mean():.6f}")
+            print(f"diffuse 0.1, {band}, {pipeline}: 0.1 x floor less {deficit.mean():.6f}")
             assert low <= deficit.min() and deficit.max() <= high
     ours, builtin = errors(after, before, [0, 1]), errors(before, before, [0, 1])
     print(f"forward, sheen fabric and thin film: worst sphere against the built-in {(ours - builtin).max():+.4f}")
