@@ -22,6 +22,7 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 
 import luts  # noqa: E402
 from luts import integrals, table as lut_table  # noqa: E402
+import graphs  # noqa: E402
 import methods  # noqa: E402
 import variant_cost  # noqa: E402
 
@@ -352,9 +353,14 @@ def main():
     parser = argparse.ArgumentParser(prog="./dev bench")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--out", default=os.path.join(ROOT, "docs"))
+    parser.add_argument("--graphs", action="store_true", help="only the graph-scale study (docs/graph-scale.md)")
     args = parser.parse_args()
     os.makedirs(os.path.join(args.out, "images"), exist_ok=True)
     start = time.perf_counter()
+    graphs.write(os.path.join(args.out, "graph-scale.md"), graphs.study(args.quick), args.quick)
+    print(f"wrote {args.out}/graph-scale.md in {time.perf_counter() - start:.0f} s")
+    if args.graphs:
+        return
     bake_rows, ref = bake_study(args.quick)
     print(f"bake study: {len(bake_rows)} bakes, {time.perf_counter() - start:.0f} s")
     import tempfile

@@ -48,6 +48,19 @@ def why_not_movable(tree, node, names):
     return None
 
 
+def own_actions(tree, nodes):
+    """Give ``tree`` its own copies of the actions it shares with other data (as a copied
+    material shares its original's), where they animate inputs of ``nodes``: re-pointing those
+    curves must not move the other users' too. Returns whether it did."""
+    data = tree.animation_data
+    if data is None or all(action.users == 1 for action, _ in compat.animation_actions(data)):
+        return False
+    if not any(animated_inputs(tree, node) for node in nodes):
+        return False
+    compat.copy_actions(data)
+    return True
+
+
 def input_map(old, new):
     """{old input index: new input index} for the inputs ``new`` has by name."""
     by_name = {socket.name: index for index, socket in enumerate(new.inputs)}

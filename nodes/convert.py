@@ -10,7 +10,7 @@ import json
 
 import bpy
 
-from . import animation, engine_paths, group, library, lobes, user_groups
+from . import animation, engine_paths, group, library, lobes, marks, tree_api, user_groups
 
 RESTORE_KEY = lobes.RESTORE_KEY
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
@@ -57,13 +57,18 @@ def principled_nodes(tree):
     return [n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"]
 
 
-def holds_principled(tree):
-    return bool(principled_nodes(tree)) or any(map(holds_principled, user_groups.used_groups(tree)))
+def holds_principled(tree, memo=None):
+    """Whether ``tree`` or a group it uses holds a Principled BSDF (``memo``: user_groups.anywhere)."""
+    return user_groups.anywhere(tree, principled_nodes, {} if memo is None else memo)
 
 
-def holds_converted(tree):
-    return engine_paths.PATHS_KEY in tree or any(RESTORE_KEY in n for n in tree.nodes) or \
-        any(map(holds_converted, user_groups.used_groups(tree)))
+def holds_converted(tree, memo=None):
+    """Whether ``tree`` or a group it uses holds what convert made (``memo``: user_groups.anywhere)."""
+    return user_groups.anywhere(tree, _converted_here, {} if memo is None else memo)
+
+
+def _converted_here(tree):
+    return engine_paths.PATHS_KEY in tree or any(RESTORE_KEY in n for n in tree.nodes)
 
 
 def why_not_convertible(material):
@@ -140,21 +145,25 @@ def _socket_value(socket):
 def _replace(tree, principled, group_tree):
     node = tree.nodes.new("ShaderNodeGroup")
     node.node_tree = group_tree
-    node.location, node.parent = principled.location, principled.parent
+    tree_api.assign(node, "parent", principled.parent)  # first: parenting moves a node to keep where it is drawn
+    node.location = principled.location
     node.width = 240
-    node.label = principled.label
+    tree_api.assign(node, "label", principled.label)
     state = {key: getattr(principled, key) for key in NODE_SETTINGS}
     state["inputs"] = {s.identifier: _socket_value(s) for s in principled.inputs}
     state["extra_links"] = []
+    state["on_node"] = {}  # the values as the group node took them (its sockets may clamp)
+    exposed = set(group.exposed_inputs(principled))
     for socket in principled.inputs:
-        target = node.inputs.get(socket.name) if socket.name in group.exposed_inputs(principled) else None
+        target = node.inputs.get(socket.name) if socket.name in exposed else None
         if target is None:
-            state["extra_links"] += [[l.from_node.name, l.from_socket.identifier, socket.identifier]
-                                     for l in socket.links]
+            state["extra_links"] += [[marks.mark(l.from_node), l.from_socket.identifier, socket.identifier]
+                                     for l in tree_api.links_into(socket)]
             continue
         if not target.hide_value:
-            target.default_value = socket.default_value
-        for link in socket.links:
+            tree_api.assign(target, "default_value", socket.default_value)
+            state["on_node"][target.name] = _socket_value(target)
+        for link in tree_api.links_into(socket):
             tree.links.new(link.from_socket, target)
     for link in list(principled.outputs[0].links):
         tree.links.new(node.outputs["BSDF"], link.to_socket)
@@ -166,17 +175,26 @@ def _replace(tree, principled, group_tree):
 
 def restore(materials):
     report = Report()
-    ready = []
+    ready, memo = [], {}
     for material in materials:
         if material.library is not None:
             report.skip(material, "linked from a library")
-        elif material.node_tree is not None and holds_converted(material.node_tree):
+        elif material.node_tree is not None and holds_converted(material.node_tree, memo):
             ready.append(material)
 
+    owners = {m.node_tree.as_pointer(): m.name for m in ready}
+
     def change(tree):
-        engine_paths.join(tree)
-        for node in [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and RESTORE_KEY in n]:
-            _restore_node(tree, node)
+        where = owners.get(tree.as_pointer(), tree.name)
+        missing = engine_paths.join(tree)
+        converted = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and RESTORE_KEY in n]
+        if animation.own_actions(tree, converted):
+            report.notes.append(f"'{where}' shared its animation with other data: it now has its own copy")
+        index = marks.Index(tree)
+        for node in converted:
+            missing += _restore_node(tree, node, index)
+        marks.unmark(tree)
+        report.notes += [f"in '{where}': {what}" for what in missing]
     plan = user_groups.Plan(ready, holds_converted, change, "restore")
     for material in ready:
         plan.take(material.node_tree)
@@ -186,27 +204,36 @@ def restore(materials):
     return report
 
 
-def _restore_node(tree, node):
+def _restore_node(tree, node, index):
+    """Put back the Principled BSDF that ``node`` stands for, as the user has left the node
+    since (its name, label, place, values and links); returns what could not be put back."""
     state = json.loads(node[RESTORE_KEY])
+    missing = []
     principled = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    principled.location, principled.parent = node.location, node.parent
+    tree_api.assign(principled, "parent", node.parent)
+    principled.location = node.location
     for key in NODE_SETTINGS:
-        if key != "name":
-            setattr(principled, key, state[key])
+        if key not in ("name", "label"):  # those as the user left the node
+            tree_api.assign(principled, key, state[key])
+    tree_api.assign(principled, "label", node.label)
     by_id = {s.identifier: s for s in principled.inputs}
     for identifier, value in state["inputs"].items():
         if identifier in by_id and value is not None:
-            by_id[identifier].default_value = value
+            tree_api.assign(by_id[identifier], "default_value", value)
     by_name = {s.name: s for s in principled.inputs}  # inputs[name] skips unavailable ones
+    for name, value in state.get("on_node", {}).items():  # values the user changed since
+        if name in node.inputs and _socket_value(node.inputs[name]) != value:
+            by_name[name].default_value = node.inputs[name].default_value
     for name in group.exposed_inputs(principled):
-        for link in node.inputs[name].links if name in node.inputs else ():
+        for link in tree_api.links_into(node.inputs[name]) if name in node.inputs else ():
             tree.links.new(link.from_socket, by_name[name])
-    for from_node, from_socket, to_socket in state["extra_links"]:
-        source = tree.nodes.get(from_node)
-        if source is not None:
-            out = next((s for s in source.outputs if s.identifier == from_socket), None)
-            if out is not None:
-                tree.links.new(out, by_id[to_socket])
+    for reference, from_socket, to_socket in state["extra_links"]:
+        source = index.find(reference)
+        out = next((s for s in source.outputs if s.identifier == from_socket), None) if source else None
+        if out is None:
+            missing.append(f"the link into '{node.name}'s {by_id[to_socket].name} from a removed node")
+        else:
+            tree.links.new(out, by_id[to_socket])
     for link in node.outputs["BSDF"].links:
         tree.links.new(principled.outputs[0], link.to_socket)
     for entry in state.get("outputs", ()):  # 0.1.0 split outputs per node
@@ -216,6 +243,8 @@ def _restore_node(tree, node):
         output = tree.nodes.get(entry["output"])
         if output is not None:
             output.target = "ALL"
-    animation.move(tree, node.name, principled.name, animation.input_map(node, principled))
+    name = node.name
+    animation.move(tree, name, principled.name, animation.input_map(node, principled))
     tree.nodes.remove(node)
-    principled.name = state["name"]
+    principled.name = name
+    return missing

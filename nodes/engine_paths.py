@@ -13,12 +13,14 @@ texture and other input kept) but fed from the twins, and they end in the output
   input "<name> (Cycles)" for each shader input on such a path; a material using the group
   reads Cycles' path from those, so group nodes are sources and sinks like any other node.
 
-What was added is recorded on the tree, so ``join`` takes exactly that away.
+What was added is recorded on the tree, by ``marks`` (not by names, which the user may change
+before restoring), so ``join`` takes exactly that away. Each walk visits every node and link of
+the graph once, however many paths share them.
 """
 
 import json
 
-from . import library
+from . import library, marks, tree_api
 
 PATHS_KEY = "cpbr_engine_paths"
 TWINS_KEY = "cpbr_cycles_twins"
@@ -52,7 +54,7 @@ def split(tree):
     """Give every output that a source reaches a Cycles path of its own. Splitting a tree
     already split starts again from the joined tree."""
     join(tree)
-    record = {"added": [], "outputs": [], "interface": [], "links": []}
+    record = {"added": [], "outputs": [], "interface": []}
     reached_inputs = set()
     is_group_tree = not tree.is_embedded_data
 
@@ -65,26 +67,24 @@ def split(tree):
         return False
 
     sinks = [(socket, kind) for socket, kind in _sinks(tree) if socket.is_linked]
-    chains = [_chain(socket.links[0].from_socket, is_source) for socket, _ in sinks]
-    order = []
-    for chain in chains:
-        order += [name for name in chain or () if name not in order]
-    if all(chain is None and kind != "group input" for (_, kind), chain in zip(sinks, chains)):
+    links = tree_api.Links(tree)
+    paths = _Paths(is_source, links)
+    reaches = [paths.reaches(socket.links[0].from_socket) for socket, _ in sinks]
+    if not any(reached or kind == "group input" for (_, kind), reached in zip(sinks, reaches)):
         return
     _add_input_twins(tree, reached_inputs, record)
-    copies = {name: _copy(tree, tree.nodes[name]) for name in order}
-    record["added"] += [copy.name for copy in copies.values()]
+    copies = {name: _copy(tree, tree.nodes[name]) for name in paths.order}
+    record["added"] += [marks.mark(copy) for copy in copies.values()]
     for name, copy in copies.items():
-        _wire(tree, tree.nodes[name], copy, copies)
+        _wire(tree, tree.nodes[name], copy, copies, links)
     output_twins = {}
-    for (socket, kind), chain in zip(sinks, chains):
+    for (socket, kind), reached in zip(sinks, reaches):
         link = socket.links[0]
         source = _cycles_source(link.from_socket, copies)
         if kind == "group input":  # a twin input of a converted group inside this tree
-            target = _socket(socket.node.inputs, twins(socket.node.node_tree)["inputs"][socket.identifier])
-            tree.links.new(source, target)
-            record["links"].append([socket.node.name, target.identifier])
-        elif chain is None:
+            twin = twins(socket.node.node_tree)["inputs"][socket.identifier]
+            tree.links.new(source, _socket(socket.node.inputs, twin))
+        elif not reached:
             continue
         elif kind == "material output":
             _split_material_output(tree, socket.node, link, source, record)
@@ -101,15 +101,18 @@ def split(tree):
 
 def join(tree):
     """Undo ``split``: the added nodes and interface sockets go, each output gets back its
-    target and its link."""
+    target and its link. Returns what could not be put back (the user removed it), in words."""
     state = json.loads(tree.pop(PATHS_KEY, "{}"))
-    for node_name, identifier in state.get("links", []):
-        node = tree.nodes.get(node_name)
-        socket = _socket(node.inputs, identifier) if node is not None else None
-        for link in list(socket.links) if socket is not None else []:
-            tree.links.remove(link)
-    for name in state.get("added", []):
-        node = tree.nodes.get(name)
+    index = marks.Index(tree)
+    missing = []
+    for node in tree.nodes:  # the links split made into converted groups' Cycles inputs
+        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and TWINS_KEY in node.node_tree:
+            for identifier in twins(node.node_tree)["inputs"].values():
+                socket = _socket(node.inputs, identifier)
+                for link in list(tree_api.links_into(socket)) if socket is not None else []:
+                    tree.links.remove(link)
+    for reference in state.get("added", []):
+        node = index.find(reference)
         if node is not None:
             tree.nodes.remove(node)
     for item in [i for i in tree.interface.items_tree if getattr(i, "identifier", None) in
@@ -117,17 +120,51 @@ def join(tree):
         tree.interface.remove(item)
     tree.pop(TWINS_KEY, None)
     for entry in state.get("outputs", []):
-        output = tree.nodes.get(entry["output"])
+        output = index.find(entry["output"])
         if output is None:
+            missing.append(f"the Material Output '{_name(entry['output'])}' was removed: its target "
+                           f"({entry['target']}) was not put back")
             continue
         output.target = entry["target"]
         if entry["target"] != "CYCLES":
             continue  # split changed only its target
-        node_name, identifier = entry["surface"]
-        source = tree.nodes.get(node_name)
+        reference, identifier = entry["surface"]
+        source = index.find(reference)
         socket = _socket(source.outputs, identifier) if source is not None else None
-        if socket is not None:
+        if socket is None:
+            missing.append(f"'{_name(reference)}', which fed the Cycles output '{output.name}', was removed")
+        else:
             tree.links.new(socket, output.inputs["Surface"])
+    return missing
+
+
+def _name(reference):
+    return reference if isinstance(reference, str) else reference[1]
+
+
+class _Paths:
+    """Which shader outputs have a source upstream along shader links, each node asked once;
+    ``order``: the names of the nodes between sources and the outputs asked about, each after
+    what feeds it (the nodes Cycles' path copies)."""
+
+    def __init__(self, is_source, links):
+        self.is_source, self.links, self.order, self._reaches = is_source, links, [], {}
+
+    def reaches(self, socket):
+        if self.is_source(socket):
+            return True
+        node = socket.node
+        if node.name not in self._reaches:
+            self._reaches[node.name] = False  # a link cycle (Blender draws it red) reaches nothing
+            reached = False
+            for input_socket in node.inputs:
+                for link in self.links.into(input_socket):
+                    if link.from_socket.type == "SHADER" and self.reaches(link.from_socket):
+                        reached = True
+            self._reaches[node.name] = reached
+            if reached:
+                self.order.append(node.name)
+        return self._reaches[node.name]
 
 
 def _sinks(tree):
@@ -145,46 +182,29 @@ def _sinks(tree):
     return found
 
 
-def _chain(socket, is_source):
-    """Names of the nodes between sources and ``socket``'s node (itself included) along
-    shader links, each after what feeds it; [] when ``socket`` is a source, None when no
-    source is upstream."""
-    if is_source(socket):
-        return []
-    node, found, reaches = socket.node, [], False
-    for input_socket in node.inputs:
-        for link in input_socket.links:
-            if link.from_socket.type != "SHADER":
-                continue
-            upstream = _chain(link.from_socket, is_source)
-            if upstream is not None:
-                reaches = True
-                found += [name for name in upstream if name not in found]
-    return found + [node.name] if reaches else None
-
-
 def _copy(tree, node):
+    """A copy of ``node`` with every setting and input value."""
     copy = tree.nodes.new(node.bl_idname)
     for prop in node.bl_rna.properties:
         key = prop.identifier
         if key in _NOT_COPIED or key.startswith("bl_") or prop.is_readonly:
             continue
         try:
-            setattr(copy, key, getattr(node, key))
+            tree_api.assign(copy, key, getattr(node, key))
         except (AttributeError, TypeError, RuntimeError):
             pass  # settings a node type offers but will not take from another node
     for source, socket in zip(node.inputs, copy.inputs):
         if hasattr(source, "default_value"):
-            socket.default_value = source.default_value
-    copy.parent = node.parent
+            tree_api.assign(socket, "default_value", source.default_value)
+    tree_api.assign(copy, "parent", node.parent)
     copy.location = (node.location[0], node.location[1] - 400.0)
     copy.label = f"{node.label or node.name}{TWIN_SUFFIX}"
     return copy
 
 
-def _wire(tree, node, copy, copies):
+def _wire(tree, node, copy, copies, links):
     for index, socket in enumerate(node.inputs):
-        for link in socket.links:
+        for link in links.into(socket):
             tree.links.new(_cycles_source(link.from_socket, copies), copy.inputs[index])
 
 
@@ -203,25 +223,25 @@ def _socket(sockets, identifier):
 
 
 def _split_material_output(tree, output, surface, source, record):
-    record["outputs"].append({"output": output.name, "target": output.target,
-                              "surface": [surface.from_node.name, surface.from_socket.identifier]})
+    record["outputs"].append({"output": marks.mark(output), "target": output.target,
+                              "surface": [marks.mark(surface.from_node), surface.from_socket.identifier]})
     if output.target == "CYCLES":  # an output that already served only Cycles reads the Cycles path
         tree.links.new(source, output.inputs["Surface"])
         return
     output.target = "EEVEE"
     cycles = tree.nodes.new("ShaderNodeOutputMaterial")
     cycles.target = "CYCLES"
-    cycles.parent = output.parent
+    tree_api.assign(cycles, "parent", output.parent)
     cycles.location = (output.location[0], output.location[1] - 160)
     cycles.label = "Cycles (Compensated PBR)"
     for name in _OUTPUT_SOCKETS:
         if name in output.inputs and name in cycles.inputs:
-            for link in output.inputs[name].links:
+            for link in tree_api.links_into(output.inputs[name]):
                 tree.links.new(link.from_socket, cycles.inputs[name])
             if hasattr(output.inputs[name], "default_value"):
-                cycles.inputs[name].default_value = output.inputs[name].default_value
+                tree_api.assign(cycles.inputs[name], "default_value", output.inputs[name].default_value)
     tree.links.new(source, cycles.inputs["Surface"])
-    record["added"].append(cycles.name)
+    record["added"].append(marks.mark(cycles))
 
 
 def _interface_item(tree, identifier):

@@ -25,24 +25,35 @@ def user_group(node):
 
 def used_groups(tree):
     """The user's node groups that nodes of ``tree`` use, each once."""
-    found = []
+    found = {}
     for group in map(user_group, tree.nodes):
-        if group is not None and group not in found:
-            found.append(group)
-    return found
+        if group is not None:
+            found.setdefault(group.as_pointer(), group)
+    return list(found.values())
 
 
 def reachable(tree):
     """Every user group ``tree`` uses, directly or through other groups, inner ones first."""
-    order = []
+    order, seen = [], set()
 
     def visit(current):
         for group in used_groups(current):
-            if group not in order:
+            if group.as_pointer() not in seen:
+                seen.add(group.as_pointer())
                 visit(group)
                 order.append(group)
     visit(tree)
     return order
+
+
+def anywhere(tree, test, memo):
+    """Whether ``test(t)`` holds for ``tree`` or for a group it reaches. ``memo`` (a dict kept
+    for one question about one state of the file) makes each tree tested once, however many
+    trees share it."""
+    key = tree.as_pointer()
+    if key not in memo:
+        memo[key] = bool(test(tree)) or any(anywhere(group, test, memo) for group in used_groups(tree))
+    return memo[key]
 
 
 def shader_trees():
@@ -58,15 +69,17 @@ def shader_trees():
 
 class Plan:
     """One run's changes to the trees of ``changing`` (materials) and the groups they reach
-    that ``needs_change``; ``change(tree)`` does the work on one tree, inner groups first."""
+    that ``needs_change(tree, memo)``; ``change(tree)`` does the work on one tree, inner groups
+    first."""
 
     def __init__(self, materials, needs_change, change, verb):
         self.changing = {m.node_tree.as_pointer() for m in materials}
         self.change, self.verb = change, verb
-        reached = [g for m in materials for g in reachable(m.node_tree)]
-        self.reached = {g.as_pointer() for g in reached}
+        reached = {g.as_pointer(): g for m in materials for g in reachable(m.node_tree)}
+        self.reached = set(reached)
         # decided on the file as it is: changing inner groups first must not change the answer
-        self.to_change = {g.as_pointer() for g in reached if needs_change(g)}
+        memo = {}
+        self.to_change = {key for key, g in reached.items() if needs_change(g, memo)}
         self.needs_change = needs_change
         self.users = {}
         for tree in shader_trees():
@@ -89,7 +102,7 @@ class Plan:
             return
         for copy in [g for g in bpy.data.node_groups if COPY_OF_KEY in g]:
             original = bpy.data.node_groups.get(copy[COPY_OF_KEY])
-            if original is None or self.needs_change(copy) or self.needs_change(original) \
+            if original is None or self.needs_change(copy, {}) or self.needs_change(original, {}) \
                     or not same(copy, original):
                 continue
             for tree in list(shader_trees()):

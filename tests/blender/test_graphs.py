@@ -1,7 +1,9 @@
 """Property-based: random material graphs (Principled BSDFs with random values and links,
-Mix and Add Shader chains, reroutes, frames, keyframes, node groups nested and with shader
-inputs passed through) convert and restore as the identity, and the converted graph's Cycles
-path is the original graph.
+Mix and Add Shader chains, diamonds of shared sub-graphs up to 20 deep, reroutes, frames,
+keyframes, node groups nested and with shader inputs passed through) convert with Cycles'
+path the original graph; then a random sequence of the edits users make (renaming, relabelling,
+framing and unframing any node, deleting what convert added, copying the material) and restore
+gives back the original graph as the user left each of its nodes.
 
 CI draws ``GRAPH_EXAMPLES`` graphs (default 200); the bench draws thousands. A graph that ever
 failed is kept below as a regular test.
@@ -10,6 +12,7 @@ failed is kept below as a regular test.
 import importlib
 import json
 import os
+import re
 
 import bpy
 import pytest
@@ -41,8 +44,11 @@ shader_tree = st.recursive(
         st.tuples(st.just("mix"), st.one_of(unit, st.just("linked")), children, children),
         st.tuples(st.just("add"), children, children),
         st.tuples(st.just("reroute"), children),
-        st.tuples(st.just("group"), children, st.one_of(st.none(), children))),
+        st.tuples(st.just("group"), children, st.one_of(st.none(), children)),
+        st.tuples(st.just("diamond"), st.integers(1, 20), children)),
     max_leaves=4)
+EDITS = ("rename", "relabel", "frame", "unframe", "delete added")
+edits = st.lists(st.tuples(st.sampled_from(EDITS), st.integers(0, 1 << 16)), max_size=5)
 
 
 def build(material, spec):
@@ -69,6 +75,14 @@ def make(tree, spec):
         return node.outputs[0]
     if kind == "group":
         return make_group(tree, spec[1], spec[2])
+    if kind == "diamond":  # one shader feeding both inputs of a Mix, that Mix both of the next...
+        shader = make(tree, spec[2])
+        for _ in range(spec[1]):
+            node = tree.nodes.new("ShaderNodeMixShader")
+            tree.links.new(shader, node.inputs[1])
+            tree.links.new(shader, node.inputs[2])
+            shader = node.outputs[0]
+        return shader
     node = tree.nodes.new("ShaderNodeMixShader")
     fac = spec[1]
     if fac == "linked":
@@ -121,35 +135,62 @@ def make_group(tree, inner, passed):
     return node.outputs[0]
 
 
-def expression(socket, principled_of, outside=()):
-    """What feeds ``socket``, as a nested tuple: node types, settings that shade, values and
-    what feeds each input, through reroutes and into node groups (``outside``: the group nodes
-    around ``socket``'s tree, innermost last). ``principled_of(node, socket)`` names the
-    Principled BSDF a Compensated PBR node stands for on that output, or None."""
-    if not socket.is_linked:
-        value = getattr(socket, "default_value", None)
-        return ("value", tuple(round(v, 5) for v in value) if hasattr(value, "__len__") else
-                (round(value, 5) if isinstance(value, float) else value))
-    link = socket.links[0]
-    node = link.from_node
-    if node.bl_idname == "NodeReroute":
-        return expression(node.inputs[0], principled_of, outside)
-    if node.bl_idname == "NodeGroupInput":
-        around = outside[-1]
-        return expression(by_identifier(around.inputs, link.from_socket.identifier), principled_of, outside[:-1])
-    stands_for = principled_of(node, link.from_socket)
-    if stands_for is not None:
-        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of, outside))
-                                       for name in stands_for)
-    if node.bl_idname == "ShaderNodeBsdfPrincipled":
-        return ("principled",) + tuple((name, expression(node.inputs[name], principled_of, outside))
-                                       for name in SHADED)
-    if node.bl_idname == "ShaderNodeGroup" and "cpbr_version" not in node.node_tree:
-        inside = next(n for n in node.node_tree.nodes if n.bl_idname == "NodeGroupOutput" and n.is_active_output)
-        return ("group", link.from_socket.name.removesuffix(" (Cycles)"), expression(
-            by_identifier(inside.inputs, link.from_socket.identifier), principled_of, outside + (node,)))
-    return (node.bl_idname, link.from_socket.identifier) + tuple(
-        expression(s, principled_of, outside) for s in node.inputs if s.enabled)
+class Expressions:
+    """What feeds a socket, as a nested tuple: node types, settings that shade, values and what
+    feeds each input, through reroutes and into node groups. Each socket is read once per
+    expression and equal sub-expressions are one object (interned across every expression this
+    instance makes), so graphs sharing sub-graphs (a diamond of depth 20 has 2^20 paths) are
+    built and compared in time linear in their size."""
+
+    def __init__(self):
+        self._interned = {}
+
+    def make(self, *parts):
+        key = tuple(("expression", id(p)) if isinstance(p, tuple) else p for p in parts)
+        return self._interned.setdefault(key, parts)
+
+    def of(self, socket, principled_of):
+        """The expression feeding ``socket``. ``principled_of(node, socket)`` names the inputs
+        of the Principled BSDF a Compensated PBR node stands for on that output, or None."""
+        memo = {}
+
+        def visit(socket, outside):  # outside: the group nodes around socket's tree, innermost last
+            key = (socket.as_pointer(), tuple(node.as_pointer() for node in outside))
+            if key not in memo:
+                memo[key] = read(socket, outside)
+            return memo[key]
+
+        def read(socket, outside):
+            if not socket.is_linked:
+                value = getattr(socket, "default_value", None)
+                return self.make("value", self.make(*(round(v, 5) for v in value)) if hasattr(value, "__len__")
+                                 else (round(value, 5) if isinstance(value, float) else value))
+            link = socket.links[0]
+            node = link.from_node
+            if node.bl_idname == "NodeReroute":
+                return visit(node.inputs[0], outside)
+            if node.bl_idname == "NodeGroupInput":
+                return visit(by_identifier(outside[-1].inputs, link.from_socket.identifier), outside[:-1])
+            stands_for = principled_of(node, link.from_socket)
+            if stands_for is None and node.bl_idname == "ShaderNodeBsdfPrincipled":
+                stands_for = SHADED
+            if stands_for is not None:
+                return self.make("principled", *(self.make(name, visit(node.inputs[name], outside))
+                                                 for name in stands_for))
+            if node.bl_idname == "ShaderNodeGroup" and "cpbr_version" not in node.node_tree:
+                inside = next(n for n in node.node_tree.nodes
+                              if n.bl_idname == "NodeGroupOutput" and n.is_active_output)
+                return self.make("group", link.from_socket.name.removesuffix(" (Cycles)"), visit(
+                    by_identifier(inside.inputs, link.from_socket.identifier), outside + (node,)))
+            return self.make(node.bl_idname, link.from_socket.identifier,
+                             *(visit(s, outside) for s in node.inputs if s.enabled))
+
+        return visit(socket, ())
+
+
+def expression(socket, principled_of):
+    """``Expressions().of``: one expression, compared with another as nested tuples."""
+    return Expressions().of(socket, principled_of)
 
 
 def by_identifier(sockets, identifier):
@@ -158,10 +199,12 @@ def by_identifier(sockets, identifier):
 
 def group_snapshots():
     """snapshot() of every user node group, with its interface and animation paths."""
-    return {group.name: (snapshot(group), [(i.item_type, i.name, getattr(i, "in_out", None))
-                                           for i in group.interface.items_tree],
-                         input_paths(group) if group.animation_data else [])
+    return {group.name: (snapshot(group), interface(group), input_paths(group) if group.animation_data else [])
             for group in bpy.data.node_groups if "cpbr_version" not in group}
+
+
+def interface(tree):
+    return [(i.item_type, i.name, getattr(i, "in_out", None)) for i in tree.interface.items_tree]
 
 
 def cycles_surface(tree):
@@ -175,16 +218,92 @@ def convert(addon):
     return importlib.import_module(ADDON + ".nodes.convert")
 
 
-def check(convert, spec):
+class UserEdits:
+    """Edits a user makes to converted trees before restoring them, and what restore must then
+    give back: each tree as it was before convert, with each of its nodes as the user has left
+    it (name, label, frame, place), the frames the user added, and the animation following the
+    renamed nodes. ``trees``: the trees about to be converted."""
+
+    def __init__(self, trees):
+        self.trees = list(trees)
+        self.before = [restored_state(t) for t in self.trees]
+
+    def converted(self):
+        """Call after convert: the nodes of the original trees (a converted node bears its
+        Principled's name), and none made by an edit yet."""
+        self.nodes = [{name: tree.nodes[name] for name in nodes} for tree, ((nodes, _), _, _) in zip(self.trees, self.before)]
+        self.made = [[] for _ in self.trees]
+
+    def _candidates(self, which, frames=True):
+        found = []
+        for i, tree in enumerate(self.trees):
+            ours = {n.as_pointer() for n in [*self.nodes[i].values(), *self.made[i]]}
+            found += [(i, node) for node in sorted(tree.nodes, key=lambda n: n.name)
+                      if (which == "any" or (node.as_pointer() in ours) == (which == "user"))
+                      and (frames or node.bl_idname != "NodeFrame")]
+        return found
+
+    def apply(self, kind, k):
+        if kind == "delete added":
+            candidates = self._candidates("added")
+            if candidates:
+                i, node = candidates[k % len(candidates)]
+                self.trees[i].nodes.remove(node)
+            return
+        candidates = self._candidates("any", frames=kind not in ("frame", "unframe"))
+        if not candidates:
+            return
+        i, node = candidates[k % len(candidates)]
+        if kind == "rename":
+            node.name = f"Edited {k}"
+        elif kind == "relabel":
+            node.label = f"Label {k}"
+        elif kind == "frame":
+            frame = self.trees[i].nodes.new("NodeFrame")
+            frame.name = f"Edit frame {k}"
+            self.made[i].append(frame)
+            node.parent = frame
+        else:
+            node.parent = None
+
+    def expected(self):
+        """[restored_state()] restore must give, tree by tree."""
+        found = []
+        for tree, ((nodes, links), items, paths), now, made in zip(self.trees, self.before, self.nodes, self.made):
+            name = {old: node.name for old, node in now.items()}
+            expected = {}
+            for old, (kind, _, _, settings, values) in nodes.items():
+                node = now[old]
+                expected[node.name] = (kind, tuple(round(v, 3) for v in node.location),
+                                       node.parent.name if node.parent else None,
+                                       dict(settings, label=node.label), values)
+            current = snapshot(tree)[0]
+            expected.update({frame.name: current[frame.name] for frame in made})
+            links = sorted((name[a], x, name[b], y) for a, x, b, y in links)
+            paths = sorted(re.sub(r'nodes\["([^"]*)"\]', lambda m: f'nodes["{name[m[1]]}"]', path) for path in paths)
+            found.append(((expected, links), items, paths))
+        return found
+
+
+def user_trees(material):
+    return [material.node_tree] + [g for g in bpy.data.node_groups if "cpbr_version" not in g]
+
+
+def restored_state(tree):
+    """snapshot(), interface and animation paths of ``tree``."""
+    return snapshot(tree), interface(tree), input_paths(tree) if tree.animation_data else []
+
+
+def check(convert, spec, changes=(), copy=False):
     material = bpy.data.materials.new("Random graph")
     if material.node_tree is None:
         material.use_nodes = True
     try:
         build(material, spec)
         tree = material.node_tree
-        before, paths = snapshot(tree), input_paths(tree) if tree.animation_data else []
-        groups = group_snapshots()
-        original = expression(cycles_surface(tree), lambda node, socket: None)
+        user = UserEdits(user_trees(material))
+        expressions = Expressions()
+        original = expressions.of(cycles_surface(tree), lambda node, socket: None)
         report = convert.convert([material])
         assert report.converted == ["Random graph"], report.summary("Converted")
 
@@ -195,19 +314,28 @@ def check(convert, spec):
                 assert state["name"] == node.name
                 return SHADED
             return None
-        assert expression(cycles_surface(tree), group_stands_for) == original
-        convert.restore([material])
-        assert snapshot(tree) == before
-        assert (input_paths(tree) if tree.animation_data else []) == paths
-        assert group_snapshots() == groups
+        assert expressions.of(cycles_surface(tree), group_stands_for) == original
+        user.converted()
+        for kind, k in changes:
+            user.apply(kind, k)
+        expected = user.expected()
+        materials = [material, material.copy()] if copy else [material]
+        report = convert.restore(materials)
+        assert report.restored == [m.name for m in materials], report.summary("Restored")
+        assert [restored_state(t) for t in user.trees] == expected
+        if copy:
+            assert restored_state(materials[1].node_tree) == expected[0]
     finally:
-        bpy.data.materials.remove(material)
+        for material in [m for m in bpy.data.materials]:
+            bpy.data.materials.remove(material)
         for group in [g for g in bpy.data.node_groups if "cpbr_version" not in g]:
             bpy.data.node_groups.remove(group)
+        for action in [a for a in bpy.data.actions if a.users == 0]:
+            bpy.data.actions.remove(action)
 
 
 @settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow],
           database=None)
-@given(shader_tree)
-def test_random_graphs_convert_restore_and_keep_cycles(convert, spec):
-    check(convert, spec)
+@given(shader_tree, edits, st.booleans())
+def test_random_graphs_convert_keep_cycles_and_restore_after_edits(convert, spec, changes, copy):
+    check(convert, spec, changes, copy)

@@ -206,6 +206,8 @@ def test_enable_and_disable_fifty_times(addon):
     assert hasattr(bpy.types, "COMPENSATED_PBR_OT_convert_materials")
     draws = [f.__name__ for f in bpy.types.TOPBAR_MT_render.draw._draw_funcs]
     assert draws.count("draw_render_menu") == 1
+    handlers = [h.__name__ for h in (*bpy.app.handlers.render_pre, *bpy.app.handlers.depsgraph_update_post)]
+    assert handlers.count("check_lut_before_render") == 1 and handlers.count("specialise_edited") == 1
 
 
 @pytest.mark.skipif(bpy.app.version < (5, 0, 0), reason=(
