@@ -154,11 +154,12 @@ def report_lines(result, quick):
              "(bench/graphs.py). Per node: seconds over the nodes before converting. Blender's link: "
              "one `links.new` and `links.remove` in the (first) material's tree, which Blender follows "
              "with an update of the whole tree.", "",
-             "| case | materials | nodes | links | convert s | restore s | convert per node | Blender's link | trees back |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| case | materials | nodes | links | convert s | restore s | convert per material | per node | "
+             "Blender's link | trees back |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in result["rows"]:
         lines.append(f"| {r['case']} | {r['materials']} | {r['nodes']} | {r['links']} | {r['convert']:.3f} | "
-                     f"{r['restore']:.3f} | {1e6 * r['convert'] / r['nodes']:.0f} us | "
+                     f"{r['restore']:.3f} | {1000 * r['convert'] / r['materials']:.1f} ms | "
+                     f"{1e6 * r['convert'] / r['nodes']:.0f} us | "
                      f"{1000 * r['one_link']:.2f} ms | "
                      f"{'identical' if r['identical'] else 'DIFFERENT'} |")
     lines += ["", "Walking the graph is linear: a diamond's 2^30 paths are visited as its 32 nodes. What grows "

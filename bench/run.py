@@ -202,7 +202,7 @@ def write_report(path, bake_rows, ref, storage, blender_rows, quick, full):
               f"Property-based graphs (tests/blender/test_graphs.py, Hypothesis): {c['examples']} random graphs "
               f"converted, checked and restored in {c['graphs']:.0f} s, "
               f"{'none failed' if c['graphs_passed'] else 'FAILURES: see the bench output'} "
-              "(CI draws 200)."]
+              "(CI draws 200 on 5.3, 50 on each older release)."]
     lines += ["", "## 6. Matched lighting", "",
               "`Match Cycles Lighting` under Blender's shipped HDRIs and a Sky Texture (multiple scattering, sun "
               "20 deg up, ahead of the grid's camera, to its side and behind it): six materials x six "

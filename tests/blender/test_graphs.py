@@ -5,8 +5,8 @@ path the original graph; then a random sequence of the edits users make (renamin
 framing and unframing any node, deleting what convert added, copying the material) and restore
 gives back the original graph as the user left each of its nodes.
 
-CI draws ``GRAPH_EXAMPLES`` graphs (default 200); the bench draws thousands. A graph that ever
-failed is kept below as a regular test.
+CI draws ``GRAPH_EXAMPLES`` graphs (default 200; 50 on the older releases); the bench draws
+thousands. A graph that ever failed is kept below as a regular test.
 """
 
 import importlib
