@@ -5,7 +5,6 @@ redo. Restore then gives back the original graph as the user left each node; whe
 made that impossible, a valid Principled material and a note saying what was not put back."""
 
 import importlib
-import re
 import time
 
 import bpy
@@ -13,7 +12,7 @@ import pytest
 
 from conftest import ADDON
 from test_convert import layered_material, snapshot
-from test_graphs import UserEdits, restored_state, user_trees
+from test_graphs import UserEdits, renamed, restored_state, user_trees
 from test_groups import group_material, studio_layer
 
 
@@ -222,17 +221,6 @@ def test_a_converted_material_appended_into_another_file_restores_there(convert,
     report = convert.restore([linked])
     assert report.skipped == [("Appended", "linked from a library")]
     assert restored_state(linked.node_tree) == linked_state
-
-
-def renamed(state, names):
-    """``state`` (restored_state) with nodes renamed by ``names``, as a user's rename leaves it."""
-    (nodes, links), items, paths = state
-    name = lambda n: names.get(n, n)  # noqa: E731
-    nodes = {name(n): (kind, location, parent and name(parent), settings, values)
-             for n, (kind, location, parent, settings, values) in nodes.items()}
-    links = sorted((name(a), x, name(b), y) for a, x, b, y in links)
-    paths = sorted(re.sub(r'nodes\["([^"]*)"\]', lambda m: f'nodes["{name(m[1])}"]', p) for p in paths)
-    return (nodes, links), items, paths
 
 
 def test_undo_and_redo_between_convert_and_restore(convert):

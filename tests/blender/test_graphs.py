@@ -269,8 +269,9 @@ class UserEdits:
     def expected(self):
         """[restored_state()] restore must give, tree by tree."""
         found = []
-        for tree, ((nodes, links), items, paths), now, made in zip(self.trees, self.before, self.nodes, self.made):
-            name = {old: node.name for old, node in now.items()}
+        for tree, before, now, made in zip(self.trees, self.before, self.nodes, self.made):
+            (nodes, _), _, _ = before
+            (_, links), items, paths = renamed(before, {old: node.name for old, node in now.items()})
             expected = {}
             for old, (kind, _, _, settings, values) in nodes.items():
                 node = now[old]
@@ -279,10 +280,19 @@ class UserEdits:
                                        dict(settings, label=node.label), values)
             current = snapshot(tree)[0]
             expected.update({frame.name: current[frame.name] for frame in made})
-            links = sorted((name[a], x, name[b], y) for a, x, b, y in links)
-            paths = sorted(re.sub(r'nodes\["([^"]*)"\]', lambda m: f'nodes["{name[m[1]]}"]', path) for path in paths)
             found.append(((expected, links), items, paths))
         return found
+
+
+def renamed(state, names):
+    """``state`` (restored_state) with nodes renamed by ``names``, as a user's rename leaves it."""
+    (nodes, links), items, paths = state
+    name = lambda n: names.get(n, n)  # noqa: E731
+    nodes = {name(n): (kind, location, parent and name(parent), settings, values)
+             for n, (kind, location, parent, settings, values) in nodes.items()}
+    links = sorted((name(a), x, name(b), y) for a, x, b, y in links)
+    paths = sorted(re.sub(r'nodes\["([^"]*)"\]', lambda m: f'nodes["{name(m[1])}"]', p) for p in paths)
+    return (nodes, links), items, paths
 
 
 def user_trees(material):
