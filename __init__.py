@@ -2,14 +2,16 @@
 
 
 def register():
-    from . import cli, nodes, scenes
+    from . import cli, lighting, nodes, scenes
     nodes.register()
+    lighting.register()
     scenes.register()
     cli.register()
 
 
 def unregister():
-    from . import cli, nodes, scenes
+    from . import cli, lighting, nodes, scenes
     cli.unregister()
     scenes.unregister()
+    lighting.unregister()
     nodes.unregister()

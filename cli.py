@@ -156,9 +156,9 @@ def _restore(args):
 
 
 def _check(args):
-    from .nodes import library, lut_image
+    from .nodes import identity, library, lut_image
     image = lut_image.find_image()
-    groups = [tree for tree in bpy.data.node_groups if library.is_ours(tree)]
+    groups = [tree for tree in bpy.data.node_groups if identity.is_local(tree)]
     if image is None and not groups:
         print("no Compensated PBR group or LUT in this file: nothing to check")
         return SUCCESS, {"problems": [], "groups": []}
@@ -179,11 +179,12 @@ def _check(args):
 
 
 def _furnace(args):
+    from .nodes import identity
     from .scenes import furnace_job, operators, report
     materials, skipped = None, []
     if args.materials == "file":
         materials, skipped = furnace_job.measurable(
-            [m for m in bpy.data.materials if m.library is None and not m.get("cpbr_furnace")])
+            [m for m in bpy.data.materials if m.library is None and not m.get(identity.FURNACE)])
         if not materials:
             raise UsageError("the file has no material the furnace can show (a Principled BSDF or "
                              "a converted one)" + "".join(f"; {n}: {why}" for n, why in skipped))
@@ -193,7 +194,7 @@ def _furnace(args):
     if args.world == "scene" and world is None:
         raise UsageError("--world scene: the scene has no world")
     engines = ["EEVEE", "CYCLES"] if args.engine == "BOTH" else [args.engine]
-    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else operators.default_directory()
+    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else operators.default_directory("furnace")
     scene, grid, keys = furnace_job.build(materials, args.steps, args.world.upper(), world)
     _progress(f"rendering {len(keys) * args.steps} spheres in {' and '.join(engines)}")
     rows, paths = furnace_job.render_and_read(
@@ -230,18 +231,18 @@ def _worst(rows, engines):
 
 
 def _lookdev(args):
-    from .scenes import lighting, lookdev, operators
+    from .lighting import world
+    from .scenes import lookdev, operators
     scene = bpy.context.scene
     if scene.camera is None:
         raise UsageError(f"scene '{scene.name}' has no active camera to compare from")
-    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else \
-        operators.default_directory().replace("furnace", "lookdev")
+    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else operators.default_directory("lookdev")
     _progress(f"rendering '{scene.name}' in EEVEE ({args.eevee_samples} samples) and Cycles "
               f"({args.samples} samples)")
     try:
         everything = lookdev.compare(scene, directory, args.eevee_samples, args.samples,
                                      match_lighting=args.match_lighting, split=args.split)
-    except lighting.LightingError as error:
+    except world.LightingError as error:
         raise UsageError(f"lighting not matched, nothing rendered: {error}") from None
     stats = everything["eevee"]
     rows = [("overall", stats["overall"])] + list(stats["materials"].items())

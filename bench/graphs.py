@@ -10,7 +10,6 @@ bench): how the time grows with the graph and the file. Writes docs/graph-scale.
   5000 converted materials: the handler's own time, measured around it.
 """
 
-import importlib
 import os
 import platform
 import sys
@@ -24,8 +23,7 @@ sys.path.insert(0, os.path.join(ROOT, "tests", "blender"))
 from test_convert import snapshot, textured_material  # noqa: E402
 from test_edits import diamond  # noqa: E402
 from test_groups import group_material  # noqa: E402
-
-ADDON = "bl_ext.user_default.compensated_pbr"
+from common import addon_module  # noqa: E402 (bench/run.py puts tools/ on the path)
 
 
 def layered(name, layers):
@@ -96,7 +94,7 @@ def handler_seconds(materials, edits=20):
     """The depsgraph handler's time on the first update after converting ``materials`` (every
     one of them changed), then after each of ``edits`` edits of one converted node's Roughness
     (median and worst); the materials are on an object in the scene."""
-    handlers = importlib.import_module(ADDON + ".nodes.handlers")
+    handlers = addon_module("nodes.handlers")
     post = bpy.app.handlers.depsgraph_update_post
     index = next(i for i, h in enumerate(post) if h.__name__ == "specialise_edited")
     original, times = post[index], []
@@ -125,7 +123,7 @@ def handler_seconds(materials, edits=20):
 
 
 def study(quick):
-    convert = importlib.import_module(ADDON + ".nodes.convert")
+    convert = addon_module("nodes.convert")
     bpy.ops.wm.read_homefile(use_empty=True)
     convert.convert([diamond("Warm-up", 1)])  # the group is built once, not in the first row
     rows = [timed(convert, f"diamond, depth {depth}", [diamond(f"Diamond {depth}", depth)])

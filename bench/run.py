@@ -6,7 +6,6 @@ figure is also given as a ratio.
 """
 
 import argparse
-import importlib
 import os
 import platform
 import sys
@@ -18,15 +17,14 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.join(ROOT, "tools"))  # the measuring scripts and their common module
 
 import luts  # noqa: E402
 from luts import integrals, table as lut_table  # noqa: E402
 import graphs  # noqa: E402
 import methods  # noqa: E402
 import variant_cost  # noqa: E402
-
-ADDON = "bl_ext.user_default.compensated_pbr"
+from common import SKY_SUN_ROTATION, addon_module  # noqa: E402
 
 
 def reference(NoV, roughness, samples, seed):
@@ -247,8 +245,8 @@ def pareto_plot(path, rows):
 
 def blender_study(quick):
     import bpy
-    measure = importlib.import_module(ADDON + ".scenes.measure")
-    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    measure = addon_module("scenes.measure")
+    furnace = addon_module("scenes.furnace")
     presets = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric"]
     roughness = [0.0, 0.25, 0.5, 0.75, 1.0] if quick else [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
     cycles = measure.measure(presets, ["MULTI_GGX"], roughness, cycles_samples=64 if quick else 256,
@@ -276,7 +274,7 @@ def blender_study(quick):
             start = time.perf_counter()
             pixels = furnace.render(scene, "EEVEE", 4)
             second = min(second, time.perf_counter() - start)
-        means = importlib.import_module(ADDON + ".scenes.readout").sphere_means(pixels, grid)
+        means = addon_module("scenes.readout").sphere_means(pixels, grid)
         errors = np.abs(np.stack([means[b] / reference[b] - 1 for b in means]))
         group = next((n.node_tree for o in scene.objects for s in o.material_slots if s.material
                       for n in s.material.node_tree.nodes if n.bl_idname == "ShaderNodeGroup"), None)
@@ -310,7 +308,7 @@ def conversion_study(quick):
     sys.path.insert(0, os.path.join(ROOT, "tests", "blender"))
     from test_convert import layered_material, snapshot, textured_material
     from test_groups import group_material, studio_layer
-    convert = importlib.import_module(ADDON + ".nodes.convert")
+    convert = addon_module("nodes.convert")
     bpy.ops.wm.read_homefile(use_empty=True)
     count = 100 if quick else 500
     makers = (lambda i: textured_material(f"Textured {i}"), lambda i: layered_material(f"Layered {i}", 0.5),
@@ -337,7 +335,7 @@ def lighting_study(quick):
     """Match Cycles Lighting under Blender's HDRIs and a Sky Texture: accuracy and what the
     matched settings cost in EEVEE render time (tools/lighting_parity.py)."""
     import lighting_parity
-    worlds = ["city", "courtyard"] if quick else ["city", "forest", "courtyard", *lighting_parity.SKY_SUN_ROTATION]
+    worlds = ["city", "courtyard"] if quick else ["city", "forest", "courtyard", *SKY_SUN_ROTATION]
     return [lighting_parity.study(name, 64 if quick else 128, 16) for name in worlds]
 
 
@@ -374,7 +372,6 @@ def main():
     write_report(os.path.join(args.out, "accuracy-vs-time.md"), bake_rows, ref, storage, blender_rows,
                  args.quick, full)
     print(f"wrote {args.out}/accuracy-vs-time.md in {time.perf_counter() - start:.0f} s")
-
 
 
 if __name__ == "__main__":

@@ -46,14 +46,21 @@ def fit_average_albedo(table, degree=len(EAVG_POLYNOMIAL) - 1):
 
 # Favg = 2 integral_0^1 (F0 + (1 - F0) (1 - mu)^5) mu dmu = F0 + (1 - F0) / 21
 # (Kulla & Conty 2017, slide 19: Schlick's Fresnel averaged over the hemisphere).
+SCHLICK_EDGE_AVERAGE = 1.0 / 21.0  # 2 integral_0^1 (1 - mu)^5 mu dmu = 2 B(2, 6)
+
+
 def schlick_average(F0):
-    return F0 * 20.0 / 21.0 + 1.0 / 21.0
+    return F0 * (1.0 - SCHLICK_EDGE_AVERAGE) + SCHLICK_EDGE_AVERAGE
 
 
 # Favg of a real dielectric of relative IOR eta >= 1, Kulla & Conty's fit as Cycles has it
-# (``fresnel_dielectric_Fss``, intern/cycles/kernel/closure/bsdf_util.h).
+# (``fresnel_dielectric_Fss``, intern/cycles/kernel/closure/bsdf_util.h):
+# Favg = (eta - 1) / (DIELECTRIC_AVERAGE_FIT[0] + DIELECTRIC_AVERAGE_FIT[1] eta).
+DIELECTRIC_AVERAGE_FIT = (4.08567, 1.00071)
+
+
 def dielectric_average(eta):
-    return (eta - 1.0) / (4.08567 + 1.00071 * eta)
+    return (eta - 1.0) / (DIELECTRIC_AVERAGE_FIT[0] + DIELECTRIC_AVERAGE_FIT[1] * eta)
 
 
 # F82 tint (Cycles' ``bsdf_microfacet_setup_fresnel_f82_tint``): F = Schlick(F0) - b mu (1 - mu)^6,
@@ -70,9 +77,11 @@ def f82_factor(F0, tint):
 
 # Favg = 2 integral_0^1 (Schlick(mu) - b mu (1 - mu)^6) mu dmu = F0 + (1 - F0)/21 - b/126,
 # since 2 integral mu^2 (1 - mu)^6 dmu = 2 B(3, 7) = 1/126.
-def f82_average(F0, b):
-    return schlick_average(F0) - b / 126.0
+F82_MOMENT_AVERAGE = 1.0 / 126.0
 
+
+def f82_average(F0, b):
+    return schlick_average(F0) - b * F82_MOMENT_AVERAGE
 
 def metal_albedo(table, base_color, NoV, roughness, compensation=1.0, variant="KULLA_CONTY",
                  tint=(1.0, 1.0, 1.0)):
@@ -178,8 +187,11 @@ def principled(table, NoV, base_color, metallic, roughness, ior=1.5, specular_le
 # sqrt(1 - 0.9 a), alpha_x = r^2 / aspect, alpha_y = r^2 aspect, each clamped to [0, 1]
 # (bsdf_microfacet_ggx_setup), and compensates them as an isotropic lobe of roughness
 # r' = (alpha_x alpha_y)^(1/4) (microfacet_ggx_preserve_energy).
+ANISOTROPY_STRETCH = 0.9
+
+
 def anisotropic_alphas(roughness, anisotropy):
-    aspect = np.sqrt(1.0 - 0.9 * np.clip(anisotropy, 0.0, 1.0))
+    aspect = np.sqrt(1.0 - ANISOTROPY_STRETCH * np.clip(anisotropy, 0.0, 1.0))
     alpha = np.clip(roughness, 0.0, 1.0) ** 2
     return np.minimum(alpha / aspect, 1.0), alpha * aspect
 

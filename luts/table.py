@@ -77,14 +77,41 @@ def z_of_ior(ior):
     return np.sqrt((eta - 1.0) / (eta + 1.0))
 
 
-def corner_block(z_slices):
-    """The first corner block (E; E_eevee's is the next) of a table of ``z_slices`` IOR slices."""
-    return 2 * z_slices
+class Layout:
+    """Which block holds what (the module docstring's list) in a table of ``rows`` rows a block
+    and ``z_slices`` IOR slices, and the texel row each block starts at: the bake, the lookups
+    here, the node's lookups and the tests all ask it, so a new format changes this class."""
 
+    lobe = 0  # A, B, E_eevee, Eavg
 
-def block_count(z_slices):
-    """Blocks in a table of ``z_slices`` IOR slices: 0, 1 + k, Z, Z + 1 + k, 2 Z, 2 Z + 1."""
-    return corner_block(z_slices) + 2
+    def __init__(self, rows, z_slices):
+        self.rows, self.z_slices = rows, z_slices
+        self.f82 = z_slices  # C, C of the next row | Eavg_g, Eavg_g of the next row
+        self.e_corners = 2 * z_slices  # E at the cell's four corners
+        self.e_eevee_corners = 2 * z_slices + 1  # E_eevee at the cell's four corners
+        self.blocks = 2 * z_slices + 2
+        self.height = self.blocks * rows
+
+    def dielectric_s(self, k=0):
+        """The block of s at slices k and k + 1."""
+        return 1 + k
+
+    def glass(self, k=0):
+        """The block of E_g at slices k and k + 1."""
+        return self.z_slices + 1 + k
+
+    def sliced(self):
+        """The blocks of a quantity on slices k and k + 1 (s, E_g), k = 0 .. Z - 2: their
+        texels hold their row's R, G and the next row's in B, A."""
+        last = self.z_slices - 1
+        return [*range(self.dielectric_s(0), self.dielectric_s(last)), *range(self.glass(0), self.glass(last))]
+
+    def row(self, block, j=0):
+        """The texel row of row ``j`` of ``block``, bottom first."""
+        return block * self.rows + j
+
+    def rows_of(self, block):
+        return slice(self.row(block), self.row(block + 1))
 
 
 def f0_of_ior(ior):
@@ -101,15 +128,11 @@ class Table:
         self.width = self.rgba.shape[1]
         self.rows = int(self.metadata["cpbr_resolution"])
         self.z_slices = int(self.metadata["cpbr_z_slices"])
+        self.layout = Layout(self.rows, self.z_slices)
 
     @property
     def height(self):
         return self.rgba.shape[0]
-
-    @property
-    def e_block(self):
-        """The block of E at cell corners (2 Z); E_eevee's is the next."""
-        return corner_block(self.z_slices)
 
     def _corners(self, block, x, y):
         """Bilinear lookup in a corner block, as the node does it: one texel, at the cell's
@@ -117,21 +140,21 @@ class Table:
         fx, fy = np.asarray(x) * (self.width - 1), np.asarray(y) * (self.rows - 1)
         i, j = np.floor(fx).astype(int), np.floor(fy).astype(int)
         tx, ty = fx - i, fy - j
-        c = self.rgba[block * self.rows + j, i]
+        c = self.rgba[self.layout.row(block, j), i]
         return ((c[..., 0] * (1 - tx) + c[..., 1] * tx) * (1 - ty)
                 + (c[..., 2] * (1 - tx) + c[..., 3] * tx) * ty)
 
     def ess_from_corners(self, NoV, roughness):
-        return self._corners(self.e_block, x_of_nov(NoV), y_of_roughness(roughness))
+        return self._corners(self.layout.e_corners, x_of_nov(NoV), y_of_roughness(roughness))
 
     def eevee_albedo_from_corners(self, NoV, roughness):
-        return self._corners(self.e_block + 1, x_of_nov(NoV), y_of_roughness(roughness))
+        return self._corners(self.layout.e_eevee_corners, x_of_nov(NoV), y_of_roughness(roughness))
 
     def _sample(self, block, x, y):
         """Bilinear texel-centre lookup at ``x``, ``y`` in [0, 1] (x_of_nov and y_of_roughness
         clamp, as EXTEND does at the edges)."""
         fx = np.asarray(x) * (self.width - 1)
-        fy = block * self.rows + np.asarray(y) * (self.rows - 1)
+        fy = self.layout.row(block) + np.asarray(y) * (self.rows - 1)
         i0 = np.minimum(np.floor(fx).astype(int), self.width - 2)
         j0 = np.minimum(np.floor(fy).astype(int), self.height - 2)
         tx, ty = (fx - i0)[..., None], (fy - j0)[..., None]
@@ -141,7 +164,7 @@ class Table:
 
     def lobe(self, NoV, roughness):
         """Block 0 at (NoV, roughness): channels A, B, E_eevee, Eavg."""
-        return self._sample(0, x_of_nov(NoV), y_of_roughness(roughness))
+        return self._sample(self.layout.lobe, x_of_nov(NoV), y_of_roughness(roughness))
 
     def moments(self, NoV, roughness):
         c = self.lobe(NoV, roughness)
@@ -155,31 +178,31 @@ class Table:
         return self.lobe(NoV, roughness)[..., 2]
 
     def eavg(self, roughness):
-        return self._sample(0, 1.0, y_of_roughness(roughness))[..., 3]
+        return self._sample(self.layout.lobe, 1.0, y_of_roughness(roughness))[..., 3]
 
-    def _sliced(self, first_block, NoV, roughness, ior):
-        """A quantity on the IOR slices: blocks ``first_block`` + k hold slices k and k + 1 in
+    def _sliced(self, block_of_slice, NoV, roughness, ior):
+        """A quantity on the IOR slices: block ``block_of_slice(k)`` holds slices k and k + 1 in
         R and G; linear between them."""
         zk = z_of_ior(ior) * (self.z_slices - 1)
         k = np.minimum(np.floor(zk), self.z_slices - 2)
-        c = self._sample(first_block + k.astype(int), x_of_nov(NoV), y_of_roughness(roughness))
+        c = self._sample(block_of_slice(k.astype(int)), x_of_nov(NoV), y_of_roughness(roughness))
         t = zk - k
         return c[..., 0] * (1 - t) + c[..., 1] * t
 
     def dielectric_s(self, NoV, roughness, ior):
-        return self._sliced(1, NoV, roughness, ior)
+        return self._sliced(self.layout.dielectric_s, NoV, roughness, ior)
 
     def f82_moment(self, NoV, roughness):
         """C at (NoV, roughness): the F82-tint term's moment, block Z."""
-        return self._sample(self.z_slices, x_of_nov(NoV), y_of_roughness(roughness))[..., 0]
+        return self._sample(self.layout.f82, x_of_nov(NoV), y_of_roughness(roughness))[..., 0]
 
     def glass_albedo(self, NoV, roughness, ior):
         """E_g at (NoV, roughness, ior): the GGX glass's reflection and refraction, blocks Z + 1 + k."""
-        return self._sliced(self.z_slices + 1, NoV, roughness, ior)
+        return self._sliced(self.layout.glass, NoV, roughness, ior)
 
     def glass_average(self, roughness, ior):
         """Eavg_g at (roughness, ior): block Z's B channel, z along the columns."""
-        return self._sample(self.z_slices, z_of_ior(ior), y_of_roughness(roughness))[..., 2]
+        return self._sample(self.layout.f82, z_of_ior(ior), y_of_roughness(roughness))[..., 2]
 
     def dielectric_albedo(self, NoV, roughness, ior):
         """D = integral f F_dielectric(ior) N.L, as E (F0 + (1 - F0) s)."""
@@ -221,23 +244,23 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     Eavg_slices = integrals.glass_average_albedo(x ** 2, eta, samples)
     Eavg_g = np.stack([np.interp(x, np.linspace(0.0, 1.0, z_slices), row) for row in Eavg_slices])
     shape = (resolution, resolution)
-    rgba = np.zeros((block_count(z_slices) * resolution, resolution, 4), dtype=np.float32)
-    rgba[:resolution, :, 0] = A.reshape(shape)
-    rgba[:resolution, :, 1] = B.reshape(shape)
-    rgba[:resolution, :, 2] = Ee.reshape(shape)
-    rgba[:resolution, :, 3] = Eavg[:, None]
-    for first_block, slices in ((1, s), (z_slices + 1, Eg)):  # block first + k: slices k, k + 1
+    layout = Layout(resolution, z_slices)
+    rgba = np.zeros((layout.height, resolution, 4), dtype=np.float32)
+    lobe = rgba[layout.rows_of(layout.lobe)]
+    lobe[..., 0], lobe[..., 1], lobe[..., 2] = A.reshape(shape), B.reshape(shape), Ee.reshape(shape)
+    lobe[..., 3] = Eavg[:, None]
+    for block_of_slice, slices in ((layout.dielectric_s, s), (layout.glass, Eg)):
         for k in range(z_slices - 1):
-            rows = slice((first_block + k) * resolution, (first_block + 1 + k) * resolution)
+            rows = layout.rows_of(block_of_slice(k))
             rgba[rows, :, 0] = slices[k].reshape(shape)
             rgba[rows, :, 1] = slices[k + 1].reshape(shape)
-    f82 = rgba[z_slices * resolution:(z_slices + 1) * resolution]
+    f82 = rgba[layout.rows_of(layout.f82)]
     f82[:, :, 0] = C.reshape(shape)
     f82[:, :, 2] = np.clip(Eavg_g, 0.0, 1.0)
     f82[:-1, :, 1::2] = f82[1:, :, 0::2]
     f82[-1, :, 1::2] = f82[-1, :, 0::2]
-    pair_rows(rgba, resolution, z_slices)
-    corner_blocks(rgba, resolution, z_slices)
+    pair_rows(rgba, layout)
+    corner_blocks(rgba, layout)
     metadata = {
         "cpbr_format": FORMAT_VERSION,
         "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
@@ -257,24 +280,22 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     return table
 
 
-def pair_rows(rgba, resolution, z_slices):
+def pair_rows(rgba, layout):
     """Fill B, A of every block 1 + k and Z + 1 + k with R, G of the row above, the block's top
     row with its own."""
-    for start in [*range(resolution, z_slices * resolution, resolution),
-                  *range((z_slices + 1) * resolution, 2 * z_slices * resolution, resolution)]:
-        block = rgba[start:start + resolution]
+    for sliced in layout.sliced():
+        block = rgba[layout.rows_of(sliced)]
         block[:-1, :, 2:4] = block[1:, :, 0:2]
         block[-1, :, 2:4] = block[-1, :, 0:2]
 
 
-def corner_blocks(rgba, resolution, z_slices):
+def corner_blocks(rgba, layout):
     """Fill blocks 2 Z and 2 Z + 1 with block 0's E = A + B and E_eevee at each texel's cell
     corners (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1); the last column and row repeat."""
-    block0 = rgba[:resolution]
-    for offset, values in enumerate((block0[..., 0] + block0[..., 1], block0[..., 2])):
+    lobe = rgba[layout.rows_of(layout.lobe)]
+    for corners, values in ((layout.e_corners, lobe[..., 0] + lobe[..., 1]), (layout.e_eevee_corners, lobe[..., 2])):
         padded = np.pad(values, ((0, 1), (0, 1)), mode="edge")
-        first = (corner_block(z_slices) + offset) * resolution
-        block = rgba[first:first + resolution]
+        block = rgba[layout.rows_of(corners)]
         block[..., 0], block[..., 1] = padded[:-1, :-1], padded[:-1, 1:]
         block[..., 2], block[..., 3] = padded[1:, :-1], padded[1:, 1:]
 
@@ -314,7 +335,7 @@ def validate(rgba, metadata, path):
         rows, z_slices = int(metadata["cpbr_resolution"]), int(metadata["cpbr_z_slices"])
     except (KeyError, ValueError):
         raise LUTError(path, "resolution metadata missing or not a number") from None
-    expected = (rows * block_count(z_slices), rows, 4)
+    expected = (Layout(rows, z_slices).height, rows, 4)
     if rgba.dtype != np.float32:
         raise LUTError(path, f"pixels are {rgba.dtype}, expected float32")
     if rgba.shape != expected:

@@ -6,7 +6,7 @@ import re
 
 import bpy
 
-from . import compat
+from . import compat, identity
 
 _INPUT_PATH = re.compile(r'^nodes\["(?P<node>(?:[^"\\]|\\.)*)"\]\.inputs\[(?P<index>\d+)\]\.default_value$')
 
@@ -77,7 +77,7 @@ def park(tree, node):
         match = _INPUT_PATH.match(curve.data_path)
         if match and match["node"] == escaped and int(match["index"]) < len(node.inputs):
             parked.append((curve, node.inputs[int(match["index"])].name))
-            curve.data_path = f"cpbr_parked[{len(parked)}]"
+            curve.data_path = f"{identity.PARKED}[{len(parked)}]"
     return parked
 
 

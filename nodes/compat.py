@@ -1,5 +1,5 @@
 """Every difference between the supported Blender versions (4.2 LTS to 5.3), in one place,
-except the EXR output switch, which is in scenes/pixels.py: that file must also load in a
+except the EXR output switch, which is in pixels.py: that file must also load in a
 Blender without the add-on."""
 
 import bpy

@@ -10,9 +10,8 @@ import json
 
 import bpy
 
-from . import animation, engine_paths, group, library, lobes, marks, tree_api, user_groups
+from . import animation, engine_paths, group, identity, library, lobes, marks, tree_api, user_groups
 
-RESTORE_KEY = lobes.RESTORE_KEY
 CONVERTIBLE = {"GGX", "MULTI_GGX"}
 # Principled inputs the group's EEVEE side does not model: a material using any of them (on,
 # or linked) is left as it is. (Thin Wall, in 5.3 but not 5.0, changes EEVEE's glass and subsurface.)
@@ -68,7 +67,7 @@ def holds_converted(tree, memo=None):
 
 
 def _converted_here(tree):
-    return engine_paths.PATHS_KEY in tree or any(RESTORE_KEY in n for n in tree.nodes)
+    return identity.ENGINE_PATHS in tree or any(identity.RESTORE in n for n in tree.nodes)
 
 
 def why_not_convertible(material):
@@ -170,7 +169,7 @@ def _replace(tree, principled, group_tree):
     animation.move(tree, principled.name, node.name, animation.input_map(principled, node))
     tree.nodes.remove(principled)
     node.name = state["name"]
-    node[RESTORE_KEY] = json.dumps(state)
+    node[identity.RESTORE] = json.dumps(state)
 
 
 def restore(materials):
@@ -187,7 +186,7 @@ def restore(materials):
     def change(tree):
         where = owners.get(tree.as_pointer(), tree.name)
         missing = engine_paths.join(tree)
-        converted = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and RESTORE_KEY in n]
+        converted = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and identity.RESTORE in n]
         if animation.own_actions(tree, converted):
             report.notes.append(f"'{where}' shared its animation with other data: it now has its own copy")
         index = marks.Index(tree)
@@ -207,7 +206,7 @@ def restore(materials):
 def _restore_node(tree, node, index):
     """Put back the Principled BSDF that ``node`` stands for, as the user has left the node
     since (its name, label, place, values and links); returns what could not be put back."""
-    state = json.loads(node[RESTORE_KEY])
+    state = json.loads(node[identity.RESTORE])
     missing = []
     principled = tree.nodes.new("ShaderNodeBsdfPrincipled")
     tree_api.assign(principled, "parent", node.parent)

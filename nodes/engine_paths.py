@@ -20,10 +20,8 @@ the graph once, however many paths share them.
 
 import json
 
-from . import library, marks, tree_api
+from . import identity, library, marks, tree_api
 
-PATHS_KEY = "cpbr_engine_paths"
-TWINS_KEY = "cpbr_cycles_twins"
 TWIN_SUFFIX = " (Cycles)"
 _NOT_COPIED = {"name", "location", "select", "parent", "label", "width", "height", "dimensions",
                "type", "rna_type", "inputs", "outputs", "internal_links", "show_options",
@@ -34,7 +32,7 @@ _OUTPUT_SOCKETS = ("Volume", "Displacement", "Thickness")  # beside Surface, kep
 
 def twins(tree):
     """{"inputs"|"outputs": {interface identifier: its Cycles twin's identifier}} of a group."""
-    return json.loads(tree.get(TWINS_KEY, '{"inputs": {}, "outputs": {}}'))
+    return json.loads(tree.get(identity.CYCLES_TWINS, '{"inputs": {}, "outputs": {}}'))
 
 
 def twin_of(socket):
@@ -95,18 +93,18 @@ def split(tree):
     if output_twins:
         found = twins(tree)
         found["outputs"].update(output_twins)
-        tree[TWINS_KEY] = json.dumps(found)
-    tree[PATHS_KEY] = json.dumps(record)
+        tree[identity.CYCLES_TWINS] = json.dumps(found)
+    tree[identity.ENGINE_PATHS] = json.dumps(record)
 
 
 def join(tree):
     """Undo ``split``: the added nodes and interface sockets go, each output gets back its
     target and its link. Returns what could not be put back (the user removed it), in words."""
-    state = json.loads(tree.pop(PATHS_KEY, "{}"))
+    state = json.loads(tree.pop(identity.ENGINE_PATHS, "{}"))
     index = marks.Index(tree)
     missing = []
     for node in tree.nodes:  # the links split made into converted groups' Cycles inputs
-        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and TWINS_KEY in node.node_tree:
+        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and identity.CYCLES_TWINS in node.node_tree:
             for identifier in twins(node.node_tree)["inputs"].values():
                 socket = _socket(node.inputs, identifier)
                 for link in list(tree_api.links_into(socket)) if socket is not None else []:
@@ -118,7 +116,7 @@ def join(tree):
     for item in [i for i in tree.interface.items_tree if getattr(i, "identifier", None) in
                  state.get("interface", [])] if not tree.is_embedded_data else []:
         tree.interface.remove(item)
-    tree.pop(TWINS_KEY, None)
+    tree.pop(identity.CYCLES_TWINS, None)
     for entry in state.get("outputs", []):
         output = index.find(entry["output"])
         if output is None:
@@ -176,7 +174,7 @@ def _sinks(tree):
             found.append((node.inputs["Surface"], "material output"))
         elif node.bl_idname == "NodeGroupOutput" and not tree.is_embedded_data:
             found += [(s, "group output") for s in node.inputs if s.type == "SHADER"]
-        elif node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and not library.is_ours(node.node_tree):
+        elif node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and not identity.is_ours(node.node_tree):
             inputs = twins(node.node_tree)["inputs"]
             found += [(s, "group input") for s in node.inputs if s.identifier in inputs]
     return found
@@ -264,4 +262,4 @@ def _add_input_twins(tree, identifiers, record):
     for identifier in sorted(identifiers):
         found["inputs"][identifier] = _new_twin(tree, _interface_item(tree, identifier), record)
     if identifiers:
-        tree[TWINS_KEY] = json.dumps(found)
+        tree[identity.CYCLES_TWINS] = json.dumps(found)

@@ -22,7 +22,7 @@ the running Blender's Principled BSDF, so Cycles' side renders whatever a materi
 import functools
 
 from .. import luts
-from . import compat, lobes
+from . import compat, identity, lobes
 from .layout import TreeBuilder
 from .lobes import coat, emission, ggx, sheen, specular, transmission
 
@@ -93,10 +93,10 @@ def build(tree, image, table, variant="KULLA_CONTY", carried=lobes.ALL):
     b.links.new(eevee, out.inputs["BSDF"])
     b.links.new(cycles, out.inputs["Cycles BSDF"])
     b.arrange()
-    tree["cpbr_version"] = GROUP_VERSION
-    tree["cpbr_variant"] = variant
-    tree["cpbr_lobes"] = lobes.describe(carried)
-    tree["cpbr_table_format"] = luts.FORMAT_VERSION
+    tree[identity.VERSION] = GROUP_VERSION
+    tree[identity.VARIANT] = variant
+    tree[identity.LOBES] = lobes.describe(carried)
+    tree[identity.TABLE_FORMAT] = luts.FORMAT_VERSION
 
 
 def _interface(tree):
@@ -168,7 +168,7 @@ class Inputs:
     @functools.cached_property
     def dielectric_lobe(self):
         """``lobe`` with the dielectric Fresnel of the IOR (dielectric and glass)."""
-        lobe = self.lobe
+        lobe = self.lobe  # its nodes go in the frame of the table lookups
         with self.b.new_frame("Base layer: dielectric Fresnel lookups"):
             return ggx.dielectric_fresnel(self.b, self.image, self.table, lobe, self.ior, self.specular_level)
 

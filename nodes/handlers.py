@@ -7,12 +7,12 @@ Principled."""
 import bpy
 from bpy.app.handlers import persistent
 
-from . import library, lut_image
+from . import identity, library, lut_image
 
 
 @persistent
 def check_lut_before_render(scene, *_):
-    uses_group = any("cpbr_version" in tree and tree.users for tree in bpy.data.node_groups)
+    uses_group = any(identity.is_ours(tree) and tree.users for tree in bpy.data.node_groups)
     if not uses_group:
         return
     problem = lut_image.cached_problem(lut_image.find_image())
@@ -27,7 +27,7 @@ def specialise_edited(scene, depsgraph):
     for update in depsgraph.updates:
         data = update.id.original
         tree = data.node_tree if isinstance(data, bpy.types.Material) else data
-        if isinstance(tree, bpy.types.ShaderNodeTree) and tree.library is None and "cpbr_version" not in tree:
+        if isinstance(tree, bpy.types.ShaderNodeTree) and tree.library is None and not identity.is_ours(tree):
             trees.append(tree)
     library.specialise_all(trees)
 

@@ -88,11 +88,12 @@ class TreeBuilder:
         return next(s for s in node.outputs if s.enabled)
 
     def arrange(self):
+        feeding = {}  # node name: the names of the nodes linked into it (one pass over the links)
+        for link in self.links:
+            feeding.setdefault(link.to_node.name, []).append(link.from_node.name)
         depth = {}
         for node, _ in self._order:
-            upstream = [depth.get(link.from_node.name, 0) for link in self.links
-                        if link.to_node == node]
-            depth[node.name] = 1 + max(upstream, default=0)
+            depth[node.name] = 1 + max((depth.get(name, 0) for name in feeding.get(node.name, ())), default=0)
         bands, band_of = [], {}
         for node, frame in self._order:
             key = frame.name if frame else ""

@@ -12,7 +12,7 @@ import json
 import bpy
 
 from .. import luts
-from . import animation, group, lobes, lut_image
+from . import animation, group, identity, lobes, lut_image
 
 
 def fingerprint(tree, animated=()):
@@ -41,13 +41,9 @@ def _value(socket):
         return round(float(value), 6)
 
 
-def is_ours(tree):
-    return "cpbr_version" in tree and tree.library is None
-
-
 def is_group_node(node):
     """Whether ``node`` is a Compensated PBR group node."""
-    return node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and is_ours(node.node_tree)
+    return node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and identity.is_local(node.node_tree)
 
 
 def group_nodes(material):
@@ -57,12 +53,12 @@ def group_nodes(material):
 
 
 def is_edited(tree):
-    return tree.get("cpbr_fingerprint") != fingerprint(tree)
+    return tree.get(identity.FINGERPRINT) != fingerprint(tree)
 
 
 def carried(tree):
     """The lobes an add-on group holds (groups before version 3 hold them all)."""
-    return lobes.parse(tree["cpbr_lobes"]) if "cpbr_lobes" in tree else lobes.ALL
+    return lobes.parse(tree[identity.LOBES]) if identity.LOBES in tree else lobes.ALL
 
 
 def ensure_group(variant="KULLA_CONTY", wanted=lobes.ALL):
@@ -70,17 +66,17 @@ def ensure_group(variant="KULLA_CONTY", wanted=lobes.ALL):
     reused, an unedited older one is rebuilt in place (so every material using it upgrades),
     an edited one is kept. When the file's table is repacked in a newer format, every unedited
     group an older add-on built is rebuilt too: its lookups address the old layout."""
-    older_table = (lut_image.find_image() or {}).get(lut_image.TAG, luts.FORMAT_VERSION) != luts.FORMAT_VERSION
+    older_table = (lut_image.find_image() or {}).get(identity.LUT_FORMAT, luts.FORMAT_VERSION) != luts.FORMAT_VERSION
     image = lut_image.ensure_image()
     table = lut_image.shipped_table()
     if older_table:
-        for tree in [t for t in bpy.data.node_groups if is_ours(t) and not is_edited(t)
-                     and t["cpbr_version"] != group.GROUP_VERSION]:
-            _build(tree, image, table, tree.get("cpbr_variant", "KULLA_CONTY"), carried(tree))
+        for tree in [t for t in bpy.data.node_groups if identity.is_local(t) and not is_edited(t)
+                     and t[identity.VERSION] != group.GROUP_VERSION]:
+            _build(tree, image, table, tree.get(identity.VARIANT, "KULLA_CONTY"), carried(tree))
     candidates = [tree for tree in bpy.data.node_groups
-                  if is_ours(tree) and tree.get("cpbr_variant") == variant and carried(tree) == wanted
+                  if identity.is_local(tree) and tree.get(identity.VARIANT) == variant and carried(tree) == wanted
                   and not is_edited(tree)]
-    current = [t for t in candidates if t["cpbr_version"] == group.GROUP_VERSION]
+    current = [t for t in candidates if t[identity.VERSION] == group.GROUP_VERSION]
     if current:
         tree = current[0]
         if not all(n.image == image for n in tree.nodes if n.bl_idname == "ShaderNodeTexImage"):
@@ -102,11 +98,11 @@ def specialise(tree, node):
     Returns whether the node changed group."""
     current = node.node_tree
     wanted = lobes.used(tree, node)
-    if current["cpbr_version"] == group.GROUP_VERSION and carried(current) == wanted:
+    if current[identity.VERSION] == group.GROUP_VERSION and carried(current) == wanted:
         return False
     if is_edited(current):  # after the cheap test: this handler runs on every edit
         return False
-    _switch(tree, node, ensure_group(current["cpbr_variant"], wanted))
+    _switch(tree, node, ensure_group(current[identity.VARIANT], wanted))
     return True
 
 
@@ -151,7 +147,7 @@ def upgrade_older(trees):
     """Move every node of ``trees`` still on a group an older add-on built to the current
     group for its lobes, as rebuilding that group in place would."""
     return sum(specialise(tree, node) for tree, node in _group_nodes(trees)
-               if node.node_tree["cpbr_version"] != group.GROUP_VERSION)
+               if node.node_tree[identity.VERSION] != group.GROUP_VERSION)
 
 
 def add_node(tree, location, variant="KULLA_CONTY"):
@@ -174,14 +170,14 @@ def add_node(tree, location, variant="KULLA_CONTY"):
 
 def _build(tree, image, table, variant, wanted):
     group.build(tree, image, table, variant, wanted)
-    tree["cpbr_fingerprint"] = fingerprint(tree)
+    tree[identity.FINGERPRINT] = fingerprint(tree)
 
 
 def stale_reason(tree, image):
     """Why the add-on's group ``tree`` does not compute what this add-on's would with the
     file's LUT ``image``, or None."""
-    if tree["cpbr_version"] != group.GROUP_VERSION:
-        return (f"built as group version {tree['cpbr_version']}, this add-on builds version "
+    if tree[identity.VERSION] != group.GROUP_VERSION:
+        return (f"built as group version {tree[identity.VERSION]}, this add-on builds version "
                 f"{group.GROUP_VERSION} (converting any material upgrades it)")
     if is_edited(tree):
         return "edited by hand since the add-on built it"

@@ -8,9 +8,9 @@ import numpy as np
 
 from .. import luts
 from ..luts import exr
+from . import identity
 
 IMAGE_NAME = "Compensated PBR LUT"
-TAG = "cpbr_lut"  # custom property: the table format version the image holds
 
 @functools.lru_cache(maxsize=None)
 def _shipped_bytes():
@@ -49,7 +49,7 @@ def _decoded_pixels(image, path):
 
 
 def find_image():
-    return next((image for image in bpy.data.images if TAG in image and image.library is None), None)
+    return next((image for image in bpy.data.images if identity.LUT_FORMAT in image and image.library is None), None)
 
 
 def ensure_image():
@@ -60,8 +60,8 @@ def ensure_image():
         image = bpy.data.images.load(luts.SHIPPED_PATH, check_existing=False)
         image.name = IMAGE_NAME
         _pack(image)
-    elif image[TAG] != luts.FORMAT_VERSION or (
-            not image.get("cpbr_custom") and image.get("cpbr_sha256") != _shipped_digest()):
+    elif image[identity.LUT_FORMAT] != luts.FORMAT_VERSION or (
+            not image.get(identity.LUT_CUSTOM) and image.get(identity.LUT_SHA256) != _shipped_digest()):
         _pack(image)
     return image
 
@@ -81,7 +81,7 @@ def load_custom(path):
                                   f"group's {shipped.width}x{shipped.height}")
     image = ensure_image()
     _pack(image, data)
-    image["cpbr_custom"] = True
+    image[identity.LUT_CUSTOM] = True
     _problems.clear()
     return image
 
@@ -94,9 +94,9 @@ def repair():
         image = ensure_image()
     else:
         _pack(image)
-        image.pop("cpbr_custom", None)
+        image.pop(identity.LUT_CUSTOM, None)
     for tree in bpy.data.node_groups:
-        if "cpbr_version" in tree and tree.library is None:
+        if identity.is_local(tree):
             for node in tree.nodes:
                 if node.bl_idname == "ShaderNodeTexImage":
                     node.image = image
@@ -111,9 +111,9 @@ def _pack(image, data=None):
     image.pack(data=data, data_len=len(data))
     image.filepath_raw = "//compensated_pbr_lut.exr"
     image.reload()
-    image[TAG] = luts.FORMAT_VERSION
-    image["cpbr_sha256"] = _digest(data)
-    image["cpbr_pixels_sha256"] = _digest(pixels(image).tobytes())
+    image[identity.LUT_FORMAT] = luts.FORMAT_VERSION
+    image[identity.LUT_SHA256] = _digest(data)
+    image[identity.LUT_PIXELS_SHA256] = _digest(pixels(image).tobytes())
 
 
 def _digest(data):
@@ -141,7 +141,7 @@ def cached_problem(image):
         return problem(None)
     packed = image.packed_file
     # not image.size: reading it after Blender failed to decode a truncated file crashes 5.0
-    key = (image.name, packed.size if packed else None, image.get("cpbr_sha256"))
+    key = (image.name, packed.size if packed else None, image.get(identity.LUT_SHA256))
     if key not in _problems:
         _problems[key] = problem(image)
     return _problems[key]
@@ -154,7 +154,7 @@ def problem(image):
     if image.packed_file is None:
         return f"'{image.name}' is not packed"
     data = bytes(image.packed_file.data)
-    if image.get("cpbr_sha256") != _digest(data):
+    if image.get(identity.LUT_SHA256) != _digest(data):
         try:
             exr.header(data)
         except exr.EXRFormatError as exc:
@@ -174,8 +174,8 @@ def problem(image):
 def _expected_pixels_digest(image):
     """Recorded when the table was packed. Files from 0.1.0 lack it: those holding the
     shipped file are checked against the shipped table, a custom one cannot be."""
-    if "cpbr_pixels_sha256" in image:
-        return image["cpbr_pixels_sha256"]
-    if image["cpbr_sha256"] == _shipped_digest():
+    if identity.LUT_PIXELS_SHA256 in image:
+        return image[identity.LUT_PIXELS_SHA256]
+    if image[identity.LUT_SHA256] == _shipped_digest():
         return _digest(shipped_table().rgba.tobytes())
     return None

@@ -4,7 +4,7 @@ What convert records (the nodes it added, the outputs it retargeted, the nodes f
 Principled input the group lacks) must be found again at restore, after the user has renamed
 nodes, moved them into frames, copied the material or appended it into another file. A name
 does not survive that; a custom property on the node does. So each node a record refers to
-carries a token (``MARK_KEY``), and the record keeps a *reference*, [token, name at the time].
+carries a token (``identity.MARK``), and the record keeps a *reference*, [token, name at the time].
 
 A node duplicated by hand carries its original's token too: among several nodes with one
 token, the one still bearing the recorded name is meant, and when none does the reference is
@@ -14,21 +14,21 @@ A reference that is a bare name is from a file an earlier build converted.
 
 import uuid
 
-MARK_KEY = "cpbr_mark"
+from . import identity
 
 
 def mark(node):
     """A reference to ``node``: its token (given it now if it has none) and its name."""
-    if MARK_KEY not in node:
-        node[MARK_KEY] = uuid.uuid4().hex[:16]
-    return [node[MARK_KEY], node.name]
+    if identity.MARK not in node:
+        node[identity.MARK] = uuid.uuid4().hex[:16]
+    return [node[identity.MARK], node.name]
 
 
 def unmark(tree):
     """Take the tokens off every node of ``tree`` (once nothing in it refers to them)."""
     for node in tree.nodes:
-        if MARK_KEY in node:
-            del node[MARK_KEY]
+        if identity.MARK in node:
+            del node[identity.MARK]
 
 
 class Index:
@@ -39,8 +39,8 @@ class Index:
         self.by_token, self.by_name = {}, {}
         for node in tree.nodes:
             self.by_name[node.name] = node
-            if MARK_KEY in node:
-                self.by_token.setdefault(node[MARK_KEY], []).append(node)
+            if identity.MARK in node:
+                self.by_token.setdefault(node[identity.MARK], []).append(node)
 
     def find(self, reference):
         """The node ``reference`` means, or None (removed, or duplicated and renamed both)."""

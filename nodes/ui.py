@@ -4,7 +4,7 @@ variant and lobes the material uses, and the LUT's health with a repair button."
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from . import convert, library, lobes, lut_image
+from . import identity, library, lobes, lut_image
 
 
 class COMPENSATED_PBR_PT_material(bpy.types.Panel):
@@ -31,12 +31,12 @@ class COMPENSATED_PBR_PT_material(bpy.types.Panel):
             box = layout.box()
             box.label(text=node.label or node.name, icon="NODE_MATERIAL")
             box.prop(node.inputs["Compensation"], "default_value", text=iface_("Compensation"))
-            variant = node.node_tree.get("cpbr_variant", "?")
+            variant = node.node_tree.get(identity.VARIANT, "?")
             box.label(text=iface_("Variant: {}").format(variant.replace("_", "-").title()))
             box.label(text=iface_("Lobes: {}").format(lobes.describe(library.carried(node.node_tree))))
             box.label(text=iface_("Group version {}, table format {}").format(
-                node.node_tree.get("cpbr_version"), node.node_tree.get("cpbr_table_format")))
-            if convert.RESTORE_KEY not in node:
+                node.node_tree.get(identity.VERSION), node.node_tree.get(identity.TABLE_FORMAT)))
+            if identity.RESTORE not in node:
                 box.label(text=iface_("Added by hand: Restore does not apply"), icon="INFO")
         problem = lut_image.cached_problem(lut_image.find_image())
         if problem:

@@ -11,16 +11,15 @@ original again and the copy goes.
 
 import bpy
 
-from . import animation, compat, library
+from . import animation, compat, identity, library
 
-COPY_OF_KEY = "cpbr_copy_of"
 COPY_SUFFIX = {"convert": " (Compensated PBR)", "restore": " (Principled)"}
 
 
 def user_group(node):
     """The user's node group (not a Compensated PBR one) that ``node`` uses, or None."""
     group = node.node_tree if node.bl_idname == "ShaderNodeGroup" else None
-    return group if group is not None and "cpbr_version" not in group else None
+    return group if group is not None and not identity.is_ours(group) else None
 
 
 def used_groups(tree):
@@ -63,7 +62,7 @@ def shader_trees():
             if getattr(owner, "node_tree", None) is not None:
                 yield owner.node_tree
     for group in bpy.data.node_groups:
-        if group.bl_idname == "ShaderNodeTree" and "cpbr_version" not in group:
+        if group.bl_idname == "ShaderNodeTree" and not identity.is_ours(group):
             yield group
 
 
@@ -100,8 +99,8 @@ class Plan:
         replaced by the original in every tree, and removed."""
         if self.verb != "restore":
             return
-        for copy in [g for g in bpy.data.node_groups if COPY_OF_KEY in g]:
-            original = bpy.data.node_groups.get(copy[COPY_OF_KEY])
+        for copy in [g for g in bpy.data.node_groups if identity.COPY_OF in g]:
+            original = bpy.data.node_groups.get(copy[identity.COPY_OF])
             if original is None or self.needs_change(copy, {}) or self.needs_change(original, {}) \
                     or not same(copy, original):
                 continue
@@ -135,8 +134,8 @@ class Plan:
 
     def _copy(self, group):
         copy = group.copy()
-        copy[COPY_OF_KEY] = group.get(COPY_OF_KEY, group.name)
-        copy.name = copy[COPY_OF_KEY] + COPY_SUFFIX[self.verb]
+        copy[identity.COPY_OF] = group.get(identity.COPY_OF, group.name)
+        copy.name = copy[identity.COPY_OF] + COPY_SUFFIX[self.verb]
         compat.copy_actions(copy.animation_data)
         self.copies.append((group.name, copy.name))
         return copy

@@ -1,4 +1,5 @@
-"""Scenes the add-on builds to measure materials: the furnace grid, its renders, readouts."""
+"""Scenes the add-on builds of its own to measure materials: the furnace grid, the lookdev
+comparison, their renders and readouts. Nothing here changes the user's scene."""
 
 import bpy
 

@@ -9,8 +9,8 @@ import bmesh
 import bpy
 import numpy as np
 
-from ..nodes import compat, convert
-from . import pixels
+from .. import pixels
+from ..nodes import compat, convert, identity
 
 PRESETS = {
     "White metal": {"Base Color": (1.0, 1.0, 1.0, 1.0), "Metallic": 1.0},
@@ -52,7 +52,7 @@ class Grid:
 
 def principled_material(name, inputs, roughness, mode, variant="KULLA_CONTY"):
     material = compat.new_material(name)
-    material["cpbr_furnace"] = True
+    material[identity.FURNACE] = True
     principled = next(n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
     for key, value in inputs.items():
         principled.inputs[key].default_value = value
@@ -69,7 +69,7 @@ def build_scene(name, rows, roughness, cell_px=64, world=1.0, lamp=False, labell
     the columns names them in the render. ``world`` is a uniform world's value, or a user's
     World used as it is (never changed). Returns (scene, Grid)."""
     scene = bpy.data.scenes.new(name)
-    scene["cpbr_furnace"] = True
+    scene[identity.FURNACE] = True
     if isinstance(world, bpy.types.World):
         scene.world = world
     else:
@@ -104,7 +104,7 @@ def build_scene(name, rows, roughness, cell_px=64, world=1.0, lamp=False, labell
 
 def _uniform_world(name, value):
     world = compat.new_world(name)
-    world["cpbr_furnace"] = True
+    world[identity.FURNACE] = True
     background = next(n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeBackground")
     background.inputs["Color"].default_value = (value, value, value, 1.0)
     background.inputs["Strength"].default_value = 1.0
@@ -211,7 +211,7 @@ def shader_material(name, shader, color):
     """A furnace material of one shader node of ``color``: a white Diffuse BSDF reads what
     the world lighting delivers; a black Emission draws the labels."""
     material = compat.new_material(name)
-    material["cpbr_furnace"] = True
+    material[identity.FURNACE] = True
     tree = material.node_tree
     tree.nodes.clear()
     node = tree.nodes.new(shader)
@@ -237,8 +237,8 @@ def remove_scene(scene):
         bpy.data.objects.remove(obj)
         if data is not None and data.users == 0:
             getattr(bpy.data, collection).remove(data)
-    if world is not None and world.users == 0 and world.get("cpbr_furnace"):
+    if world is not None and world.users == 0 and world.get(identity.FURNACE):
         bpy.data.worlds.remove(world)
     for material in materials:
-        if material.users == 0 and material.get("cpbr_furnace"):
+        if material.users == 0 and material.get(identity.FURNACE):
             bpy.data.materials.remove(material)

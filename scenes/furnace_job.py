@@ -5,7 +5,7 @@ import os
 
 import bpy
 
-from ..nodes import convert, library, user_groups
+from ..nodes import convert, identity, library, user_groups
 from . import furnace, measure, picture, readout, report
 
 SCENE_NAME = "Compensated PBR Furnace"
@@ -25,7 +25,7 @@ def measurable(materials):
             skipped.append((material.name, "its Principled BSDF is inside a node group: the furnace "
                                            "sweeps the roughness of a material's own Principled"))
             continue
-        if any(convert.RESTORE_KEY in node for node in library.group_nodes(material)):
+        if any(identity.RESTORE in node for node in library.group_nodes(material)):
             chosen.append(material)
             continue
         reason = convert.why_not_convertible(material)
@@ -48,13 +48,13 @@ def material_rows(materials):
 
 
 def _copy_builder(material, mode):
-    variant = next((node.node_tree.get("cpbr_variant") for node in library.group_nodes(material)),
+    variant = next((node.node_tree.get(identity.VARIANT) for node in library.group_nodes(material)),
                    "KULLA_CONTY")
 
     def build(roughness):
         copy = material.copy()
         copy.name = f"{material.name} {mode} r{roughness:.2f}"
-        copy["cpbr_furnace"] = True
+        copy[identity.FURNACE] = True
         convert.restore([copy])  # a converted material is measured from its Principled
         for node in copy.node_tree.nodes:
             if node.bl_idname == "ShaderNodeBsdfPrincipled":
@@ -70,7 +70,7 @@ def _copy_builder(material, mode):
 
 def remove_previous():
     for scene in list(bpy.data.scenes):
-        if scene.get("cpbr_owner") == OWNER:
+        if scene.get(identity.OWNER) == OWNER:
             furnace.remove_scene(scene)
 
 
@@ -86,9 +86,9 @@ def build(materials=None, steps=6, world="WHITE", scene_world=None):
     uniform = WORLDS[world]
     scene, grid = furnace.build_scene(SCENE_NAME, rows, roughness, labelled=True,
                                       world=scene_world if uniform is None else uniform)
-    scene["cpbr_owner"] = OWNER
+    scene[identity.OWNER] = OWNER
     if uniform is not None:  # a uniform world is what white materials must return
-        scene["cpbr_world"] = uniform
+        scene[identity.WORLD] = uniform
     return scene, grid, keys
 
 
@@ -98,7 +98,7 @@ def render_and_read(scene, grid, keys, engines, eevee_samples, cycles_samples, d
     ``directory``; returns (rows, paths)."""
     result = measure.render_all(scene, grid, keys, engines, eevee_samples, cycles_samples, progress)
     pixels, means, seconds = result.pixels, result.means, result.seconds
-    world = scene.get("cpbr_world")
+    world = scene.get(identity.WORLD)
 
     def expected(name, band):
         if name in WHITE_PRESETS and world is not None:
@@ -119,6 +119,6 @@ def render_and_read(scene, grid, keys, engines, eevee_samples, cycles_samples, d
     report.write_json(paths["json"], rows, meta)
     picture.write_png(paths["png"], picture.side_by_side([picture.to_srgb8(pixels[e]) for e in engines], 16))
     worst = report.worst_errors(rows, engines[0])
-    scene["cpbr_readout"] = json.dumps({"engine": engines[0], "tolerance": report.TOLERANCE,
+    scene[identity.READOUT] = json.dumps({"engine": engines[0], "tolerance": report.TOLERANCE,
                                         "worst": [[m, mode, e] for (m, mode), e in worst.items()]})
     return rows, paths

@@ -12,15 +12,17 @@ import tempfile
 import bpy
 import numpy as np
 
+from .. import pixels
+from ..lighting import analysis, settings
 from ..luts import exr
 from ..nodes import compat, library
-from . import picture, pixels, report, world_light
+from . import picture, report
 
 SCALE = 0.10  # the heatmap spans -10% to +10% relative difference
 
 
 def luminance(rgb):
-    return rgb[..., :3] @ world_light.LUMINANCE
+    return rgb[..., :3] @ analysis.LUMINANCE
 
 
 def relative_difference(test, reference):
@@ -61,7 +63,8 @@ def heatmap_rgb(t):
     return np.round(rgb * 255).astype(np.uint8)
 
 
-# 3 x 5 pixel glyphs for the colour bar's labels
+# 3 x 5 pixel glyphs for the colour bar's labels: the bar needs these 14 characters only, fewer
+# lines than binding a font renderer to an image would take
 _GLYPHS = {"0": "111101101101111", "1": "010110010010111", "2": "111001111100111",
            "3": "111001111001111", "4": "101101111001001", "5": "111100111001111",
            "6": "111100111101111", "7": "111001001001001", "8": "111101111101111",
@@ -142,9 +145,8 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
     matched = []
     try:
         if match_lighting:
-            from . import lighting
             temp.world = world
-            matched = lighting.match(temp)
+            matched = settings.match(temp)
         images = {"cycles": render_engine(temp, "CYCLES", cycles_samples),
                   "eevee": render_engine(temp, "EEVEE", eevee_samples)}
         if with_uncompensated:

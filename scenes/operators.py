@@ -1,20 +1,23 @@
-"""The furnace-scene, lookdev and matched-lighting operators."""
+"""The furnace-scene and lookdev operators."""
 
 import json
 import os
+import tempfile
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 from bpy.props import EnumProperty, IntProperty, StringProperty
 
+from ..nodes import identity
 from . import furnace_job
 
 
-def default_directory():
-    """Next to the .blend when it is saved, else in Blender's temporary directory."""
+def default_directory(kind):
+    """Where a ``kind`` ("furnace" or "lookdev") writes when no folder is given: a folder of
+    that name next to the .blend when it is saved, else in Blender's temporary directory."""
     if bpy.data.filepath:
-        return os.path.join(os.path.dirname(bpy.data.filepath), "furnace")
-    return os.path.join(bpy.app.tempdir or "/tmp", "compensated_pbr_furnace")
+        return os.path.join(os.path.dirname(bpy.data.filepath), kind)
+    return os.path.join(bpy.app.tempdir or tempfile.gettempdir(), f"compensated_pbr_{kind}")
 
 
 class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
@@ -65,7 +68,7 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
         message += "".join(iface_("; left out {} ({})").format(name, why) for name, why in skipped)
         if self.render != "NONE":
             engines = ["EEVEE", "CYCLES"] if self.render == "BOTH" else [self.render]
-            directory = bpy.path.abspath(self.directory) if self.directory else default_directory()
+            directory = bpy.path.abspath(self.directory) if self.directory else default_directory("furnace")
             wm = context.window_manager
             wm.progress_begin(0, len(engines))
             try:
@@ -105,47 +108,23 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
     directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="")
 
     def execute(self, context):
-        from . import lighting, lookdev
+        from ..lighting import world
+        from . import lookdev
         scene = context.scene
         if scene.camera is None:
             self.report({"ERROR"}, iface_("The scene has no camera to compare from"))
             return {"CANCELLED"}
-        directory = bpy.path.abspath(self.directory) if self.directory else \
-            default_directory().replace("furnace", "lookdev")
+        directory = bpy.path.abspath(self.directory) if self.directory else default_directory("lookdev")
         try:
             stats = lookdev.compare(scene, directory, self.eevee_samples, self.cycles_samples,
                                     self.with_uncompensated, self.match_lighting, self.split)
-        except lighting.LightingError as error:
+        except world.LightingError as error:
             self.report({"ERROR"}, iface_("Lighting not matched, nothing rendered: {}").format(error))
             return {"CANCELLED"}
-        context.window_manager["cpbr_lookdev"] = json.dumps(lookdev.summary(stats))
+        context.window_manager[identity.LOOKDEV] = json.dumps(lookdev.summary(stats))
         self.report({"INFO"}, "; ".join(f"{label}: mean {mean:.1%}" for label, mean in lookdev.summary(stats)["overall"])
                     + iface_("; wrote {}").format(directory))
         return {"FINISHED"}
 
 
-class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
-    """Set EEVEE's world and scene lighting up from this scene's own world and objects, so that
-    EEVEE lights the scene as Cycles does (sun extraction, world probe, clamp, shadows, ray
-    tracing); Cycles' settings are not touched"""
-
-    bl_idname = "compensated_pbr.match_cycles_lighting"
-    bl_label = "Match Cycles Lighting"
-    bl_options = {"REGISTER", "UNDO"}
-
-    def execute(self, context):
-        from . import lighting
-        try:
-            rows = lighting.match(context.scene)
-        except lighting.LightingError as error:
-            self.report({"ERROR"}, iface_("Nothing changed: {}").format(error))
-            return {"CANCELLED"}
-        changed = [row for row in rows if row[1] != row[2]]
-        for label, old, new, why in rows:
-            self.report({"INFO"}, f"{label}: {old} -> {new} ({why})" if old != new else f"{label}: {new} ({why})")
-        self.report({"INFO"}, iface_("Matched Cycles lighting: {} setting(s) changed").format(len(changed)))
-        return {"FINISHED"}
-
-
-CLASSES = (COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare,
-           COMPENSATED_PBR_OT_match_cycles_lighting)
+CLASSES = (COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare)

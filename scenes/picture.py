@@ -1,11 +1,9 @@
-"""Pictures for people: linear renders to 8-bit sRGB PNG files (numpy and zlib only)."""
+"""Pictures for people: linear renders to 8-bit sRGB PNG files, written by Blender's image writer."""
 
-import struct
-import zlib
-
+import bpy
 import numpy as np
 
-from .files import atomic_write
+from .files import atomic_path
 
 
 def to_srgb8(linear):
@@ -28,14 +26,17 @@ def side_by_side(images, gap=8, background=255):
 
 
 def write_png(path, rgb8):
-    """Write an 8-bit RGB image (top row first) as PNG, atomically."""
+    """Write an 8-bit RGB image (top row first) as PNG, atomically. The image is a byte buffer,
+    so Blender stores the values as given (no colour conversion)."""
     height, width, _ = rgb8.shape
-    raw = b"".join(b"\0" + rgb8[y].tobytes() for y in range(height))
-
-    def chunk(kind, data):
-        body = kind + data
-        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body) & 0xFFFFFFFF)
-
-    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
-           + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
-    atomic_write(path, png)
+    image = bpy.data.images.new("Compensated PBR picture", width, height)
+    try:
+        rgba = np.ones((height, width, 4), dtype=np.float32)
+        rgba[..., :3] = rgb8[::-1] / 255.0  # Blender's rows are bottom first
+        image.pixels.foreach_set(rgba.ravel())
+        with atomic_path(path) as tmp:
+            image.filepath_raw = tmp
+            image.file_format = "PNG"
+            image.save()
+    finally:
+        bpy.data.images.remove(image)

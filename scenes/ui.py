@@ -5,8 +5,9 @@ import json
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare, \
-    COMPENSATED_PBR_OT_match_cycles_lighting
+from ..lighting.operators import COMPENSATED_PBR_OT_match_cycles_lighting
+from ..nodes import identity
+from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare
 
 
 def draw_render_menu(self, context):
@@ -29,7 +30,7 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
         layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
         layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
         layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
-        lookdev = context.window_manager.get("cpbr_lookdev")
+        lookdev = context.window_manager.get(identity.LOOKDEV)
         if lookdev:
             data = json.loads(lookdev)
             layout.label(text=iface_("Lookdev, mean difference from Cycles"))
@@ -44,7 +45,7 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
                 grid.label(text=name)
                 for mean in means:
                     grid.label(text=f"{100 * mean:.1f}%")
-        readout = context.scene.get("cpbr_readout")
+        readout = context.scene.get(identity.READOUT)
         if not readout:
             return
         data = json.loads(readout)

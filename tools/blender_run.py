@@ -10,6 +10,9 @@ import traceback
 
 import bpy
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # also under blender --python
+from common import ADDON  # noqa: E402
+
 
 def script_args():
     argv = sys.argv
@@ -19,7 +22,7 @@ def script_args():
 def install_extension(path):
     bpy.ops.extensions.package_install_files(filepath=path, repo="user_default",
                                              enable_on_install=True)
-    if "bl_ext.user_default.compensated_pbr" not in bpy.context.preferences.addons:
+    if ADDON not in bpy.context.preferences.addons:
         raise RuntimeError(f"installing {path} did not enable the extension")
 
 
@@ -32,6 +35,7 @@ def main():
     if zip_path:
         install_extension(zip_path)
     sys.argv = args
+    sys.path.insert(0, os.path.dirname(os.path.abspath(args[0])))  # as Python does for a script
     try:
         runpy.run_path(args[0], run_name="__main__")
     except SystemExit as exc:

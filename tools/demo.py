@@ -8,17 +8,16 @@ error), DIR/report.md, and prints a summary.
 """
 
 import argparse
-import importlib
 import json
 import os
 import time
 
 import bpy
+from common import addon_module
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-furnace = importlib.import_module(ADDON + ".scenes.furnace")
-report = importlib.import_module(ADDON + ".scenes.report")
-luts = importlib.import_module(ADDON + ".luts")
+furnace = addon_module("scenes.furnace")
+report = addon_module("scenes.report")
+luts = addon_module("luts")
 
 
 def main():

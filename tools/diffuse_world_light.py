@@ -1,13 +1,13 @@
 """How EEVEE lights a white Lambertian sphere from a world, against Cycles and against the best
 its diffuse world light could do:
-./dev run tools/diffuse_world_light.py [--worlds city courtyard forest sky] [--cycles-samples N]
+./dev measure diffuse [--worlds city courtyard forest sky] [--cycles-samples N]
     [--sun-thresholds T ...]
 
 One white diffuse sphere that sees only the world (Blender's studio-light HDRIs, or "sky": the
 Sky Texture of tools/lighting_parity.py), EEVEE's
 lighting matched (Match Cycles Lighting); the sphere's light averaged over its disc:
 
-* exact: the world integrated over each pixel's hemisphere in numpy (scenes/world_light.py),
+* exact: the world integrated over each pixel's hemisphere in numpy (lighting/analysis.py),
   which Cycles should land on (the check that normals and image are aligned);
 * L1: what the world's first two spherical-harmonic bands give (EEVEE lights diffuse surfaces by
   them), the extracted sun added exactly;
@@ -17,21 +17,16 @@ Prints a table per world, per channel (R, G, B).
 """
 
 import argparse
-import importlib
-import os
-import sys
 
 import bpy
 import numpy as np
+from common import addon_module, studio_world
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lighting_parity import studio_world  # noqa: E402
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-furnace = importlib.import_module(ADDON + ".scenes.furnace")
-readout = importlib.import_module(ADDON + ".scenes.readout")
-lighting = importlib.import_module(ADDON + ".scenes.lighting")
-world_light = importlib.import_module(ADDON + ".scenes.world_light")
+furnace = addon_module("scenes.furnace")
+readout = addon_module("scenes.readout")
+lighting = addon_module("lighting.settings")
+world_light = addon_module("lighting.analysis")
 PROBES = ("128", "512", "2048")
 
 

@@ -1,6 +1,6 @@
 """The coverage scene (scenes/coverage.py) under one of Blender's studio-light HDRIs: EEVEE
 (built-in Principled, then converted) against Cycles, each sphere's light averaged over its disc:
-./dev run tools/feature_parity.py [--world forest.exr] [--matched] [--metals] [--solid]
+./dev measure features [--world forest.exr] [--matched] [--metals] [--solid]
     [--cycles-samples N]
 
 With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders);
@@ -13,20 +13,19 @@ and the worst sphere against the built-in.
 """
 
 import argparse
-import importlib
 import os
 
 import bpy
 import numpy as np
+from common import addon_module
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-coverage = importlib.import_module(ADDON + ".scenes.coverage")
-furnace = importlib.import_module(ADDON + ".scenes.furnace")
-measure = importlib.import_module(ADDON + ".scenes.measure")
-readout = importlib.import_module(ADDON + ".scenes.readout")
-pixels = importlib.import_module(ADDON + ".scenes.pixels")
-compat = importlib.import_module(ADDON + ".nodes.compat")
-convert = importlib.import_module(ADDON + ".nodes.convert")
+coverage = addon_module("scenes.coverage")
+furnace = addon_module("scenes.furnace")
+measure = addon_module("scenes.measure")
+readout = addon_module("scenes.readout")
+pixels = addon_module("pixels")
+compat = addon_module("nodes.compat")
+convert = addon_module("nodes.convert")
 
 
 METALS = {"Gold": ({"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}, {}),

@@ -1,21 +1,20 @@
 """Render time of the furnace scene with only the effects it needs against Blender's
-default render settings, both engines: ./dev run tools/furnace_timing.py [--steps N]
+default render settings, both engines: ./dev measure timing [--steps N]
 
 The same scene (all presets, three modes each) is rendered back to back in one process,
 after a warm-up render so that EEVEE's shader compilation is not counted.
 """
 
 import argparse
-import importlib
 import time
 
 import bpy
+from common import addon_module
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-furnace = importlib.import_module(ADDON + ".scenes.furnace")
-furnace_job = importlib.import_module(ADDON + ".scenes.furnace_job")
-compat = importlib.import_module(ADDON + ".nodes.compat")
-pixels = importlib.import_module(ADDON + ".scenes.pixels")
+furnace = addon_module("scenes.furnace")
+furnace_job = addon_module("scenes.furnace_job")
+compat = addon_module("nodes.compat")
+pixels = addon_module("pixels")
 
 
 def timed(scene):

@@ -10,20 +10,15 @@ rows (N.V, IOR, base, tinted, roughness, R, G, B), tinted meaning Specular Tint
 """
 
 import argparse
-import importlib
-import os
-import sys
 
 import bpy
 import numpy as np
+from common import addon_module, quad_albedos
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sheen_albedo import quad_albedos  # noqa: E402
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-furnace = importlib.import_module(ADDON + ".scenes.furnace")
-luts = importlib.import_module(ADDON + ".luts")
-shading = importlib.import_module(ADDON + ".luts.shading")
+furnace = addon_module("scenes.furnace")
+luts = addon_module("luts")
+shading = addon_module("luts.shading")
 
 NOV = [1.0, 0.7, 0.4, 0.15]
 # (IOR, base colour, specular tinted)

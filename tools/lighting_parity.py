@@ -1,6 +1,6 @@
 """EEVEE against Cycles under real worlds, with EEVEE's defaults and with matched lighting.
 
-    ./dev run tools/lighting_parity.py [--worlds city forest courtyard sky sky-side sky-behind] [--out DIR]
+    ./dev measure lighting [--worlds city forest courtyard sky sky-side sky-behind] [--out DIR]
         [--cycles-samples 256] [--eevee-samples 16] [--cell 64]
 
 Six materials x six roughness values, built-in Multiscatter GGX and Compensated PBR rows,
@@ -12,7 +12,6 @@ samples under 2.5%).
 """
 
 import argparse
-import importlib
 import json
 import os
 import sys
@@ -20,37 +19,14 @@ import time
 
 import bpy
 import numpy as np
+from common import SKY_SUN_ROTATION, addon_module, studio_world
 
-ADDON = "bl_ext.user_default.compensated_pbr"
 PRESETS = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric"]
 ROUGHNESS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
-# Sky Textures (multiple scattering, sun 20 deg up), named by where the sun is for the grid's
-# camera, which looks along +Y: ahead of it (20 deg off its view), to its side, behind it
-SKY_SUN_ROTATION = {"sky": 0.0, "sky-side": 90.0, "sky-behind": 180.0}
-
-
-def studio_world(name):
-    world = bpy.data.worlds.new(f"{name} world")
-    compat = importlib.import_module(ADDON + ".nodes.compat")
-    compat.enable_node_tree(world)
-    tree = world.node_tree
-    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
-    if name in SKY_SUN_ROTATION:
-        texture = tree.nodes.new("ShaderNodeTexSky")
-        kinds = [i.identifier for i in texture.bl_rna.properties["sky_type"].enum_items]
-        texture.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
-        texture.sun_elevation = np.radians(20.0)
-        texture.sun_rotation = np.radians(SKY_SUN_ROTATION[name])
-    else:
-        texture = tree.nodes.new("ShaderNodeTexEnvironment")
-        folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
-        texture.image = bpy.data.images.load(os.path.join(folder, f"{name}.exr"), check_existing=True)
-    tree.links.new(texture.outputs["Color"], background.inputs["Color"])
-    return world
 
 
 def disc_means(pixels, grid):
-    readout = importlib.import_module(ADDON + ".scenes.readout")
+    readout = addon_module("scenes.readout")
     inside = readout.disc_mask(grid.cell_px, grid.radius_px)
     return np.array([[grid.cell(pixels, r, c)[..., :3][inside].mean(axis=0) for c in range(len(grid.roughness))]
                      for r in range(len(grid.rows))])
@@ -70,10 +46,10 @@ CHECK_SAMPLES = 16  # Cycles before and after the operator, same seed: equal or 
 
 
 def study(name, cycles_samples, eevee_samples, cell_px=64, presets=PRESETS, roughness=ROUGHNESS):
-    furnace = importlib.import_module(ADDON + ".scenes.furnace")
-    measure = importlib.import_module(ADDON + ".scenes.measure")
-    lighting = importlib.import_module(ADDON + ".scenes.lighting")
-    pixels = importlib.import_module(ADDON + ".scenes.pixels")
+    furnace = addon_module("scenes.furnace")
+    measure = addon_module("scenes.measure")
+    lighting = addon_module("lighting.settings")
+    pixels = addon_module("pixels")
     keys, builders = measure.preset_rows(presets, ["MULTI_GGX", "NODE"])
     world = studio_world(name)
     scene, grid = furnace.build_scene(f"lighting {name}", builders, roughness, world=world, cell_px=cell_px)

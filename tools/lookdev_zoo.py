@@ -1,6 +1,6 @@
 """A lookdev comparison on a scene not built for it:
 
-    ./dev run tools/lookdev_zoo.py [--out DIR] [--world gradient|city|forest|...] [--match-lighting] [--split]
+    ./dev measure zoo [--out DIR] [--world gradient|city|forest|...] [--match-lighting] [--split]
 
 A "material zoo": eight textured Principled BSDF materials (noise-driven colour and
 roughness, metals and dielectrics, one coated) on spheres and a ground plane, lit by a

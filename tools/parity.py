@@ -1,4 +1,4 @@
-"""Parity with Cycles: ./dev run tools/parity.py [--samples N] [--out FILE]
+"""Parity with Cycles: ./dev measure parity [--samples N] [--out FILE]
 
 Spheres of gold, copper, white metal and white, grey and red dielectric, roughness 0 to 1,
 lit only by a uniform white world (and again by one large area lamp, shadows off, black world).
@@ -8,14 +8,13 @@ N.V is about 0.6. Writes a Markdown report (default docs/parity.md).
 """
 
 import argparse
-import importlib
 import os
 
 import bpy
 import numpy as np
+from common import addon_module
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-measure = importlib.import_module(ADDON + ".scenes.measure")
+measure = addon_module("scenes.measure")
 PRESETS = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric", "Red dielectric"]
 ROUGHNESS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
 BANDS = ("centre", "ring")
@@ -70,7 +69,7 @@ def main():
     parser.add_argument("--out", default=os.path.join("docs", "parity.md"))
     args = parser.parse_args()
     report = ["# Parity with Cycles' Multiscatter GGX", "",
-              f"Measured with `./dev run tools/parity.py --samples {args.samples}` on Blender "
+              f"Measured with `./dev measure parity --samples {args.samples}` on Blender "
               f"{bpy.app.version_string} (bpy module; EEVEE through Mesa's software OpenGL, Cycles on CPU).", ""]
     for title, lamp in (("Uniform white world", False), ("Area lamp, shadows off, black world", True)):
         result = measure.measure(PRESETS, ["NODE", "MULTI_GGX"], ROUGHNESS, eevee_samples=4,

@@ -16,7 +16,7 @@ import numpy as np
 blend, scene_name, out = sys.argv[1:4]
 assert not any("compensated_pbr" in addon.module for addon in bpy.context.preferences.addons)
 spec = importlib.util.spec_from_file_location(
-    "pixels", os.path.join(os.path.dirname(__file__), "..", "scenes", "pixels.py"))
+    "pixels", os.path.join(os.path.dirname(__file__), "..", "pixels.py"))
 pixels = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(pixels)
 

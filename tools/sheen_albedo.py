@@ -10,16 +10,14 @@ shipped one and of EEVEE's; writes the measured (N.V, roughness, albedo) rows wi
 """
 
 import argparse
-import importlib
 
-import bpy
 import numpy as np
+from common import addon_module, quad_albedos
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-furnace = importlib.import_module(ADDON + ".scenes.furnace")
-readout = importlib.import_module(ADDON + ".scenes.readout")
-compat = importlib.import_module(ADDON + ".nodes.compat")
-sheen = importlib.import_module(ADDON + ".luts.sheen")
+furnace = addon_module("scenes.furnace")
+readout = addon_module("scenes.readout")
+compat = addon_module("nodes.compat")
+sheen = addon_module("luts.sheen")
 
 ROUGHNESS = np.linspace(0.0, 1.0, 21)
 NOV = np.concatenate([[0.05, 0.075, 0.1, 0.15], np.linspace(0.2, 1.0, 17)])
@@ -37,34 +35,6 @@ def sheen_material(roughness):
     output = tree.nodes.new("ShaderNodeOutputMaterial")
     tree.links.new(node.outputs[0], output.inputs["Surface"])
     return material
-
-
-def tilted_quad(NoV):
-    """A quad seen by the grid's camera (looking along +Y) at N.V = ``NoV`` everywhere,
-    stretched along its tilt so that it fills the cell's middle whatever the angle."""
-    sin_t = np.sqrt(1.0 - NoV * NoV)
-    half_width, half_height = 0.6, 0.6 / NoV
-    up = np.array([0.0, sin_t, NoV]) * half_height
-    across = np.array([half_width, 0.0, 0.0])
-    mesh = bpy.data.meshes.new(f"Quad {NoV:.2f}")
-    mesh.from_pydata([tuple(-across - up), tuple(across - up), tuple(across + up), tuple(-across + up)],
-                     [], [(0, 1, 2, 3)])
-    mesh.materials.append(None)
-    return mesh
-
-
-def quad_albedos(name, rows, roughness, spp, cell_px):
-    """Cycles' furnace albedo of flat quads: a grid of ``rows`` (label "N.V x.xx ...",
-    material_for(roughness)) by ``roughness``, each cell a quad at its row's N.V, read over the
-    cell's middle. Returns (rows, roughness, RGB)."""
-    scene, grid = furnace.build_scene(name, rows, list(roughness), cell_px=cell_px)
-    for obj in [obj for obj in scene.objects if obj.type == "MESH"]:
-        obj.data = tilted_quad(float(obj.name.split(" ")[1]))
-    pixels = furnace.render(scene, "CYCLES", spp)
-    furnace.remove_scene(scene)
-    middle = slice(cell_px // 4, cell_px - cell_px // 4)
-    return np.array([[grid.cell(pixels, row, column)[middle, middle, :3].reshape(-1, 3).mean(axis=0)
-                      for column in range(len(roughness))] for row in range(len(rows))])
 
 
 def measure(spp, cell_px):

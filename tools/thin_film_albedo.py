@@ -9,20 +9,15 @@ that is the film's reflectance at N.V, which luts/thin_film.py models. Writes ro
 """
 
 import argparse
-import importlib
-import os
-import sys
 
 import bpy
 import numpy as np
+from common import addon_module, quad_albedos
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sheen_albedo import quad_albedos  # noqa: E402
 
-ADDON = "bl_ext.user_default.compensated_pbr"
-furnace = importlib.import_module(ADDON + ".scenes.furnace")
-compat = importlib.import_module(ADDON + ".nodes.compat")
-thin_film = importlib.import_module(ADDON + ".luts.thin_film")
+furnace = addon_module("scenes.furnace")
+compat = addon_module("nodes.compat")
+thin_film = addon_module("luts.thin_film")
 
 NOV = [1.0, 0.85, 0.7, 0.5, 0.3, 0.15]
 THICKNESS = [250.0, 500.0, 800.0]

@@ -1,6 +1,6 @@
 """What each group variant costs in EEVEE against the built-in Principled BSDF:
 
-    ./dev run tools/variant_cost.py [--variants metal dielectric ...] [--world furnace city]
+    ./dev measure variants [--variants metal dielectric ...] [--world furnace city]
         [--samples 4] [--out FILE]
 
 Each (variant, world) is measured in a fresh process: a warm-up render of one Lambertian
@@ -13,7 +13,6 @@ after it (this machine's render times drift by 10% within a process). Prints a t
 """
 
 import argparse
-import importlib
 import json
 import os
 import subprocess
@@ -21,8 +20,8 @@ import sys
 import time
 
 import numpy as np
+from common import addon_module, studio_world
 
-ADDON = "bl_ext.user_default.compensated_pbr"
 ROUNDS = 7  # built-in and node rendered by turns after the first render of each
 COLOURS = [(1.0, 0.766, 0.336), (0.955, 0.638, 0.538), (1.0, 1.0, 1.0), (0.5, 0.5, 0.5),
            (0.8, 0.05, 0.05), (0.1, 0.3, 0.8)]
@@ -46,15 +45,13 @@ VARIANTS = {  # variant: the Principled inputs of one colour's row
 
 def measure_in_this_process(variant, world_name, samples, cell, node_first):
     import bpy
-    furnace = importlib.import_module(ADDON + ".scenes.furnace")
-    library = importlib.import_module(ADDON + ".nodes.library")
-    pixels = importlib.import_module(ADDON + ".scenes.pixels")
+    furnace = addon_module("scenes.furnace")
+    library = addon_module("nodes.library")
+    pixels = addon_module("pixels")
     bpy.ops.wm.read_homefile(use_empty=True)
     world = 1.0
     if world_name != "furnace":
-        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-        import lighting_parity
-        world = lighting_parity.studio_world(world_name)
+        world = studio_world(world_name)
 
     def scene_of(mode):
         rows = [(f"{mode} {i}", (lambda i: lambda r: furnace.principled_material(

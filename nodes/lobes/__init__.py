@@ -10,7 +10,7 @@ Every variant keeps the whole interface, so a node switches variant by ``node.no
 import json
 from dataclasses import dataclass
 
-from .. import animation
+from .. import animation, identity
 
 # the subsurface lobe of each Principled subsurface method (the group's Cycles Principled and
 # EEVEE's subsurface closure use the method, so it is part of the variant)
@@ -23,8 +23,6 @@ LOBES = ("sheen", "metal", "edge tint", "anisotropic", "transmission", "dielectr
          "coat", "emission", "alpha")
 # a group holding every lobe (as groups before version 3 did) renders random-walk subsurface
 ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_METHOD]})
-# where a converted node keeps what restoring its Principled needs, its settings included
-RESTORE_KEY = "cpbr_restore"
 
 
 def used(tree, node):
@@ -76,10 +74,10 @@ def subsurface_method(node):
     Principled's; else the one its group carries."""
     if hasattr(node, "subsurface_method"):
         return node.subsurface_method
-    if RESTORE_KEY in node:
-        return json.loads(node[RESTORE_KEY])["subsurface_method"]
+    if identity.RESTORE in node:
+        return json.loads(node[identity.RESTORE])["subsurface_method"]
     tree = node.node_tree
-    return subsurface_method_of(parse(tree["cpbr_lobes"]) if tree and "cpbr_lobes" in tree else ())
+    return subsurface_method_of(parse(tree[identity.LOBES]) if tree and identity.LOBES in tree else ())
 
 
 def subsurface_method_of(lobes):
@@ -101,7 +99,7 @@ def parse(text):
     return frozenset(part.strip() for part in text.split(",") if part.strip())
 
 
-@dataclass
+@dataclass(frozen=True)
 class Layer:
     """What one lobe's builder hands the group: its closures, already weighted by what
     reaches the lobe, what it lets through to the lobes beneath (None: all of it), a colour
@@ -115,7 +113,7 @@ class Layer:
     refraction: object = None
 
 
-@dataclass
+@dataclass(frozen=True)
 class Above:
     """What the layers above leave a lobe: the colour weight reaching it (None: all of it),
     the colour they add to the diffuse closure and the albedos they add to the base glossy

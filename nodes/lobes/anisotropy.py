@@ -6,13 +6,13 @@ isotropic one: the node scales the specular albedo by E(N.V, r_eff) / E(N.V, r')
 roughness of the isotropic lobe whose albedo matches the stretched one's, averaged over the
 view's azimuth against the tangent (``luts/shading.anisotropic_factor``): two more texel fetches."""
 
-from ...luts.shading import ANISOTROPY_P
+from ...luts.shading import ANISOTROPY_P, ANISOTROPY_STRETCH
 from . import ggx
 
 
 def factor(b, s):
     b.frame("Anisotropy: the stretched lobe's albedo against the isotropic one's")
-    aspect = b.math("SQRT", b.math("MULTIPLY_ADD", s.anisotropy, -0.9, 1.0), label="aspect")
+    aspect = b.math("SQRT", b.math("MULTIPLY_ADD", s.anisotropy, -ANISOTROPY_STRETCH, 1.0), label="aspect")
     alpha = b.math("MULTIPLY", s.roughness, s.roughness, label="alpha = r^2")
     alpha_x = b.math("MINIMUM", b.math("DIVIDE", alpha, aspect), 1.0, label="alpha_x <= 1")
     alpha_y = b.math("MULTIPLY", alpha, aspect, label="alpha_y")

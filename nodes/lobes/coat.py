@@ -8,8 +8,8 @@ def layer(b, s, above):
     if "coat" not in s.lobes:
         return None
     b.frame("Coat: table lookups")
-    lobe = ggx.lookup(b, s.image, s.table, s.coat_NoV, s.coat_roughness)
-    ggx.dielectric_fresnel(b, s.image, s.table, lobe, s.coat_ior, 0.5)
+    lobe = ggx.dielectric_fresnel(b, s.image, s.table, ggx.lookup(b, s.image, s.table, s.coat_NoV, s.coat_roughness),
+                                  s.coat_ior, 0.5)
     b.frame("Coat: albedo and what it lets through")
     albedo = ggx.dielectric_albedo(b, (1.0, 1.0, 1.0), lobe, s.compensation, s.variant)
     through = _transmittance(b, s, albedo)

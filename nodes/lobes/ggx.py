@@ -1,39 +1,71 @@
 """One GGX lobe's table values at its (N.V, roughness), and Kulla-Conty's compensation: what
 every specular lobe (metal, dielectric, coat) computes its albedo from."""
 
+from dataclasses import dataclass
+
 from ... import luts
-from ...luts.shading import E_MIN, EAVG_POLYNOMIAL, F0_MAX
+from ...luts.shading import DIELECTRIC_AVERAGE_FIT, E_MIN, EAVG_POLYNOMIAL, F0_MAX
 
 
+@dataclass(frozen=True)
+class Cell:
+    """The texel cell around a lobe's (N.V, roughness): its row j in a block, the texel-centre
+    coordinates u of columns i and i + 1, and the weights tx, ty between them."""
+    j: object
+    tx: object
+    ty: object
+    u: tuple
+
+
+@dataclass(frozen=True)
 class Lobe:
-    """Table values of one GGX lobe: E, E_eevee, Eavg, k = 1/E - 1 (and with ``moments`` A, B,
-    E = A + B) and the texel cell they were read from; with ``dielectric_fresnel`` also the
-    dielectric F0, its z = F0^(1/4) and slice (k, t between k and k + 1), the table's s for it
-    and sqrt F0."""
+    """Table values of one GGX lobe at its (N.V, roughness), read from ``cell``: E (floored),
+    E_eevee (and floored), Eavg, k = 1/E - 1; a metal's moments A, B (E = A + B) where read."""
+    cell: Cell
+    E: object
+    E_eevee: object
+    E_eevee_floored: object
+    Eavg: object
+    k: object
+    A: object = None
+    B: object = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class DielectricLobe(Lobe):
+    """A lobe with a dielectric's Fresnel: F0, z = F0^(1/4), its place on the table's z slices
+    (``slice`` k and ``slice_t`` between k and k + 1), the table's s there and sqrt F0."""
+    F0: object
+    z: object
+    slice: object
+    slice_t: object
+    s: object
+    z2: object
 
 
 def lookup(b, image, table, NoV, roughness, moments=False):
     """The lobe at (N.V, roughness): E and E_eevee from the corner blocks (two texel fetches),
     Eavg computed; with ``moments`` (a metal's F0 A + B) A, B, E_eevee and Eavg from block 0
     instead (four)."""
-    lobe = _cell(b, table, NoV, roughness)
+    cell = _cell(b, table, NoV, roughness)
+    A = B = None
     if moments:
-        block0, lobe.Eavg = _bilinear(b, image, table, lobe, "block 0: A, B, E_eevee | Eavg")
-        lobe.A, lobe.B, lobe.E_eevee = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [block0]).outputs
-        E = b.math("ADD", lobe.A, lobe.B, label="E = A + B")
+        block0, Eavg = _bilinear(b, image, table, cell, "block 0: A, B, E_eevee | Eavg")
+        A, B, E_eevee = b.node("ShaderNodeSeparateColor", "A, B, E_eevee", [block0]).outputs
+        E = b.math("ADD", A, B, label="E = A + B")
     else:
-        E = _corners(b, image, table, lobe, table.e_block, "E")
-        lobe.E_eevee = _corners(b, image, table, lobe, table.e_block + 1, "E_eevee")
-        lobe.Eavg = _average_albedo(b, roughness)
-    lobe.E = b.math("MAXIMUM", E, E_MIN, label="E floored")
-    lobe.E_eevee_floored = b.math("MAXIMUM", lobe.E_eevee, E_MIN, label="E_eevee floored")
-    lobe.k = b.math("SUBTRACT", b.math("DIVIDE", 1.0, lobe.E, label="1/E"), 1.0, label="1/E - 1")
-    return lobe
+        E = _corners(b, image, table, cell, table.layout.e_corners, "E")
+        E_eevee = _corners(b, image, table, cell, table.layout.e_eevee_corners, "E_eevee")
+        Eavg = _average_albedo(b, roughness)
+    E = b.math("MAXIMUM", E, E_MIN, label="E floored")
+    E_eevee_floored = b.math("MAXIMUM", E_eevee, E_MIN, label="E_eevee floored")
+    k = b.math("SUBTRACT", b.math("DIVIDE", 1.0, E, label="1/E"), 1.0, label="1/E - 1")
+    return Lobe(cell, E, E_eevee, E_eevee_floored, Eavg, k, A, B)
 
 
 def albedo(b, image, table, NoV, roughness):
     """E alone at (N.V, roughness), floored: one texel fetch."""
-    E = _corners(b, image, table, _cell(b, table, NoV, roughness), table.e_block, "E")
+    E = _corners(b, image, table, _cell(b, table, NoV, roughness), table.layout.e_corners, "E")
     return b.math("MAXIMUM", E, E_MIN, label="E floored")
 
 
@@ -48,7 +80,7 @@ def _average_albedo(b, roughness):
 
 
 def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
-    """The dielectric's F0 and the table's s(F0) for ``lobe``: two more texel fetches.
+    """``lobe`` with the dielectric's F0 and the table's s(F0) (a DielectricLobe): two more texel fetches.
     F0 = ((ior - 1) / (ior + 1))^2 * 2 level (Cycles' Specular IOR Level); z = F0^(1/4)
     indexes the slices. A texel of block 1 + k holds s at slices k and k + 1 for its row and
     the next (R, G and B, A), so columns i and i + 1 give all eight corners of the cell."""
@@ -56,20 +88,20 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
     q = b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0), label="(n-1)/(n+1)")
     F0 = b.math("MULTIPLY", b.math("MULTIPLY", q, q), b.math("MULTIPLY", specular_level, 2.0),
                 label="F0 (dielectric)")
-    lobe.F0 = b.math("MINIMUM", F0, F0_MAX, label="F0 <= 0.99")
-    lobe.z = b.math("POWER", lobe.F0, 0.25, label="z")
-    zk = b.math("MULTIPLY", lobe.z, Z - 1, label="slice")
-    lobe.slice = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
-    lobe.slice_t = b.math("SUBTRACT", zk, lobe.slice, label="between k and k+1")
-    lobe.s = _sliced(b, image, table, lobe, 1, "s")
-    lobe.z2 = b.math("SQRT", lobe.F0, label="sqrt F0")
-    return lobe
+    F0 = b.math("MINIMUM", F0, F0_MAX, label="F0 <= 0.99")
+    z = b.math("POWER", F0, 0.25, label="z")
+    zk = b.math("MULTIPLY", z, Z - 1, label="slice")
+    slice_k = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
+    slice_t = b.math("SUBTRACT", zk, slice_k, label="between k and k+1")
+    s = _sliced(b, image, table, lobe.cell, slice_k, slice_t, table.layout.dielectric_s(), "s")
+    return DielectricLobe(**vars(lobe), F0=F0, z=z, slice=slice_k, slice_t=slice_t, s=s,
+                          z2=b.math("SQRT", F0, label="sqrt F0"))
 
 
 def glass_albedo(b, image, table, lobe):
     """E_g, the GGX glass's albedo (reflection and refraction) at ``lobe``'s (N.V, roughness)
     and dielectric F0: two texel fetches from block Z + 1 + k (``dielectric_fresnel`` first)."""
-    return _sliced(b, image, table, lobe, table.z_slices + 1, "E_g")
+    return _sliced(b, image, table, lobe.cell, lobe.slice, lobe.slice_t, table.layout.glass(), "E_g")
 
 
 def glass_average(b, image, table, lobe):
@@ -79,36 +111,38 @@ def glass_average(b, image, table, lobe):
     column = b.math("MULTIPLY", lobe.z, W - 1, label="column of z")
     i = b.math("MINIMUM", b.math("FLOOR", column), W - 2, label="i (z)")
     u = [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u (z {d})") for d in (0, 1)]
-    v = _texel_row(b, table, lobe, table.z_slices, "v (block Z)")
+    v = _texel_row(b, table, lobe.cell, table.layout.f82, "v (block Z)")
     color, alpha = _texel_pair(b, image, u, b.math("SUBTRACT", column, i, label="tz"), v,
                                "block Z: Eavg_g at rows j, j+1")
     row_j = b.node("ShaderNodeSeparateColor", "C j, C j+1, Eavg_g j", [color]).outputs[2]
-    return b.mix("FLOAT", lobe.ty, row_j, alpha, label="Eavg_g")
+    return b.mix("FLOAT", lobe.cell.ty, row_j, alpha, label="Eavg_g")
 
 
-def _sliced(b, image, table, lobe, first_block, name):
-    """A quantity tabulated on z slices, linear between slices k and k + 1 and bilinear in
-    (N.V, roughness): a texel of block ``first_block`` + k holds it at slices k and k + 1 for
-    its row and the next (R, G and B, A), so columns i and i + 1 give all eight corners."""
-    R, H = table.rows, table.height
-    # row j of block first + k: (first + k) R + j, sampled at its centre
-    v = b.math("MULTIPLY_ADD", b.math("MULTIPLY_ADD", lobe.slice, R, lobe.j), 1.0 / H,
-               (first_block * R + 0.5) / H, label=f"v (block {first_block} + k)")
-    along_x, alpha = _texel_pair(b, image, lobe.u, lobe.tx, v,
+def _sliced(b, image, table, cell, slice_k, slice_t, first_block, name):
+    """A quantity tabulated on z slices, linear between slices k = ``slice_k`` and k + 1 (at
+    ``slice_t``) and bilinear in (N.V, roughness): a texel of block ``first_block`` + k holds it
+    at slices k and k + 1 for its row and the next (R, G and B, A), so columns i and i + 1 give
+    all eight corners."""
+    layout, H = table.layout, table.height
+    # row j of block first + k: k R + j from the block's first row, sampled at its centre
+    v = b.math("MULTIPLY_ADD", b.math("MULTIPLY_ADD", slice_k, layout.rows, cell.j), 1.0 / H,
+               (layout.row(first_block) + 0.5) / H, label=f"v (block {first_block} + k)")
+    along_x, alpha = _texel_pair(b, image, cell.u, cell.tx, v,
                                  f"block {first_block} + k: {name}(k), {name}(k+1) at rows j, j+1")
     rows = b.node("ShaderNodeSeparateColor", f"{name}(k) j, {name}(k+1) j, {name}(k) j+1", [along_x]).outputs
-    at_k = b.mix("FLOAT", lobe.ty, rows[0], rows[2], label=f"{name}(k)")
-    at_k1 = b.mix("FLOAT", lobe.ty, rows[1], alpha, label=f"{name}(k+1)")
-    return b.mix("FLOAT", lobe.slice_t, at_k, at_k1, label=name)
+    at_k = b.mix("FLOAT", cell.ty, rows[0], rows[2], label=f"{name}(k)")
+    at_k1 = b.mix("FLOAT", cell.ty, rows[1], alpha, label=f"{name}(k+1)")
+    return b.mix("FLOAT", slice_t, at_k, at_k1, label=name)
 
 
 def f82_moment(b, image, table, lobe):
     """C, the F82-tint term's moment, at ``lobe``'s (N.V, roughness): two texel fetches from
     block Z, whose texels hold C for their row and the next (R, G)."""
-    v = _texel_row(b, table, lobe, table.z_slices, "v (block Z)")
-    along_x, _ = _texel_pair(b, image, lobe.u, lobe.tx, v, "block Z: C at rows j, j+1", alpha=False)
+    cell = lobe.cell
+    v = _texel_row(b, table, cell, table.layout.f82, "v (block Z)")
+    along_x, _ = _texel_pair(b, image, cell.u, cell.tx, v, "block Z: C at rows j, j+1", alpha=False)
     rows = b.node("ShaderNodeSeparateColor", "C j, C j+1", [along_x]).outputs
-    return b.mix("FLOAT", lobe.ty, rows[0], rows[1], label="C")
+    return b.mix("FLOAT", cell.ty, rows[0], rows[1], label="C")
 
 
 def _texel_pair(b, image, u, t, v, label, alpha=True):
@@ -126,9 +160,7 @@ def _texel_pair(b, image, u, t, v, label, alpha=True):
 
 
 def _cell(b, table, NoV, roughness):
-    """A Lobe holding the texel cell around (N.V, roughness): its row index j in a block, the
-    texel-centre coordinates u of columns i and i + 1, and the weights tx, ty."""
-    lobe = Lobe()
+    """The texel cell around (N.V, roughness)."""
     W, R = table.width, table.rows
     x_min = luts.NOV_MIN ** 0.5
     # texel coordinates: column x (W - 1) with x = (sqrt(NoV) - x_min) / (1 - x_min),
@@ -138,64 +170,63 @@ def _cell(b, table, NoV, roughness):
                     (W - 1) / (1 - x_min), -x_min * (W - 1) / (1 - x_min), label="column")
     row = b.math("MULTIPLY", b.math("SQRT", roughness, label="sqrt roughness"), R - 1, label="row")
     i = b.math("FLOOR", column, label="i")
-    lobe.j = b.math("FLOOR", row, label="j")
-    lobe.tx = b.math("SUBTRACT", column, i, label="tx")
-    lobe.ty = b.math("SUBTRACT", row, lobe.j, label="ty")
-    lobe.u = [b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)]
-    return lobe
+    j = b.math("FLOOR", row, label="j")
+    tx = b.math("SUBTRACT", column, i, label="tx")
+    ty = b.math("SUBTRACT", row, j, label="ty")
+    return Cell(j, tx, ty, tuple(b.math("MULTIPLY_ADD", i, 1.0 / W, (0.5 + d) / W, label=f"u{d}") for d in (0, 1)))
 
 
-def _texel_row(b, table, lobe, block, label, next_row=0):
-    """The texture coordinate v of row j (+ ``next_row``) of ``block``, at the texel's centre."""
+def _texel_row(b, table, cell, block, label, next_row=0):
+    """The texture coordinate v of ``cell``'s row j (+ ``next_row``) of ``block``, at the texel's centre."""
     H = table.height
-    return b.math("MULTIPLY_ADD", lobe.j, 1.0 / H, (block * table.rows + next_row + 0.5) / H, label=label)
+    return b.math("MULTIPLY_ADD", cell.j, 1.0 / H, (table.layout.row(block, next_row) + 0.5) / H, label=label)
 
 
-def _corners(b, image, table, lobe, block, name):
+def _corners(b, image, table, cell, block, name):
     """Bilinear ``name`` from one texel of a corner block: it holds the value at the cell's
     corners (i, j), (i + 1, j) in R, G and (i, j + 1), (i + 1, j + 1) in B, A."""
-    v = _texel_row(b, table, lobe, block, f"v (block {block})")
+    v = _texel_row(b, table, cell, block, f"v (block {block})")
     texel = b.node("ShaderNodeTexImage", f"block {block}: {name} at the cell's corners",
-                   [b.node("ShaderNodeCombineXYZ", f"texel (i, j), {name}", [lobe.u[0], v, 0.0]).outputs[0]],
+                   [b.node("ShaderNodeCombineXYZ", f"texel (i, j), {name}", [cell.u[0], v, 0.0]).outputs[0]],
                    image=image, interpolation="Closest", extension="EXTEND")
     corners = b.node("ShaderNodeSeparateColor", f"{name} (i, j), (i+1, j), (i, j+1)", [texel.outputs["Color"]]).outputs
-    row_j = b.mix("FLOAT", lobe.tx, corners[0], corners[1], label=f"{name} row j")
-    row_j1 = b.mix("FLOAT", lobe.tx, corners[2], texel.outputs["Alpha"], label=f"{name} row j+1")
-    return b.mix("FLOAT", lobe.ty, row_j, row_j1, label=name)
+    row_j = b.mix("FLOAT", cell.tx, corners[0], corners[1], label=f"{name} row j")
+    row_j1 = b.mix("FLOAT", cell.tx, corners[2], texel.outputs["Alpha"], label=f"{name} row j+1")
+    return b.mix("FLOAT", cell.ty, row_j, row_j1, label=name)
 
 
-def _bilinear(b, image, table, lobe, label):
-    """Bilinear interpolation between the four texels of ``lobe``'s cell in block 0, from four
+def _bilinear(b, image, table, cell, label):
+    """Bilinear interpolation between the four texels of ``cell`` in block 0, from four
     Closest lookups: GPU filtering of the image would add mipmaps, which at silhouettes
     blend rows of different blocks. Returns (colour, alpha)."""
-    v = [_texel_row(b, table, lobe, 0, f"v{d}", next_row=d) for d in (0, 1)]
+    v = [_texel_row(b, table, cell, table.layout.lobe, f"v{d}", next_row=d) for d in (0, 1)]
     texels = {}
     for dj in (0, 1):
         for di in (0, 1):
-            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [lobe.u[di], v[dj], 0.0])
+            uv = b.node("ShaderNodeCombineXYZ", f"texel ({di}, {dj})", [cell.u[di], v[dj], 0.0])
             texels[di, dj] = b.node("ShaderNodeTexImage", f"{label} ({di}, {dj})", [uv.outputs[0]],
                                     image=image, interpolation="Closest", extension="EXTEND")
-    rows = [b.mix("RGBA", lobe.tx, texels[0, dj].outputs["Color"], texels[1, dj].outputs["Color"],
+    rows = [b.mix("RGBA", cell.tx, texels[0, dj].outputs["Color"], texels[1, dj].outputs["Color"],
                   label=f"row {dj}") for dj in (0, 1)]
-    color = b.mix("RGBA", lobe.ty, rows[0], rows[1], label=label)
-    alpha = b.mix("FLOAT", lobe.ty, texels[0, 0].outputs["Alpha"], texels[0, 1].outputs["Alpha"],
+    color = b.mix("RGBA", cell.ty, rows[0], rows[1], label=label)
+    alpha = b.mix("FLOAT", cell.ty, texels[0, 0].outputs["Alpha"], texels[0, 1].outputs["Alpha"],
                   label=f"{label} alpha")
     return color, alpha
 
 
-def compensation(b, F_single, Favg, lobe, amount, variant):
-    """1 + c Fms (1/E - 1), Fms = Favg Eavg / (1 - Favg (1 - Eavg)) (Kulla & Conty 2017,
+def compensation(b, F_single, Favg, k, Eavg, amount, variant):
+    """1 + c Fms k, k = 1/E - 1, Fms = Favg Eavg / (1 - Favg (1 - Eavg)) (Kulla & Conty 2017,
     appendix, one Favg cancelled as in Cycles); the article's fast variant uses F0 for Fms."""
-    ck = b.math("MULTIPLY", amount, lobe.k, label="c (1/E - 1)")
+    ck = b.math("MULTIPLY", amount, k, label="c (1/E - 1)")
     if variant == "ARTICLE":
         Fms = F_single
     else:
         # Favg above 1 (an over-range colour) would turn the denominator negative
         Favg = b.vmath("MINIMUM", Favg, (1.0, 1.0, 1.0), label="Favg <= 1")
-        one_minus_Eavg = b.math("SUBTRACT", 1.0, lobe.Eavg, label="1 - Eavg")
+        one_minus_Eavg = b.math("SUBTRACT", 1.0, Eavg, label="1 - Eavg")
         den = b.vmath("MULTIPLY_ADD", Favg, b.math("MULTIPLY", one_minus_Eavg, -1.0),
                       (1.0, 1.0, 1.0), label="1 - Favg (1 - Eavg)")
-        Fms = b.vmath("DIVIDE", b.vmath("MULTIPLY", Favg, lobe.Eavg), den, label="Fms")
+        Fms = b.vmath("DIVIDE", b.vmath("MULTIPLY", Favg, Eavg), den, label="Fms")
     return b.vmath("MULTIPLY_ADD", Fms, ck, (1.0, 1.0, 1.0), label="compensation factor")
 
 
@@ -212,7 +243,7 @@ def dielectric_albedo(b, tint, lobe, amount, variant):
     """Real dielectric Fresnel, tinted at normal incidence as Cycles' Principled does:
     F = mix(F0 tint, 1, s), so the albedo is E (F0 tint (1 - s) + s)."""
     F0_tint, single = dielectric_single(b, tint, lobe)
-    factor = compensation(b, F0_tint, dielectric_average(b, lobe, F0_tint), lobe, amount, variant)
+    factor = compensation(b, F0_tint, dielectric_average(b, lobe, F0_tint), lobe.k, lobe.Eavg, amount, variant)
     return b.vmath("MULTIPLY", single, factor, label="dielectric albedo")
 
 
@@ -223,10 +254,10 @@ def dielectric_eta(b, lobe):
 
 def dielectric_average(b, lobe, F0_tint):
     """Favg of the tinted dielectric Fresnel: mix(F0 tint, 1, s) at the s of the untinted
-    Favg, Kulla & Conty's fit (eta - 1) / (4.08567 + 1.00071 eta), as Cycles."""
+    Favg, Kulla & Conty's fit (``luts.shading.dielectric_average``), as Cycles."""
     eta = dielectric_eta(b, lobe)
     Fss = b.math("DIVIDE", b.math("SUBTRACT", eta, 1.0),
-                 b.math("MULTIPLY_ADD", eta, 1.00071, 4.08567), label="Favg (fit)")
+                 b.math("MULTIPLY_ADD", eta, DIELECTRIC_AVERAGE_FIT[1], DIELECTRIC_AVERAGE_FIT[0]), label="Favg (fit)")
     s_avg = b.math("DIVIDE", b.math("SUBTRACT", Fss, lobe.F0),
                    b.math("SUBTRACT", 1.0, lobe.F0), label="s of Favg", clamp=True)
     return b.vmath("MULTIPLY_ADD", F0_tint, b.math("SUBTRACT", 1.0, s_avg), s_avg,

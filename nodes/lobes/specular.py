@@ -3,7 +3,7 @@
 specular, receiving what it does not reflect; the sheen's colour joins that diffuse closure,
 as in EEVEE's Principled; the glass's refraction beside them."""
 
-from ...luts.shading import F82_SCALE, F82_SCHLICK
+from ...luts.shading import F82_MOMENT_AVERAGE, F82_SCALE, F82_SCHLICK, SCHLICK_EDGE_AVERAGE
 from .. import compat
 from . import Layer, anisotropy, ggx, subsurface, subsurface_lobe, thin_film, transmission, weighted
 
@@ -116,7 +116,8 @@ def _metal_albedo(b, s, lobe):
     With an edge tint, Cycles' F82 tint subtracts b V.H (1 - V.H)^6 from the Fresnel:
     albedo - b C, Favg - b/126 (luts/shading.py derives both)."""
     single = b.vmath("MULTIPLY_ADD", s.base_color, lobe.A, lobe.B, label="F0 A + B")
-    Favg = b.vmath("MULTIPLY_ADD", s.base_color, 20.0 / 21.0, 1.0 / 21.0, label="Favg (metal)")
+    Favg = b.vmath("MULTIPLY_ADD", s.base_color, 1.0 - SCHLICK_EDGE_AVERAGE, SCHLICK_EDGE_AVERAGE,
+                   label="Favg (metal)")
     if "edge tint" in s.lobes:
         F82_schlick = b.vmath("MULTIPLY_ADD", s.base_color, 1.0 - F82_SCHLICK, F82_SCHLICK,
                               label="Schlick at 82 deg")
@@ -125,6 +126,6 @@ def _metal_albedo(b, s, lobe):
         C = ggx.f82_moment(b, s.image, s.table, lobe)
         single = b.vmath("MULTIPLY_ADD", f82, b.math("MULTIPLY", C, -1.0, label="-C"), single,
                          label="F0 A + B - b C")
-        Favg = b.vmath("MULTIPLY_ADD", f82, -1.0 / 126.0, Favg, label="Favg - b/126")
-    factor = ggx.compensation(b, s.base_color, Favg, lobe, s.compensation, s.variant)
+        Favg = b.vmath("MULTIPLY_ADD", f82, -F82_MOMENT_AVERAGE, Favg, label="Favg - b/126")
+    factor = ggx.compensation(b, s.base_color, Favg, lobe.k, lobe.Eavg, s.compensation, s.variant)
     return b.vmath("MULTIPLY", single, factor, label="metal albedo")

@@ -113,12 +113,26 @@ def _sensitivities(b, model, OPD, sigma):
         parts = b.node("ShaderNodeSeparateXYZ", f"term {t}: exponents", [exponent]).outputs
         damping = b.node("ShaderNodeCombineXYZ", f"term {t}: exp (m = 1)",
                          [b.math("EXPONENT", parts[c]) for c in range(3)]).outputs[0]
-        square = b.vmath("MULTIPLY", damping, damping)
-        fourth = b.vmath("MULTIPLY", square, square, label=f"term {t}: exp^4 (m = 2)")
-        ninth = b.vmath("MULTIPLY", b.vmath("MULTIPLY", fourth, fourth), damping, label=f"term {t}: exp^9 (m = 3)")
-        for m, (mk, damp) in enumerate(zip(orders, (damping, fourth, ninth))):
+        damped = _powers(b, damping, [m * m for m in range(1, film.ORDERS + 1)], f"term {t}: exp")
+        for m, (mk, damp) in enumerate(zip(orders, damped)):
             cosines = b.vmath("COSINE", b.scale(position, mk), label=f"term {t}: cos (position {m + 1} k)")
             wave = b.vmath("MULTIPLY", cosines, damp)
             sums[m] = b.vmath("MULTIPLY", wave, amplitude, label=f"S{m + 1}, term {t}") if sums[m] is None else \
                 b.vmath("MULTIPLY_ADD", wave, amplitude, sums[m], label=f"S{m + 1}, + term {t}")
     return sums
+
+
+def _powers(b, base, exponents, label):
+    """``base`` raised to each of ``exponents`` (integers >= 1) by repeated squaring: base^9 is
+    ((base^2)^2)^2 base, four multiplications."""
+    squares = [base]
+    while 2 ** len(squares) <= max(exponents):
+        squares.append(b.vmath("MULTIPLY", squares[-1], squares[-1], label=f"{label}^{2 ** len(squares)}"))
+    powers = []
+    for n in exponents:
+        factors = [squares[i] for i in reversed(range(len(squares))) if n >> i & 1]
+        power = factors[0]
+        for factor in factors[1:]:
+            power = b.vmath("MULTIPLY", power, factor, label=f"{label}^{n}")
+        powers.append(power)
+    return powers

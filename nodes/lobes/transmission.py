@@ -16,8 +16,6 @@ layer's glossy closure (one GGX closure, as EEVEE's Principled builds it); the b
 the refraction beside its diffuse, since EEVEE renders a refraction closure's colour by what lies
 beside it (``specular.py``). The dielectric and diffuse keep the rest."""
 
-from types import SimpleNamespace
-
 from . import Layer, ggx
 
 
@@ -27,15 +25,15 @@ def layer(b, s, above):
     lobe = s.dielectric_lobe
     b.frame("Transmission: compensated glass")
     E_g = ggx.glass_albedo(b, s.image, s.table, lobe)
-    glass = SimpleNamespace(k=b.math("SUBTRACT", b.math("DIVIDE", 1.0, b.math("MAXIMUM", E_g, ggx.E_MIN),
-                                                         label="1/E_g"), 1.0, label="1/E_g - 1"),
-                            Eavg=ggx.glass_average(b, s.image, s.table, lobe))
+    k_g = b.math("SUBTRACT", b.math("DIVIDE", 1.0, b.math("MAXIMUM", E_g, ggx.E_MIN), label="1/E_g"), 1.0,
+                 label="1/E_g - 1")
+    Eavg_g = ggx.glass_average(b, s.image, s.table, lobe)
     tint = ggx.sqrt_color(b, s.clamped_base_color, "c = sqrt(base colour)")
     F0_tint, reflected = ggx.dielectric_single(b, s.specular_tint, lobe)
     # Favg = c, the dielectric's where c is black (Cycles' generalized Schlick set-up)
     black = b.math("LESS_THAN", ggx.max_channel(b, tint, "c"), 1e-8, label="c black")
     Favg = b.mix("VECTOR", black, tint, ggx.dielectric_average(b, lobe, F0_tint), label="Favg (glass)")
-    k = ggx.compensation(b, tint, Favg, glass, s.compensation, s.variant)
+    k = ggx.compensation(b, tint, Favg, k_g, Eavg_g, s.compensation, s.variant)
     untinted = b.math("MULTIPLY", lobe.E, b.math("MULTIPLY_ADD", lobe.F0, b.math("SUBTRACT", 1.0, lobe.s), lobe.s),
                       label="reflection, untinted")
     reflection = _inside_reflection(b, s, untinted)

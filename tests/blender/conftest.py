@@ -9,7 +9,13 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, ROOT)  # `import luts` straight from the working tree
+sys.path.insert(0, os.path.join(ROOT, "tools"))  # the measuring scripts some tests reuse
 ADDON = "bl_ext.user_default.compensated_pbr"
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "newest: a measurement of EEVEE itself, run on the newest release "
+                                       "only (.ci/run leaves it out on the older ones, which it measured once)")
 
 
 @pytest.fixture(scope="session")

@@ -77,12 +77,13 @@ def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
         there = np.load(tmp_path / f"{name}.npy")
         assert pixels[..., :3].mean() > 0.1  # spheres were rendered, not an empty frame
         print(f"{name}: max abs pixel difference without the add-on {np.abs(there - pixels).max():.2e}")
-        assert np.array_equal(there, pixels), name  # bit for bit, as the README says
+        assert np.array_equal(there, pixels), name  # bit for bit, as the user guide says
 
 
 def test_the_zip_carries_the_extension_and_no_dev_files():
     import zipfile
     names = zipfile.ZipFile(os.environ["CPBR_EXTENSION_ZIP"]).namelist()
-    assert {"blender_manifest.toml", "__init__.py", "luts/ggx_ess.exr", "nodes/group.py"} <= set(names)
+    assert {"blender_manifest.toml", "__init__.py", "LICENSE", "luts/ggx_ess.exr", "nodes/group.py"} <= set(names)
     dev_only = ("tests/", "tools/", "docs/", "bench/", ".venv/", "dist/", ".ci/", "out/", ".git")
-    assert not [n for n in names if n.startswith(dev_only) or n in ("dev", "README.md")]
+    # the rebake command writes the table into the extension's own folder: not for users
+    assert not [n for n in names if n.startswith(dev_only) or n in ("dev", "README.md", "luts/__main__.py")]

@@ -85,7 +85,23 @@ def errors(measurement, reference, rows, floor=True):
     return np.stack(found)
 
 
-def test_eevee_moves_towards_cycles_and_nowhere_further_than_half_a_percent(coverage):
+# (mean, max) of the node's error against Cycles per feature, floor divided out: the figures of
+# docs/accuracy.md's coverage table (5.3.0) with a quarter and 0.25 / 0.5 points to spare; the
+# breaks docs/testing.md lists (the anisotropic scaling or the film's ratio dropped, EEVEE's sheen
+# fit) read 2.4-8 % mean
+FEATURE_BOUNDS = {
+    "Sheen fabric": (0.0145, 0.034),  # measured 0.95% / 2.3%
+    "Subsurface skin": (0.032, 0.07),  # 2.37% / 5.2%
+    "Glass": (0.003, 0.006),  # 0.02% / 0.07%
+    "Anisotropic metal": (0.0215, 0.081),  # 1.51% / 6.1%
+    "Thin-film dielectric": (0.0145, 0.03),  # 0.95% / 2.0% (4.2: 1.05% / 2.4%)
+    "Rough diffuse": (0.056, 0.07),  # 4.26% / 5.2% (Cycles' Oren-Nayar, EEVEE Lambert)
+    "Edge-tinted gold": (0.0036, 0.0081),  # 0.09% / 0.25%
+    "Emissive": (0.0044, 0.0088),  # 0.15% / 0.30%
+}
+
+
+def test_eevee_moves_towards_cycles_each_feature_within_its_bound(coverage):
     features, _, before, after, _, _ = coverage
     names = [name for name in features if name not in EXTRA]
     rows = [list(features).index(name) for name in names]
@@ -99,13 +115,17 @@ def test_eevee_moves_towards_cycles_and_nowhere_further_than_half_a_percent(cove
               f"built-in {raw_builtin[:, k].mean():.4f}, worst {(raw_ours[:, k] - raw_builtin[:, k]).max():+.4f})")
     print(f"coverage, every feature: ours mean {ours.mean():.4f}, built-in {builtin.mean():.4f}")
     assert ours.mean() < builtin.mean()
-    # the issue asks 0.5%; two spheres where the built-in lands on Cycles by its own errors
-    # cancelling read more (ring, roughness 0.9): the sheen fabric's blue 0.65% (4.2: 0.94%), the
+    for k, name in enumerate(names):  # each feature near its figure in docs/accuracy.md
+        mean_bound, max_bound = FEATURE_BOUNDS[name]
+        assert ours[:, k].mean() <= mean_bound and ours[:, k].max() <= max_bound, name
+    # never further than the built-in by 0.5% is the aim; two spheres where the built-in lands on
+    # Cycles by its own errors cancelling read more (ring, roughness 0.9): the sheen fabric's blue 0.65% (4.2: 0.94%), the
     # thin film's red 0.84% (5.0: 0.70%), where the built-in's film-less Fresnel is 0.15% off;
     # EEVEE's deferred closure store puts them there (the next test)
     assert (ours - builtin).max() <= 0.01
 
 
+@pytest.mark.newest
 def test_the_two_spheres_over_the_bar_are_eevee_s_deferred_colour_store(addon):
     """EEVEE's deferred pipeline (the default, Dithered render method) keeps each closure's
     colour a little under what it is given: a diffuse 0.1 reads 0.1 x the floor less 0.00046

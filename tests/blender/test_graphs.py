@@ -318,9 +318,9 @@ def check(convert, spec, changes=(), copy=False):
         assert report.converted == ["Random graph"], report.summary("Converted")
 
         def group_stands_for(node, socket):
-            if node.bl_idname == "ShaderNodeGroup" and convert.RESTORE_KEY in node:
+            if node.bl_idname == "ShaderNodeGroup" and "cpbr_restore" in node:
                 assert socket.name == "Cycles BSDF", "Cycles reads the EEVEE network"
-                state = json.loads(node[convert.RESTORE_KEY])
+                state = json.loads(node["cpbr_restore"])
                 assert state["name"] == node.name
                 return SHADED
             return None

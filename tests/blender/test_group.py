@@ -4,6 +4,11 @@ import numpy as np
 import pytest
 
 
+# a group of two lobes: what a test of groups in general needs, built in a fraction of the time
+# the group of every lobe takes (each change Blender makes to a tree costs in its size)
+SMALL = frozenset({"metal", "dielectric"})
+
+
 @pytest.fixture
 def lib(addon, empty_file):
     from importlib import import_module
@@ -35,7 +40,7 @@ def test_lut_image_is_packed_non_color_and_equals_the_table(addon, lib):
     from importlib import import_module
     lut_image = import_module(addon.__name__ + ".nodes.lut_image")
     luts = import_module(addon.__name__ + ".luts")
-    group = lib.ensure_group()
+    group = lib.ensure_group(wanted=SMALL)
     images = {n.image for n in group.nodes if n.bl_idname == "ShaderNodeTexImage"}
     assert len(images) == 1
     image = images.pop()
@@ -47,9 +52,9 @@ def test_lut_image_is_packed_non_color_and_equals_the_table(addon, lib):
 
 def test_group_and_image_are_reused_not_duplicated(lib):
     import bpy
-    first = lib.ensure_group()
-    assert lib.ensure_group() == first
-    fast = lib.ensure_group("ARTICLE")
+    first = lib.ensure_group(wanted=SMALL)
+    assert lib.ensure_group(wanted=SMALL) == first
+    fast = lib.ensure_group("ARTICLE", SMALL)
     assert fast != first
     assert len([i for i in bpy.data.images if "cpbr_lut" in i]) == 1
     assert len(bpy.data.node_groups) == 2
@@ -57,11 +62,11 @@ def test_group_and_image_are_reused_not_duplicated(lib):
 
 def test_an_edited_group_is_left_alone(lib):
     import bpy
-    group = lib.ensure_group()
+    group = lib.ensure_group(wanted=SMALL)
     math = next(n for n in group.nodes if n.bl_idname == "ShaderNodeMath")
     math.inputs[1].default_value += 0.25  # an artist's tweak
     edited_value = math.inputs[1].default_value
-    fresh = lib.ensure_group()
+    fresh = lib.ensure_group(wanted=SMALL)
     assert fresh != group and not lib.is_edited(fresh)
     assert group.nodes[math.name].inputs[1].default_value == edited_value
     assert len(bpy.data.node_groups) == 2
@@ -69,7 +74,7 @@ def test_an_edited_group_is_left_alone(lib):
 
 def test_an_older_group_is_upgraded_in_place(addon, lib):
     import bpy
-    group = lib.ensure_group()
+    group = lib.ensure_group(wanted=SMALL)
     group["cpbr_version"] = 0
     group.nodes.remove(group.nodes[0])
     group["cpbr_fingerprint"] = lib.fingerprint(group)  # an unedited group of an older add-on
@@ -78,15 +83,16 @@ def test_an_older_group_is_upgraded_in_place(addon, lib):
     user.node_tree = group
     value = material_tree.nodes.new("ShaderNodeValue")
     material_tree.links.new(value.outputs[0], user.inputs["Roughness"])
-    upgraded = lib.ensure_group()
+    upgraded = lib.ensure_group(wanted=SMALL)
     assert upgraded == group and group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
     fresh = bpy.data.node_groups.new("fresh", "ShaderNodeTree")  # what this add-on builds
-    addon.nodes.group.build(fresh, addon.nodes.lut_image.find_image(), addon.nodes.lut_image.shipped_table())
+    addon.nodes.group.build(fresh, addon.nodes.lut_image.find_image(), addon.nodes.lut_image.shipped_table(),
+                            carried=SMALL)
     assert lib.fingerprint(group) == lib.fingerprint(fresh)  # the removed node is back, all else too
     bpy.data.node_groups.remove(fresh)
     assert user.node_tree == group
     assert user.inputs["Roughness"].links[0].from_node == value  # the user's links survive
-    assert len([g for g in bpy.data.node_groups if lib.is_ours(g)]) == 1
+    assert len([g for g in bpy.data.node_groups if "cpbr_version" in g]) == 1
 
 
 def test_group_layout_reads_left_to_right(lib):
@@ -108,7 +114,7 @@ def test_damaged_lut_is_detected_and_repaired(addon, lib, damage, expected):
     import bpy
     from importlib import import_module
     lut_image = import_module(addon.__name__ + ".nodes.lut_image")
-    group = lib.ensure_group()
+    group = lib.ensure_group(wanted=SMALL)
     image = lut_image.find_image()
     if damage == "garbage":
         junk = b"definitely not a table" * 10
@@ -176,4 +182,4 @@ def test_add_node_places_one_selected_node_and_packs_the_lut(addon, lib, variant
     assert tuple(node.location) == (300.0, -120.0) and tree.nodes.active == node
     assert [n for n in tree.nodes if n.select] == [node]
     assert lut_image.problem(lut_image.find_image()) is None
-    assert addon.nodes.convert.RESTORE_KEY not in node  # added by hand: nothing to restore
+    assert "cpbr_restore" not in node  # added by hand: nothing to restore

@@ -114,7 +114,7 @@ def converted_expression(convert, material):
     """The Cycles output's graph, each Compensated PBR node standing for its Principled (and
     asserting Cycles reads its Cycles BSDF)."""
     def stands_for(node, socket):
-        if node.bl_idname == "ShaderNodeGroup" and convert.RESTORE_KEY in node:
+        if node.bl_idname == "ShaderNodeGroup" and "cpbr_restore" in node:
             assert socket.name == "Cycles BSDF", f"Cycles reads the EEVEE network of {node.name}"
             return SHADED
         return None
@@ -133,7 +133,7 @@ def test_a_library_group_converts_inside_for_every_material_and_restores(convert
     report = convert.convert(materials)
     assert report.converted == ["Ring", "Coin", "Layered"] and not report.skipped and not report.notes
     gold = bpy.data.node_groups["Studio gold"]  # converted in place: every user takes it
-    assert {n.name for n in gold.nodes if convert.RESTORE_KEY in n} == {"Gold", "Red"}
+    assert {n.name for n in gold.nodes if "cpbr_restore" in n} == {"Gold", "Red"}
     assert [i.name for i in gold.interface.items_tree if i.in_out == "OUTPUT"] == ["Shader", "Shader (Cycles)"]
     layer = bpy.data.node_groups["Studio layer"]
     assert [i.name for i in layer.interface.items_tree if i.in_out == "INPUT"] == \

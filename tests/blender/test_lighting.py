@@ -18,12 +18,12 @@ FOLDER = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
 
 @pytest.fixture
 def lighting(addon, empty_file):
-    return importlib.import_module(ADDON + ".scenes.lighting")
+    return importlib.import_module(ADDON + ".lighting.settings")
 
 
 @pytest.fixture(scope="module")
 def world_light(addon):
-    return importlib.import_module(ADDON + ".scenes.world_light")
+    return importlib.import_module(ADDON + ".lighting.analysis")
 
 
 def hdri_world(name, path=None):
@@ -144,7 +144,7 @@ def test_match_sets_eevee_from_the_world_and_leaves_cycles(lighting):
     bpy.ops.mesh.primitive_uv_sphere_add()  # one object: it casts shadows, nothing else to see
     cycles = cycles_state(scene)
     radiance, source = lighting.world_radiance(world)
-    sun = importlib.import_module(ADDON + ".scenes.world_light").analyse(radiance).sun
+    sun = importlib.import_module(ADDON + ".lighting.analysis").analyse(radiance).sun
     rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene)}
     assert source == "image 'city.exr'" and rows["world.sun_threshold"][1] == sun.threshold
     assert rows["world.sun_threshold"][2].startswith("sun extracted: ")
@@ -273,11 +273,10 @@ def test_a_uniform_world_extracts_nothing_and_keeps_the_probe(lighting):
     assert "world.probe_resolution" not in rows and world.probe_resolution == probe  # nothing to resolve: no dearer
 
 
+@pytest.mark.newest
 def test_matched_lighting_moves_eevee_towards_cycles_under_city(addon, capsys):
     """A small grid under Blender's city.exr (roughness 0 left out: at this size a mirror's
-    sun spot is aliased, README): the node with matched lighting against Cycles."""
-    import sys
-    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
+    sun spot is aliased, docs/accuracy.md): the node with matched lighting against Cycles."""
     import lighting_parity
     result = lighting_parity.study("city", 128, 16, presets=["Gold", "White dielectric", "Red dielectric"],
                                    roughness=[0.2, 0.6, 1.0])

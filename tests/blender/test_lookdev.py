@@ -101,6 +101,18 @@ def test_no_camera_is_refused(addon, empty_file):
         bpy.ops.compensated_pbr.lookdev_compare()
 
 
+def test_the_default_folders_sit_next_to_the_blend_whatever_its_path_holds(addon, empty_file, tmp_path):
+    """A path with "furnace" in it keeps it: only the folder's own name says which."""
+    operators = importlib.import_module(ADDON + ".scenes.operators")
+    assert operators.default_directory("lookdev").startswith(bpy.app.tempdir)  # not saved yet
+    shot = tmp_path / "furnace_tests" / "shot.blend"
+    shot.parent.mkdir()
+    bpy.ops.wm.save_as_mainfile(filepath=str(shot))
+    assert operators.default_directory("lookdev") == str(tmp_path / "furnace_tests" / "lookdev")
+    assert operators.default_directory("furnace") == str(tmp_path / "furnace_tests" / "furnace")
+    bpy.ops.wm.read_homefile(use_empty=True)
+
+
 def test_the_split_gives_the_material_share_and_the_rest_to_lighting(addon, tmp_path):
     lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
     rng = np.random.default_rng(2)

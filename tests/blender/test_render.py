@@ -36,7 +36,7 @@ def tilted_normal(tree, principled):
 
 # Against Cycles' Multiscatter GGX, every input the node models. Each bound sits just above
 # the case's measured max per-channel error over both bands and all roughness (Blender 5.3 and
-# 4.2, Cycles 64 samples; docs/parity.md; what remains is EEVEE's, see README "Accuracy").
+# 4.2, Cycles 64 samples; docs/parity.md; what remains is EEVEE's, see docs/accuracy.md).
 PARITY = {  # name: (Principled inputs, what else the material has, bound)
     "Gold": (GOLD, None, 0.025),
     "Copper": (COPPER, None, 0.025),
@@ -150,7 +150,7 @@ def test_eevee_applies_separable_smith_albedo_to_glossy(grid, table, band):
     expected_cycles = np.array([table.ess(NoV, r) for r in ROUGHNESS])[:, None]
     print(f"E_eevee vs EEVEE ({band}): {np.abs(eevee / expected_eevee - 1).max():.4f}; "
           f"E vs Cycles: {np.abs(cycles / expected_cycles - 1).max():.4f}")
-    assert np.abs(eevee / expected_eevee - 1).max() <= 0.005  # README: within 0.3%
+    assert np.abs(eevee / expected_eevee - 1).max() <= 0.005  # within 0.5% (measured 0.26%, docs/testing.md)
     assert np.abs(cycles / expected_cycles - 1).max() <= 0.01  # Cycles at 64 samples: its noise
 
 
@@ -259,7 +259,7 @@ def test_parity_under_an_area_lamp_at_the_sphere_centre(lamp_grid):
     ours, builtin = errors("NODE"), errors("MULTI_GGX")
     print(f"area lamp, centre: ours max {ours.max():.4f} mean {ours.mean():.4f}; "
           f"built-in max {builtin.max():.4f} mean {builtin.mean():.4f}")
-    # README: 3.21% (256 samples); measured at 64: 3.33% on 5.3, 3.59% on 4.2, where a metal's
+    # docs/accuracy.md: 3.21% (256 samples); measured at 64: 3.33% on 5.3, 3.59% on 4.2, where a metal's
     # variant, carrying no zero-weight diffuse closure (as EEVEE's own metal Principled), is lit
     # by the lamp up to 0.1% brighter than the group with every lobe (3.31%)
     assert ours.max() <= 0.0375
@@ -373,8 +373,8 @@ LOOKUPS = {  # row: what the node computes (nodes/lobes/ggx.py), and the same fr
 def test_the_node_reads_the_table_as_numpy_does(addon):
     """Each table value the node reads, drawn as an emission beside the N.V the shader used for it,
     against the numpy lookup at that N.V (EEVEE, one sample, no pixel filter: each pixel is one
-    shading point): within 7e-4 (half-float colours); two corners swapped in the corner blocks'
-    interpolation read 2e-3 off, the polynomial's first term dropped 0.4."""
+    shading point): within 1e-3 (measured 7e-4: half-float colours); two corners swapped in the
+    corner blocks' interpolation read 2e-3 off, the polynomial's first term dropped 0.4."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     readout = importlib.import_module(ADDON + ".scenes.readout")
     nodes = importlib.import_module(ADDON + ".nodes")
@@ -403,7 +403,7 @@ def test_the_node_reads_the_table_as_numpy_does(addon):
     scene, grid = furnace.build_scene("Lookups", rows, roughness, cell_px=64)
     furnace.configure(scene, "EEVEE", 1)
     scene.render.filter_size = 0.0
-    pixels = importlib.import_module(ADDON + ".scenes.pixels").render_pixels(scene)
+    pixels = importlib.import_module(ADDON + ".pixels").render_pixels(scene)
     furnace.remove_scene(scene)
     inside = readout.disc_mask(grid.cell_px, 0.9 * grid.radius_px)
     worst = {}

@@ -10,10 +10,13 @@ from conftest import ADDON
 from test_convert import snapshot, textured_material
 
 
+METAL = frozenset({"metal"})  # the smallest group reading the table: what these tests need
+
+
 @pytest.fixture
 def lut_image(addon, empty_file):
     module = importlib.import_module(ADDON + ".nodes.lut_image")
-    importlib.import_module(ADDON + ".nodes.library").ensure_group()
+    importlib.import_module(ADDON + ".nodes.library").ensure_group(wanted=METAL)
     return module
 
 
@@ -40,7 +43,7 @@ def write_bad(tmp_path, kind):
         rgba[0, 0, 0] = np.nan
         message = "values are NaN"
     else:  # a valid table of another size
-        rgba, meta["cpbr_resolution"] = rgba[:16 * luts.table.block_count(table.z_slices), :16], "16"
+        rgba, meta["cpbr_resolution"] = rgba[:luts.table.Layout(16, table.z_slices).height, :16], "16"
         message = "differs from the node group's"
     try:
         import OpenEXR  # noqa: F401 (the writer needs it; Blender's Python lacks it)
@@ -70,7 +73,7 @@ def test_a_valid_custom_table_is_packed_and_kept(lut_image, tmp_path):
     assert bpy.ops.compensated_pbr.load_lut(filepath=path) == {"FINISHED"}
     image = lut_image.find_image()
     assert np.array_equal(lut_image.pixels(image), custom.rgba) and lut_image.problem(image) is None
-    importlib.import_module(ADDON + ".nodes.library").ensure_group()  # no silent re-upgrade
+    importlib.import_module(ADDON + ".nodes.library").ensure_group(wanted=METAL)  # no silent re-upgrade
     assert np.array_equal(lut_image.pixels(lut_image.find_image()), custom.rgba)
 
 

@@ -118,7 +118,7 @@ def test_a_node_moves_to_the_group_its_inputs_call_for_keeping_links_and_values(
     node.inputs["Coat Weight"].default_value = 0.0
     bpy.context.view_layer.update()
     assert nodes.library.carried(node.node_tree) == {"dielectric"}
-    ours = [g for g in bpy.data.node_groups if nodes.library.is_ours(g)]
+    ours = [g for g in bpy.data.node_groups if "cpbr_version" in g]
     assert len(ours) == 2  # the dielectric group again, not a new one
     nodes.convert.restore([m])
     restored = tree.nodes["Principled BSDF"]
@@ -258,13 +258,13 @@ def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(node
         tree["cpbr_fingerprint"] = nodes.library.fingerprint(tree)
     edited.nodes.new("ShaderNodeMath")  # edited since
     image = nodes.lut_image.find_image()
-    image[nodes.lut_image.TAG] = 3
+    image["cpbr_lut"] = 3
     nodes.library.ensure_group(wanted=frozenset({"dielectric"}))
-    assert image[nodes.lut_image.TAG] == importlib.import_module(ADDON + ".luts").FORMAT_VERSION
+    assert image["cpbr_lut"] == importlib.import_module(ADDON + ".luts").FORMAT_VERSION
     assert old["cpbr_version"] == nodes.group.GROUP_VERSION and not nodes.library.is_edited(old)
     assert nodes.library.group_nodes(m)[0].node_tree == old
     assert edited["cpbr_version"] == 5
-    assert len([t for t in bpy.data.node_groups if nodes.library.is_ours(t)]) == 3
+    assert len([t for t in bpy.data.node_groups if "cpbr_version" in t]) == 3
 
 
 def test_a_node_leaving_an_older_group_keeps_links_values_and_keyframes_by_name(nodes):

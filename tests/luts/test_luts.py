@@ -15,7 +15,7 @@ from cycles_tables import GGX_E, GGX_EAVG
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TABLE = luts.load()
-# What README.md states, and so what these tests hold: E as the node samples it within 1e-3
+# What docs/how-it-works.md states, and so what these tests hold: E as the node samples it within 1e-3
 # of an independent estimate (measured max 6.8e-4), Eavg within 5e-4 (1.9e-4), Cycles' own
 # tables within 3e-4 (1.6e-4) and 2e-4 (1.0e-4).
 E_BOUND, EAVG_BOUND, CYCLES_E_BOUND, CYCLES_EAVG_BOUND = 1e-3, 5e-4, 3e-4, 2e-4
@@ -206,6 +206,9 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
     the shipped-table comparison above holds too, in a second instead of half a minute."""
     small = luts.bake(resolution=5, z_slices=3, samples=4096, chunk=4096 * 3)  # 3 texels a chunk
     assert small.rgba.shape == (40, 5, 4) and small.metadata["cpbr_samples"] == "4096"
+    layout = small.layout
+    f82, s_block, glass = (lambda j: layout.row(layout.f82, min(j, 4)), lambda k, j: layout.row(layout.dielectric_s(k), j),
+                           lambda k, j: layout.row(layout.glass(k), min(j, 4)))
     nodes = np.linspace(0.0, 1.0, 5)
     z = np.clip(np.linspace(0.0, 1.0, 3), 1e-3, 1.0 - 1e-7)
     etas = (1.0 + z * z) / (1.0 - z * z)
@@ -223,30 +226,30 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
                                                        fresnel=lambda c: (1 - c) ** 5), abs=2e-3)
             assert E_eevee == pytest.approx(reference.albedo(NoV, roughness, count=1 << 16,
                                                              masking="separable"), abs=2e-3)
-            C, C_next = small.rgba[15 + j, i, :2]  # block Z: the F82 moment, this row and the next
+            C, C_next = small.rgba[f82(j), i, :2]  # block Z: the F82 moment, this row and the next
             assert C == pytest.approx(reference.albedo(NoV, roughness, count=1 << 16,
                                                        fresnel=lambda c: c * (1 - c) ** 6), abs=5e-4)
-            assert C_next == small.rgba[15 + min(j + 1, 4), i, 0]
+            assert C_next == small.rgba[f82(j + 1), i, 0]
             for k, eta in enumerate(etas[:-1]):
                 F0 = z[k] ** 4
                 D = reference.albedo(NoV, roughness, count=1 << 16,
                                      fresnel=lambda c: reference.fresnel_exact(c, eta))
-                s_k, s_next = small.rgba[5 * (1 + k) + j, i, :2]
+                s_k, s_next = small.rgba[s_block(k, j), i, :2]
                 assert s_k == pytest.approx((D / E - F0) / (1.0 - F0), abs=5e-3), (i, j, k)
                 if k + 1 < len(etas) - 1:
-                    assert s_next == small.rgba[5 * (2 + k) + j, i, 0]
-            assert small.rgba[5 * 2 + j, i, 1] == 1.0  # the last slice: F = 1 everywhere
+                    assert s_next == small.rgba[s_block(k + 1, j), i, 0]
+            assert small.rgba[s_block(1, j), i, 1] == 1.0  # the last slice: F = 1 everywhere
             for k, eta in enumerate(etas[:-1]):  # blocks Z + 1 + k: the glass's E_g at slices k, k + 1
-                E_g, E_g_next = small.rgba[5 * (4 + k) + j, i, :2]
+                E_g, E_g_next = small.rgba[glass(k, j), i, :2]
                 assert E_g == pytest.approx(reference.glass_albedo(NoV, roughness, eta, count=1 << 16), abs=2e-3)
-                assert E_g_next == small.rgba[5 * (5 + k) + j, i, 0] if k + 1 < len(etas) - 1 else True
-                assert small.rgba[5 * (4 + k) + j, i, 2] == small.rgba[5 * (4 + k) + min(j + 1, 4), i, 0]
+                assert E_g_next == small.rgba[glass(k + 1, j), i, 0] if k + 1 < len(etas) - 1 else True
+                assert small.rgba[glass(k, j), i, 2] == small.rgba[glass(k, j + 1), i, 0]
         # block Z, B: the glass's Eavg_g on columns z = i / 4, the slices at columns 0, 2, 4
         for column, eta in zip((0, 2, 4), etas):
             expected = reference.average(lambda mu: reference.glass_albedo(mu, roughness, eta, count=1 << 14))
-            assert small.rgba[15 + j, column, 2] == pytest.approx(expected, abs=2e-3), (j, column)
-            assert small.rgba[15 + j, column, 3] == small.rgba[15 + min(j + 1, 4), column, 2]
-        assert small.rgba[15 + j, 1, 2] == pytest.approx(small.rgba[15 + j, [0, 2], 2].mean(), abs=1e-6)
+            assert small.rgba[f82(j), column, 2] == pytest.approx(expected, abs=2e-3), (j, column)
+            assert small.rgba[f82(j), column, 3] == small.rgba[f82(j + 1), column, 2]
+        assert small.rgba[f82(j), 1, 2] == pytest.approx(small.rgba[f82(j), [0, 2], 2].mean(), abs=1e-6)
 
 
 def test_bake_rejects_degenerate_sizes():
@@ -400,7 +403,7 @@ def test_dielectric_slices_interpolate_linearly_in_z():
         eta = (1.0 + z * z) / (1.0 - z * z) if z < 1.0 else 1e9
         k = min(int(np.floor(z * 2)), 1)  # 3 slices -> blocks 1 and 2 hold slices (k, k+1)
         t = z * 2 - k
-        channels = 0.1 * x + 0.2 * y + 0.05 * (1 + k) + np.array([0.0, 0.01])
+        channels = 0.1 * x + 0.2 * y + 0.05 * table.layout.dielectric_s(k) + np.array([0.0, 0.01])
         assert table.dielectric_s(NoV, roughness, eta) == pytest.approx(
             channels[0] * (1 - t) + channels[1] * t, abs=1e-5), z
 
@@ -563,7 +566,7 @@ def test_principled_per_pixel_metallic_and_variants():
 def test_dielectric_slices_at_the_ends_of_the_ior_axis():
     table = linear_table()
     # the last slice at roughness 1 reads the table's last row, with no extrapolation
-    last = 0.1 * 0.3 + 0.2 * 1.0 + 0.05 * 2 + 0.01
+    last = 0.1 * 0.3 + 0.2 * 1.0 + 0.05 * table.layout.dielectric_s(1) + 0.01
     assert table.dielectric_s(luts.table.nov_of_x(0.3), 1.0, 1e17) == pytest.approx(last, abs=1e-6)
     step = np.zeros((12, 5, 4), np.float32)
     step[-1] = 1.0  # only the very last row: a lookup there must not extrapolate from the rows above
@@ -586,17 +589,20 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
         "cpbr_resolution": "5", "cpbr_z_slices": "3", "cpbr_samples": "64",
         "cpbr_method": "vndf-hammersley", "cpbr_nov_min": "0.001"}
     luts.validate(small.rgba, small.metadata, "small")
-    block_Z = small.rgba[15:20]  # G, A: R, B one row up
+    layout = small.layout
+    assert (layout.f82, layout.sliced(), layout.e_corners, layout.e_eevee_corners) == (3, [1, 2, 4, 5], 6, 7)
+    block_Z = small.rgba[layout.rows_of(layout.f82)]  # G, A: R, B one row up
     assert np.array_equal(block_Z[:-1, :, 1::2], block_Z[1:, :, 0::2])
     assert np.array_equal(block_Z[-1, :, 1::2], block_Z[-1, :, 0::2])
     # IOR blocks (s, then E_g): B, A = R, G one row up
-    for block in (small.rgba[5:10], small.rgba[10:15], small.rgba[20:25], small.rgba[25:30]):
+    for block in (small.rgba[layout.rows_of(k)] for k in layout.sliced()):
         assert np.array_equal(block[:-1, :, 2:], block[1:, :, :2])
         assert np.array_equal(block[-1, :, 2:], block[-1, :, :2])
     # corner blocks (2 Z, 2 Z + 1): block 0's E = A + B and E_eevee at (i, j), (i + 1, j),
     # (i, j + 1), (i + 1, j + 1), the last column and row repeating their own
-    for block, values in ((small.rgba[30:35], small.rgba[:5, :, 0] + small.rgba[:5, :, 1]),
-                          (small.rgba[35:40], small.rgba[:5, :, 2])):
+    lobe = small.rgba[layout.rows_of(layout.lobe)]
+    for block, values in ((small.rgba[layout.rows_of(layout.e_corners)], lobe[..., 0] + lobe[..., 1]),
+                          (small.rgba[layout.rows_of(layout.e_eevee_corners)], lobe[..., 2])):
         for j in range(5):
             for i in range(5):
                 i1, j1 = min(i + 1, 4), min(j + 1, 4)

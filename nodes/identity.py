@@ -1,0 +1,43 @@
+"""What the add-on writes into a .blend to know its own: every custom-property key it sets on
+node groups, nodes, images, materials, worlds and scenes, and the one test of "is this group
+ours". Keys are part of the file format: files converted by earlier builds carry them, so a
+key is never renamed."""
+
+# on a Compensated PBR node group
+VERSION = "cpbr_version"  # the group builder's version (group.GROUP_VERSION)
+VARIANT = "cpbr_variant"  # the compensation variant (KULLA_CONTY, ARTICLE)
+LOBES = "cpbr_lobes"  # the lobes the group holds (lobes.describe)
+TABLE_FORMAT = "cpbr_table_format"  # the LUT format it reads (luts.FORMAT_VERSION)
+FINGERPRINT = "cpbr_fingerprint"  # digest of its contents: differs once someone edits it
+
+# on a converted node tree, user group copy or node
+RESTORE = "cpbr_restore"  # what convert changed, so that restore puts it back
+ENGINE_PATHS = "cpbr_engine_paths"  # the Material Outputs split into EEVEE and Cycles paths
+CYCLES_TWINS = "cpbr_cycles_twins"  # converted groups' copies for the Cycles path
+COPY_OF = "cpbr_copy_of"  # a user group's copy: the group it was copied from
+MARK = "cpbr_mark"  # a node the restore record refers to (marks.py)
+PARKED = "cpbr_parked"  # animation curves parked while their socket is gone
+
+# on the LUT image
+LUT_FORMAT = "cpbr_lut"  # the table format version the image holds
+LUT_CUSTOM = "cpbr_custom"  # the image holds a table the user loaded, not the shipped one
+LUT_SHA256 = "cpbr_sha256"  # digest of the packed file
+LUT_PIXELS_SHA256 = "cpbr_pixels_sha256"  # digest of its decoded pixels
+
+# on what the measuring scenes make, and on the window manager
+FURNACE = "cpbr_furnace"  # a furnace scene's material, world or scene: removed with it
+OWNER = "cpbr_owner"  # a scene the furnace job made
+WORLD = "cpbr_world"  # the furnace job's uniform world
+READOUT = "cpbr_readout"  # the furnace readout the panel shows
+LOOKDEV = "cpbr_lookdev"  # the last lookdev comparison's summary the panel shows
+
+
+def is_ours(tree):
+    """Whether ``tree`` is a Compensated PBR node group, local or linked from a library."""
+    return VERSION in tree
+
+
+def is_local(tree):
+    """Whether ``tree`` is a Compensated PBR node group of this file (one the add-on may
+    rebuild, upgrade or repoint)."""
+    return is_ours(tree) and tree.library is None
