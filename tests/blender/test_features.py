@@ -95,7 +95,9 @@ FEATURE_BOUNDS = {
     "Glass": (0.003, 0.006),  # 0.02% / 0.07%
     "Anisotropic metal": (0.0215, 0.081),  # 1.51% / 6.1%
     "Thin-film dielectric": (0.0145, 0.03),  # 0.95% / 2.0% (4.2: 1.05% / 2.4%)
-    "Rough diffuse": (0.056, 0.07),  # 4.26% / 5.2% (Cycles' Oren-Nayar, EEVEE Lambert)
+    # Cycles' Oren-Nayar against EEVEE's Lambert, the built-in the same: 4.26% / 5.2%; 7.45% / 9.0% on
+    # 4.5 and 5.0, whose Cycles reads a rough diffuse otherwise
+    "Rough diffuse": (0.08, 0.1),
     "Edge-tinted gold": (0.0036, 0.0081),  # 0.09% / 0.25%
     "Emissive": (0.0044, 0.0088),  # 0.15% / 0.30%
 }
