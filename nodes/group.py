@@ -24,7 +24,7 @@ import functools
 from .. import luts
 from . import compat, identity, lobes
 from .layout import TreeBuilder
-from .lobes import coat, emission, ggx, sheen, specular, transmission
+from .lobes import anisotropy, coat, emission, ggx, sheen, specular, subsurface, thin_film, transmission
 
 GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
@@ -171,6 +171,29 @@ class Inputs:
         lobe = self.lobe  # its nodes go in the frame of the table lookups
         with self.b.new_frame("Base layer: dielectric Fresnel lookups"):
             return ggx.dielectric_fresnel(self.b, self.image, self.table, lobe, self.ior, self.specular_level)
+
+    # what one lobe changes in another's albedo or closures, built where the base layer first asks
+    @functools.cached_property
+    def stretch(self):
+        """The anisotropic lobe's albedo over the isotropic one's (``anisotropy.factor``), or None."""
+        return anisotropy.factor(self.b, self) if "anisotropic" in self.lobes else None
+
+    @functools.cached_property
+    def film_ratio(self):
+        """What the thin film makes of the dielectric's albedo (``thin_film.ratio``), or None."""
+        return thin_film.ratio(self.b, self) if "thin film" in self.lobes else None
+
+    @functools.cached_property
+    def refraction_ior(self):
+        """The IOR of the glass's refraction closure (``transmission.closure_ior``)."""
+        return transmission.closure_ior(self.b, self, self.dielectric_lobe)
+
+    def diffuse_and_subsurface(self, albedo):
+        """The diffuse and subsurface closures of colour ``albedo`` beneath the dielectric, or
+        None when the group carries no subsurface lobe."""
+        if lobes.subsurface_lobe(self.lobes) is None:
+            return None
+        return subsurface.diffuse_and_subsurface(self.b, self, albedo)
 
     @_sanitized
     def geometry(self, b, inp):

@@ -5,7 +5,7 @@ as in EEVEE's Principled; the glass's refraction beside them."""
 
 from ...luts.shading import F82_MOMENT_AVERAGE, F82_SCALE, F82_SCHLICK, SCHLICK_EDGE_AVERAGE
 from .. import compat
-from . import Layer, anisotropy, ggx, subsurface, subsurface_lobe, thin_film, transmission, weighted
+from . import Layer, ggx, weighted
 
 
 def layer(b, s, above):
@@ -13,8 +13,8 @@ def layer(b, s, above):
     reaching, shaders = above.reaching, []
     if metal or dielectric:
         lobe, specular, dielectric_albedo = _albedo(b, s, metal, dielectric)
-        if "anisotropic" in s.lobes:
-            specular = b.scale(specular, anisotropy.factor(b, s), label="specular, stretched")
+        if s.stretch is not None:
+            specular = b.scale(specular, s.stretch, label="specular, stretched")
         shaders.append(_glossy(b, s, lobe, weighted(b, specular, reaching, "specular reaching"),
                                above.glossy, metal, dielectric))
     elif above.glossy is not None:  # a pure glass: its reflection alone
@@ -28,9 +28,9 @@ def layer(b, s, above):
             kept = b.math("MULTIPLY", kept, share, label="dielectric share, kept")
         albedo = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
         beneath = albedo if above.diffuse is None else b.vmath("ADD", albedo, above.diffuse, label="+ sheen")
-        if subsurface_lobe(s.lobes) is not None:
-            # the sheen's colour, if any, stays a diffuse closure of its own
-            shaders.append(subsurface.diffuse_and_subsurface(b, s, albedo))
+        subsurface = s.diffuse_and_subsurface(albedo)
+        if subsurface is not None:  # the sheen's colour, if any, stays a diffuse closure of its own
+            shaders.append(subsurface)
         else:
             diffuse_color = beneath
     if diffuse_color is not None:
@@ -59,7 +59,7 @@ def _refraction(b, s, albedo, beside):
                    label="q")
         color = b.scale(color, b.math("DIVIDE", 1.0, q, label="1 / q"), label="sqrt refraction / q")
     refraction = b.node("ShaderNodeBsdfRefraction", "Refraction (glass)",
-                        {"Color": color, "Roughness": s.roughness, "IOR": transmission.closure_ior(b, s, s.dielectric_lobe),
+                        {"Color": color, "Roughness": s.roughness, "IOR": s.refraction_ior,
                          "Normal": s.N}, distribution="GGX")
     return refraction.outputs[0]
 
@@ -75,8 +75,8 @@ def _albedo(b, s, metal, dielectric):
             metal_albedo = b.scale(metal_albedo, s.metallic, label="metallic x metal")
         return lobe, metal_albedo, None
     dielectric_albedo = ggx.dielectric_albedo(b, s.specular_tint, lobe, s.compensation, s.variant)
-    if "thin film" in s.lobes:
-        dielectric_albedo = b.vmath("MULTIPLY", dielectric_albedo, thin_film.ratio(b, s), label="dielectric, filmed")
+    if s.film_ratio is not None:
+        dielectric_albedo = b.vmath("MULTIPLY", dielectric_albedo, s.film_ratio, label="dielectric, filmed")
     dielectric_part = dielectric_albedo
     if "transmission" in s.lobes:
         dielectric_part = b.scale(dielectric_albedo, s.not_transmitted, label="(1 - t) dielectric")
