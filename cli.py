@@ -230,6 +230,18 @@ def _worst(rows, engines):
             for material, mode in keys}
 
 
+def _noise_and_blocks(values, block):
+    """The block figures and the reference's noise floor of one row, where measured."""
+    text = ""
+    if values.get("block_mean") is not None:
+        text += f"; per {block}x{block} block mean {values['block_mean']:.2%}, signed {values['block_signed']:+.2%}"
+    if values.get("noise") is not None:
+        text += f"; Cycles' noise floor {values['noise']:.2%} per pixel"
+        if values.get("block_noise") is not None:
+            text += f", {values['block_noise']:.2%} per block"
+    return text
+
+
 def _lookdev(args):
     from .lighting import world
     from .scenes import lookdev, operators
@@ -248,9 +260,11 @@ def _lookdev(args):
     rows = [("overall", stats["overall"])] + list(stats["materials"].items())
     for name, values in rows:
         if values["mean"] is not None:
-            print(f"{name}: mean {values['mean']:.2%}, 95th percentile {values['p95']:.2%}")
+            print(f"{name}: mean {values['mean']:.2%}, 95th percentile {values['p95']:.2%}, signed {values['signed']:+.2%}"
+                  + _noise_and_blocks(values, lookdev.BLOCK))
     for share, values in everything.get("split", {}).items():
-        print(f"{share} share: mean {values['overall']['mean']:.2%}")
+        print(f"{share} share: mean {values['overall']['mean']:.2%}"
+              + _noise_and_blocks(values["overall"], lookdev.BLOCK))
     print(f"wrote {directory}")
     result = {"directory": directory, "eevee": stats, "split": everything.get("split")}
     if args.fail_above is None:

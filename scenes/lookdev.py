@@ -4,6 +4,13 @@ Renders happen on a linked copy of the scene (same objects, its own render setti
 the user's scene and its settings are never changed. Per-material statistics come from a
 one-sample Cycles render of the Material Index pass, with each material's pass index set
 for that render and put back afterwards.
+
+Every figure comes with the noise floor of the Cycles reference it was measured against: the
+reference is rendered as two halves of its samples with different seeds, their mean is the
+reference and half their difference estimates its noise (for independent halves, the mean's
+error has the spread of half their difference). Besides the per-pixel figures, the relative
+difference of the light summed over 8 x 8-pixel blocks of each material says where the light
+differs with the per-pixel noise averaged out, and its sign says whether EEVEE is darker.
 """
 
 import os
@@ -19,6 +26,7 @@ from ..nodes import compat, library
 from . import picture, report
 
 SCALE = 0.10  # the heatmap spans -10% to +10% relative difference
+BLOCK = 8  # pixels a side of the blocks the block figures sum light over
 
 
 def luminance(rgb):
@@ -32,11 +40,43 @@ def relative_difference(test, reference):
 
 
 def statistics(difference, mask=None):
-    values = np.abs(difference if mask is None else difference[mask])
+    """Mean and 95th percentile of |difference| over ``mask``, and the signed mean (below 0:
+    EEVEE darker)."""
+    values = difference if mask is None else difference[mask]
     if values.size == 0:
-        return {"pixels": 0, "mean": None, "p95": None}
-    return {"pixels": int(values.size), "mean": float(values.mean()),
-            "p95": float(np.percentile(values, 95))}
+        return {"pixels": 0, "mean": None, "p95": None, "signed": None}
+    magnitude = np.abs(values)
+    return {"pixels": int(values.size), "mean": float(magnitude.mean()),
+            "p95": float(np.percentile(magnitude, 95)), "signed": float(values.mean())}
+
+
+def block_difference(test, reference, mask, block=BLOCK):
+    """Signed relative difference of the luminance summed over the pixels of ``mask`` in each
+    ``block`` x ``block`` tile (tiles at least half in the mask, reference not black)."""
+    height, width = (mask.shape[0] // block) * block, (mask.shape[1] // block) * block
+
+    def sums(values):
+        tiles = np.where(mask, values, 0.0)[:height, :width].reshape(height // block, block, width // block, block)
+        return tiles.sum(axis=(1, 3))
+    count, t, r = sums(np.ones(mask.shape)), sums(luminance(test)), sums(luminance(reference))
+    kept = (count >= block * block / 2) & (r > 1e-4 * count)
+    return (t[kept] - r[kept]) / r[kept]
+
+
+def block_statistics(test, reference, mask):
+    values = block_difference(test, reference, mask)
+    if values.size == 0:
+        return {"blocks": 0, "block_mean": None, "block_signed": None}
+    return {"blocks": int(values.size), "block_mean": float(np.abs(values).mean()),
+            "block_signed": float(values.mean())}
+
+
+def noise_floor(half_a, half_b, mask):
+    """The reference's noise (the mean of the halves ``half_a``, ``half_b``) over ``mask``:
+    per pixel and per block, half the relative difference of the halves."""
+    pixel = statistics(relative_difference(half_a, half_b) / 2.0, mask)["mean"]
+    blocks = block_difference(half_a, half_b, mask)
+    return {"noise": pixel, "block_noise": float(np.abs(blocks).mean() / 2.0) if blocks.size else None}
 
 
 def heatmap(difference, scale=SCALE):
@@ -147,8 +187,7 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
         if match_lighting:
             temp.world = world
             matched = settings.match(temp)
-        images = {"cycles": render_engine(temp, "CYCLES", cycles_samples),
-                  "eevee": render_engine(temp, "EEVEE", eevee_samples)}
+        images = dict(_cycles_halves(temp, cycles_samples, "cycles"), eevee=render_engine(temp, "EEVEE", eevee_samples))
         if with_uncompensated:
             nodes = [node for material in bpy.data.materials if material.library is None
                      for node in library.group_nodes(material)]
@@ -180,35 +219,63 @@ def _isolated_renders(scene, eevee_samples, cycles_samples):
         for obj in objects:
             for key in VISIBILITY:
                 setattr(obj, key, False)
-        return {"cycles_isolated": render_engine(scene, "CYCLES", cycles_samples),
-                "eevee_isolated": render_engine(scene, "EEVEE", eevee_samples)}
+        return dict(_cycles_halves(scene, cycles_samples, "cycles_isolated"),
+                    eevee_isolated=render_engine(scene, "EEVEE", eevee_samples))
     finally:
         for obj, values in zip(objects, saved):
             for key, value in zip(VISIBILITY, values):
                 setattr(obj, key, value)
 
 
+def _cycles_halves(scene, samples, key):
+    """Cycles at half of ``samples`` twice, seeds 0 and 1: {key: their mean, key + "_a", key + "_b"}."""
+    halves = []
+    for seed in (0, 1):
+        scene.cycles.seed = seed
+        halves.append(render_engine(scene, "CYCLES", max(1, samples // 2)))
+    return {key: (halves[0] + halves[1]) / 2.0, f"{key}_a": halves[0], f"{key}_b": halves[1]}
+
+
 def _write(directory, images, ids, names, matched=()):
+    """Statistics of every EEVEE image against the Cycles reference, each with the reference's
+    noise floor when its two halves are in ``images`` (the lighting share's noise is the sum
+    of the full and the isolated reference's, an upper bound); pictures and lookdev.json."""
     os.makedirs(directory, exist_ok=True)
     stats = {}
-    covered = ids > 0
-    by_material = {names[i]: ids == i for i in sorted(set(np.unique(ids)) - {0})}
+    masks = dict({None: ids > 0}, **{names[i]: ids == i for i in sorted(set(np.unique(ids)) - {0})})
 
-    def summary(difference):
-        return {"overall": statistics(difference, covered),
-                "materials": {name: statistics(difference, mask) for name, mask in by_material.items()}}
+    def noise(reference, mask):
+        if f"{reference}_a" not in images:
+            return {"noise": None, "block_noise": None}
+        return noise_floor(images[f"{reference}_a"], images[f"{reference}_b"], mask)
+
+    def figures(difference, test, reference, mask):
+        return dict(statistics(difference, mask), **block_statistics(images[test], images[reference], mask),
+                    **noise(reference, mask))
+
+    def summary(difference, test, reference):
+        rows = {name: figures(difference, test, reference, mask) for name, mask in masks.items()}
+        return {"overall": rows.pop(None), "materials": rows}
     for key in [k for k in images if k.startswith("eevee") and not k.endswith("_isolated")]:
         difference = relative_difference(images[key], images["cycles"])
-        stats[key] = summary(difference)
+        stats[key] = summary(difference, key, "cycles")
         picture.write_png(os.path.join(directory, f"{key}_difference.png"), heatmap(difference))
     if "eevee_isolated" in images:
         material = relative_difference(images["eevee_isolated"], images["cycles_isolated"])
         lighting = relative_difference(images["eevee"], images["cycles"]) - material
-        stats["split"] = {"material": summary(material), "lighting": summary(lighting)}
+        stats["split"] = {"material": summary(material, "eevee_isolated", "cycles_isolated"),
+                          "lighting": summary(lighting, "eevee", "cycles")}
+        for row in [stats["split"]["lighting"]["overall"], *stats["split"]["lighting"]["materials"].values()]:
+            row.update({key: None for key in ("blocks", "block_mean", "block_signed")})  # no image of its own
+        for name, mask in masks.items():
+            full, isolated = noise("cycles", mask), noise("cycles_isolated", mask)
+            row = stats["split"]["lighting"]["materials"][name] if name else stats["split"]["lighting"]["overall"]
+            row.update({key: None if full[key] is None else full[key] + isolated[key] for key in full})
         picture.write_png(os.path.join(directory, "material_difference.png"), heatmap(material))
         picture.write_png(os.path.join(directory, "lighting_difference.png"), heatmap(lighting))
     for key, image in images.items():
-        picture.write_png(os.path.join(directory, f"{key}.png"), picture.to_srgb8(image))
+        if not key.endswith(("_a", "_b")):
+            picture.write_png(os.path.join(directory, f"{key}.png"), picture.to_srgb8(image))
     order = [k for k in ("eevee", "cycles", "eevee_uncompensated") if k in images]
     sheet = [picture.to_srgb8(images[k]) for k in order]
     if "eevee_isolated" in images:
@@ -222,11 +289,13 @@ def _write(directory, images, ids, names, matched=()):
 
 
 def summary(stats):
-    """What the panel and the operator's report show: [(label, mean)] overall and per material."""
+    """What the panel and the operator's report show: [(label, mean)] overall and per material,
+    and the Cycles reference's noise floor of each overall figure (None where not measured)."""
     rows = [(key.replace("_", " "), value) for key, value in stats.items() if key != "split"]
     rows += [(f"{share} share", value) for share, value in stats.get("split", {}).items()]
     materials = sorted({name for _, value in rows for name in value["materials"]})
     return {"overall": [(label, value["overall"]["mean"] or 0.0) for label, value in rows],
+            "noise": [(label, value["overall"].get("noise")) for label, value in rows],
             "materials": [[name] + [(value["materials"].get(name) or {}).get("mean") or 0.0 for _, value in rows]
                           for name in materials],
             "labels": [label for label, _ in rows]}

@@ -122,7 +122,9 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
             self.report({"ERROR"}, iface_("Lighting not matched, nothing rendered: {}").format(error))
             return {"CANCELLED"}
         context.window_manager[identity.LOOKDEV] = json.dumps(lookdev.summary(stats))
-        self.report({"INFO"}, "; ".join(f"{label}: mean {mean:.1%}" for label, mean in lookdev.summary(stats)["overall"])
+        shown = lookdev.summary(stats)
+        self.report({"INFO"}, "; ".join(f"{label}: mean {mean:.1%}" + ("" if noise is None else f" (Cycles' noise {noise:.1%})")
+                                        for (label, mean), (_, noise) in zip(shown["overall"], shown["noise"]))
                     + iface_("; wrote {}").format(directory))
         return {"FINISHED"}
 

@@ -41,6 +41,10 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
             grid.label(text=iface_("overall"))
             for _, mean in data["overall"]:
                 grid.label(text=f"{100 * mean:.1f}%")
+            if "noise" in data:
+                grid.label(text=iface_("Cycles' noise"))
+                for _, noise in data["noise"]:
+                    grid.label(text="-" if noise is None else f"{100 * noise:.1f}%")
             for name, *means in data["materials"]:
                 grid.label(text=name)
                 for mean in means:

@@ -114,13 +114,15 @@ def main():
     with open(f"{args.out}/lookdev.json") as f:
         stats = json.load(f)["renders"]
     print(f"Blender {bpy.app.version_string}, Cycles {args.cycles_samples} samples, EEVEE 16")
-    print(f"{'':22s}{'compensated mean':>18s}{'p95':>8s}{'uncompensated mean':>20s}{'p95':>8s}")
+    print(f"{'':22s}{'compensated mean':>18s}{'p95':>8s}{'signed':>8s}{'block':>8s}{'b. signed':>10s}"
+          f"{'noise':>8s}{'b. noise':>9s}{'uncompensated mean':>20s}{'p95':>8s}")
     rows = [("overall", stats["eevee"]["overall"], stats["eevee_uncompensated"]["overall"])]
     rows += [(name, value, stats["eevee_uncompensated"]["materials"][name])
              for name, value in stats["eevee"]["materials"].items()]
     for name, ours, plain in rows:
-        print(f"{name:22s}{100 * ours['mean']:17.1f}%{100 * ours['p95']:7.1f}%"
-              f"{100 * plain['mean']:19.1f}%{100 * plain['p95']:7.1f}%")
+        print(f"{name:22s}{100 * ours['mean']:17.1f}%{100 * ours['p95']:7.1f}%{100 * ours['signed']:+7.1f}%"
+              f"{100 * ours['block_mean']:7.1f}%{100 * ours['block_signed']:+9.1f}%{100 * ours['noise']:7.2f}%"
+              f"{100 * ours['block_noise']:8.2f}%{100 * plain['mean']:19.1f}%{100 * plain['p95']:7.1f}%")
     for share, value in stats.get("split", {}).items():
         print(f"{share} share: overall {100 * value['overall']['mean']:.1f}%; " + ", ".join(
             f"{name} {100 * v['mean']:.1f}%" for name, v in value["materials"].items()))

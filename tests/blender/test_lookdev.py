@@ -52,6 +52,9 @@ def test_lookdev_writes_images_and_statistics_and_changes_nothing(addon, zoo, tm
     for key in stats:
         overall = stats[key]["overall"]
         assert overall["pixels"] > 500 and 0.0 <= overall["mean"] <= overall["p95"]
+        # the reference in two halves of 2 samples: a noise floor measured, and under the mean
+        assert 0.0 < overall["noise"] < overall["mean"] and overall["block_noise"] < overall["noise"]
+    assert not (tmp_path / "cycles_a.png").exists()  # the halves are not pictures of their own
 
 
 def test_lookdev_command_judges_the_mean_difference(addon, zoo, tmp_path, capsys):
@@ -78,9 +81,18 @@ def test_statistics_of_known_differences(addon, tmp_path):
     eevee[:, 50:, :3] *= 3.0           # the background is not counted
     eevee[:5, 20:50, :3] *= 0.5 / 0.9  # five rows of B 50% darker: its 95th percentile
     stats = lookdev._write(str(tmp_path), {"cycles": cycles, "eevee": eevee}, ids, {1: "A", 2: "B"})["eevee"]
-    assert stats["materials"]["A"] == pytest.approx({"pixels": 800, "mean": 0.05, "p95": 0.05}, rel=1e-4)
+    a, b = stats["materials"]["A"], stats["materials"]["B"]
+    pixel_keys = ("pixels", "mean", "p95", "signed")
+    assert {k: a[k] for k in pixel_keys} == pytest.approx({"pixels": 800, "mean": 0.05, "p95": 0.05, "signed": 0.05},
+                                                          rel=1e-4)
     b_mean = (5 * 0.5 + 35 * 0.1) / 40
-    assert stats["materials"]["B"] == pytest.approx({"pixels": 1200, "mean": b_mean, "p95": 0.5}, rel=1e-4)
+    assert {k: b[k] for k in pixel_keys} == pytest.approx({"pixels": 1200, "mean": b_mean, "p95": 0.5, "signed": -b_mean},
+                                                          rel=1e-4)
+    # 8 x 8 blocks at least half A's (columns 0-23 of rows 0-39: 15) read its uniform +5%; B's read darker
+    assert (a["blocks"], a["block_mean"], a["block_signed"]) == (15, pytest.approx(0.05, rel=1e-4),
+                                                                 pytest.approx(0.05, rel=1e-4))
+    assert b["block_signed"] < -0.1 and 0.1 < b["block_mean"] < 0.5 and b["block_mean"] == -b["block_signed"]
+    assert a["noise"] is None and a["block_noise"] is None  # no halves of the reference: not measured
     assert stats["overall"]["pixels"] == 2000
     assert stats["overall"]["mean"] == pytest.approx((800 * 0.05 + 1200 * b_mean) / 2000, rel=1e-4)
     signed = lookdev.relative_difference(eevee, cycles)
@@ -93,7 +105,25 @@ def test_identical_renders_give_zero_difference(addon, tmp_path):
     image = rng.random((40, 60, 4)).astype(np.float32)
     ids = np.ones((40, 60), dtype=int)
     stats = lookdev._write(str(tmp_path), {"cycles": image, "eevee": image.copy()}, ids, {1: "M"})
-    assert stats["eevee"]["overall"] == {"pixels": 2400, "mean": 0.0, "p95": 0.0}
+    assert stats["eevee"]["overall"] == {"pixels": 2400, "mean": 0.0, "p95": 0.0, "signed": 0.0, "blocks": 35,
+                                         "block_mean": 0.0, "block_signed": 0.0, "noise": None, "block_noise": None}
+
+
+def test_the_noise_floor_is_half_the_difference_of_the_reference_s_halves(addon, tmp_path):
+    """Halves 2% above and below the reference at random per pixel: 2% noise per pixel, which
+    the 64 pixels of a block average down (about 2% / 8); their mean is the reference."""
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    rng = np.random.default_rng(3)
+    reference = (0.2 + rng.random((40, 64, 4))).astype(np.float64)
+    sign = rng.choice([-1.0, 1.0], size=(40, 64, 1))
+    half_a, half_b = reference * (1 + 0.02 * sign), reference * (1 - 0.02 * sign)
+    ids = np.ones((40, 64), dtype=int)
+    images = {"cycles": (half_a + half_b) / 2, "cycles_a": half_a, "cycles_b": half_b, "eevee": reference * 0.97}
+    overall = lookdev._write(str(tmp_path), images, ids, {1: "M"})["eevee"]["overall"]
+    assert overall["mean"] == pytest.approx(0.03, rel=1e-6) and overall["signed"] == pytest.approx(-0.03, rel=1e-6)
+    assert overall["noise"] == pytest.approx(0.02, rel=0.03)  # |a - b| / 2b = 0.02 / (1 -+ 0.02)
+    assert 0.0005 < overall["block_noise"] < 0.006
+    assert overall["block_mean"] == pytest.approx(0.03, rel=1e-6)
 
 
 def test_no_camera_is_refused(addon, empty_file):
