@@ -249,28 +249,28 @@ def _write(directory, images, ids, names, matched=()):
             return {"noise": None, "block_noise": None}
         return noise_floor(images[f"{reference}_a"], images[f"{reference}_b"], mask)
 
-    def figures(difference, test, reference, mask):
-        return dict(statistics(difference, mask), **block_statistics(images[test], images[reference], mask),
-                    **noise(reference, mask))
-
-    def summary(difference, test, reference):
-        rows = {name: figures(difference, test, reference, mask) for name, mask in masks.items()}
+    def per_mask(row):
+        rows = {name: row(mask) for name, mask in masks.items()}
         return {"overall": rows.pop(None), "materials": rows}
+
+    def compared(difference, test, reference):
+        return per_mask(lambda mask: dict(statistics(difference, mask),
+                                          **block_statistics(images[test], images[reference], mask),
+                                          **noise(reference, mask)))
     for key in [k for k in images if k.startswith("eevee") and not k.endswith("_isolated")]:
         difference = relative_difference(images[key], images["cycles"])
-        stats[key] = summary(difference, key, "cycles")
+        stats[key] = compared(difference, key, "cycles")
         picture.write_png(os.path.join(directory, f"{key}_difference.png"), heatmap(difference))
     if "eevee_isolated" in images:
         material = relative_difference(images["eevee_isolated"], images["cycles_isolated"])
         lighting = relative_difference(images["eevee"], images["cycles"]) - material
-        stats["split"] = {"material": summary(material, "eevee_isolated", "cycles_isolated"),
-                          "lighting": summary(lighting, "eevee", "cycles")}
-        for row in [stats["split"]["lighting"]["overall"], *stats["split"]["lighting"]["materials"].values()]:
-            row.update({key: None for key in ("blocks", "block_mean", "block_signed")})  # no image of its own
-        for name, mask in masks.items():
+
+        def lighting_row(mask):  # a difference of differences: no image of its own to sum in blocks
             full, isolated = noise("cycles", mask), noise("cycles_isolated", mask)
-            row = stats["split"]["lighting"]["materials"][name] if name else stats["split"]["lighting"]["overall"]
-            row.update({key: None if full[key] is None else full[key] + isolated[key] for key in full})
+            return dict(statistics(lighting, mask), blocks=None, block_mean=None, block_signed=None,
+                        **{k: None if full[k] is None else full[k] + isolated[k] for k in full})
+        stats["split"] = {"material": compared(material, "eevee_isolated", "cycles_isolated"),
+                          "lighting": per_mask(lighting_row)}
         picture.write_png(os.path.join(directory, "material_difference.png"), heatmap(material))
         picture.write_png(os.path.join(directory, "lighting_difference.png"), heatmap(lighting))
     for key, image in images.items():
