@@ -200,7 +200,8 @@ def anisotropic_alphas(roughness, anisotropy):
 # the view's azimuth against the tangent (integrals.anisotropic_albedo), is close to that of an
 # isotropic lobe of alpha_eff = ((alpha_x^p + alpha_y^p) / 2)^(1/p), so the node scales the
 # albedo by E(mu, r_eff) / E(mu, r'), which for a white lobe is what Cycles' compensated
-# anisotropic lobe reflects. p = 1.75, fitted to the integral over roughness 0.1-1, anisotropy
+# anisotropic lobe reflects (the node compensates and draws the lobe at r', as Cycles
+# compensates it). p = 1.75, fitted to the integral over roughness 0.1-1, anisotropy
 # 0.2-1, N.V 0.05-1: within 3.1% of it up to anisotropy 0.8, 4.9% at 1 (0.3% at 0.2); the
 # stretched lobe reflects up to 37% less than the isotropic one there.
 ANISOTROPY_P = 1.75

@@ -163,7 +163,14 @@ class Inputs:
         """The base GGX lobe's table values at (N.V, roughness), shared by the layers that
         read them (metal, dielectric, glass); a metal's moments A, B with them."""
         with self.b.new_frame("Base layer: table lookups"):
-            return ggx.lookup(self.b, self.image, self.table, self.NoV, self.roughness, moments="metal" in self.lobes)
+            return ggx.lookup(self.b, self.image, self.table, self.NoV, self.base_roughness,
+                              moments="metal" in self.lobes)
+
+    @functools.cached_property
+    def base_roughness(self):
+        """The roughness the base GGX lobe is compensated and drawn at: Roughness, or for an
+        anisotropic lobe the isotropic roughness Cycles compensates it as (``anisotropy.roughness``)."""
+        return anisotropy.roughness(self.b, self) if "anisotropic" in self.lobes else self.roughness
 
     @functools.cached_property
     def dielectric_lobe(self):
@@ -173,6 +180,11 @@ class Inputs:
             return ggx.dielectric_fresnel(self.b, self.image, self.table, lobe, self.ior, self.specular_level)
 
     # what one lobe changes in another's albedo or closures, built where the base layer first asks
+    @functools.cached_property
+    def anisotropic_alphas(self):
+        """Cycles' (alpha_x, alpha_y) of the stretched lobe (``anisotropy.alphas``)."""
+        return anisotropy.alphas(self.b, self)
+
     @functools.cached_property
     def stretch(self):
         """The anisotropic lobe's albedo over the isotropic one's (``anisotropy.factor``), or None."""

@@ -97,7 +97,7 @@ def _glossy(b, s, lobe, specular, glass, metal, dielectric):
     carried = " + ".join(name for name, used in (("metal", metal), ("dielectric", dielectric),
                                                  ("glass", glass is not None)) if used)
     return b.node("ShaderNodeBsdfGlossy", f"Specular ({carried})",
-                  {"Color": glossy_color, "Roughness": s.roughness, "Normal": s.N}, distribution="GGX").outputs[0]
+                  {"Color": glossy_color, "Roughness": s.base_roughness, "Normal": s.N}, distribution="GGX").outputs[0]
 
 
 def _dielectric_share(b, s):

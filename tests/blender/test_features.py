@@ -93,7 +93,7 @@ FEATURE_BOUNDS = {
     "Sheen fabric": (0.0145, 0.034),  # measured 0.95% / 2.3%
     "Subsurface skin": (0.032, 0.07),  # 2.37% / 5.2%
     "Glass": (0.003, 0.006),  # 0.02% / 0.07%
-    "Anisotropic metal": (0.0215, 0.081),  # 1.51% / 6.1%
+    "Anisotropic metal": (0.019, 0.04),  # 1.31% / 2.8%
     "Thin-film dielectric": (0.0145, 0.03),  # 0.95% / 2.0% (4.2: 1.05% / 2.4%)
     # Cycles' Oren-Nayar against EEVEE's Lambert, the built-in the same: 4.26% / 5.2%; 7.45% / 9.0% on
     # 4.5 and 5.0, whose Cycles reads a rough diffuse otherwise
@@ -232,6 +232,29 @@ def test_a_glass_of_ior_below_1_keeps_its_total_internal_reflection(addon):
     print(f"glass, IOR 0.75, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
           f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
     assert ours.max() <= 0.02 and builtin.max() >= 0.1
+
+
+def test_a_rough_coloured_anisotropic_metal_is_compensated_at_cycles_roughness(addon):
+    """Cycles compensates a stretched lobe as an isotropic one of r' = (alpha_x alpha_y)^(1/4),
+    below r once alpha_x clamps at 1 (r > 0.56 at anisotropy 1): a copper at roughness 0.9
+    compensated at r read 21% dark in one channel (its Kulla-Conty colour is r's, not r''s);
+    at r' 4% (measured 5.3.0), the rest the view's azimuth against the tangent, which the
+    albedo does not follow (docs/accuracy.md)."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    inputs = {"Base Color": (0.95, 0.64, 0.54, 1.0), "Metallic": 1.0, "Anisotropic": 1.0}
+    rows = [("Anisotropic copper", lambda r: furnace.principled_material(f"Anisotropic copper {r:.1f}", inputs, r,
+                                                                         "MULTI_GGX")),
+            ("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
+    scene, grid = furnace.build_scene("Anisotropic copper", rows, [0.5, 0.9, 1.0], cell_px=64)
+    keys = [("Anisotropic copper", "ANY"), ("Lambert", "ANY")]
+    metals = {obj.material_slots[0].material for obj in scene.objects
+              if obj.type == "MESH" and obj.name.startswith("Anisotropic")}
+    before, after, _ = converted_renders(scene, grid, keys, metals)
+    furnace.remove_scene(scene)
+    ours, builtin = errors(after, before, [0]), errors(before, before, [0])
+    print(f"anisotropic copper, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
+          f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
+    assert ours.max() <= 0.06 and ours.mean() <= 0.03 and builtin.mean() >= 0.1
 
 
 def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
