@@ -19,6 +19,13 @@ EEVEE_SHARES_REFRACTION_BY_WEIGHT = VERSION >= (4, 5, 0)
 # 4.5, 5e-4 of the second on 5.0 and 5.3; luts/thin_film.py).
 THIN_FILM_SENSITIVITY = thin_film.XYZ_FIT if VERSION < (5, 0, 0) else thin_film.REC709_FIT
 
+# Cycles' Principled Diffuse Roughness: Fujii's Oren-Nayar with EON's multiple scattering
+# (luts/diffuse.py) from 5.1 on; its furnace albedo at N.V 0.985 and 0.6 within 5e-4 of the
+# maths on 5.3 (grey 0.2-1, roughness 0.5 and 1). 4.5 and 5.0 read darker (grey 0.2 at roughness
+# 1: 0.78 of rho at the centre, 5.3 0.82) by a model not identified, so there the node leaves
+# the diffuse as EEVEE draws it.
+CYCLES_DIFFUSE_IS_EON = VERSION >= (5, 1, 0)
+
 # The longest data-block name: 63 bytes before 5.0, 255 from 5.0.
 MAX_ID_NAME = 63 if VERSION < (5, 0, 0) else 255
 

@@ -24,7 +24,7 @@ import functools
 from .. import luts
 from . import compat, identity, lobes
 from .layout import TreeBuilder
-from .lobes import anisotropy, coat, emission, ggx, sheen, specular, subsurface, thin_film, transmission
+from .lobes import anisotropy, coat, diffuse, emission, ggx, sheen, specular, subsurface, thin_film, transmission
 
 GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
@@ -191,6 +191,14 @@ class Inputs:
         return anisotropy.factor(self.b, self) if "anisotropic" in self.lobes else None
 
     @functools.cached_property
+    def rough_diffuse(self):
+        """Cycles' rough diffuse albedo over rho (``diffuse.factor``), or None (also where this
+        Blender's Cycles renders another rough diffuse: a group of every lobe holds it)."""
+        if "rough diffuse" not in self.lobes or not compat.CYCLES_DIFFUSE_IS_EON:
+            return None
+        return diffuse.factor(self.b, self)
+
+    @functools.cached_property
     def film_ratio(self):
         """What the thin film makes of the dielectric's albedo (``thin_film.ratio``), or None."""
         return thin_film.ratio(self.b, self) if "thin film" in self.lobes else None
@@ -236,6 +244,10 @@ class Inputs:
     @_sanitized
     def coat_roughness(self, b, inp):
         return _clamped(b, inp["Coat Roughness"], "coat roughness in [0, 1]")
+
+    @_sanitized
+    def diffuse_roughness(self, b, inp):
+        return _clamped(b, inp["Diffuse Roughness"], "diffuse roughness in [0, 1]")
 
     @_sanitized
     def metallic(self, b, inp):

@@ -10,7 +10,7 @@ Every variant keeps the whole interface, so a node switches variant by ``node.no
 import json
 from dataclasses import dataclass
 
-from .. import animation, identity
+from .. import animation, compat, identity
 
 # the subsurface lobe of each Principled subsurface method (the group's Cycles Principled and
 # EEVEE's subsurface closure use the method, so it is part of the variant)
@@ -18,7 +18,7 @@ SUBSURFACE = {"RANDOM_WALK": "subsurface", "RANDOM_WALK_SKIN": "skin subsurface"
               "BURLEY": "Burley subsurface", "RANDOM_WALK_LEGACY": "legacy subsurface"}
 DEFAULT_METHOD = "RANDOM_WALK"
 # in the order variant names list them
-LOBES = ("sheen", "metal", "edge tint", "anisotropic", "transmission", "dielectric", "thin film",
+LOBES = ("sheen", "metal", "edge tint", "anisotropic", "transmission", "dielectric", "rough diffuse", "thin film",
          *SUBSURFACE.values(),
          "coat", "emission", "alpha")
 # a group holding every lobe (as groups before version 3 did) renders random-walk subsurface
@@ -60,6 +60,8 @@ def used(tree, node):
         "anisotropic": (metal or dielectric) and above("Anisotropic", 0.0),
         "transmission": not_metal and above("Transmission Weight", 0.0),
         "dielectric": dielectric,
+        "rough diffuse": (dielectric and above("Diffuse Roughness", 0.0) and not above("Subsurface Weight", 0.0)
+                          and compat.CYCLES_DIFFUSE_IS_EON),
         "thin film": dielectric and above("Thin Film Thickness", 0.0),
         SUBSURFACE[subsurface_method(node)]: dielectric and above("Subsurface Weight", 0.0),
         "coat": above("Coat Weight", 0.0),

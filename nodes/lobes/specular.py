@@ -27,6 +27,8 @@ def layer(b, s, above):
         if share is not None:
             kept = b.math("MULTIPLY", kept, share, label="dielectric share, kept")
         albedo = weighted(b, b.scale(s.base_color, kept, "diffuse albedo"), reaching, "diffuse colour")
+        if s.rough_diffuse is not None:
+            albedo = b.vmath("MULTIPLY", albedo, s.rough_diffuse, label="diffuse colour, rough")
         beneath = albedo if above.diffuse is None else b.vmath("ADD", albedo, above.diffuse, label="+ sheen")
         subsurface = s.diffuse_and_subsurface(albedo)
         if subsurface is not None:  # the sheen's colour, if any, stays a diffuse closure of its own

@@ -13,8 +13,15 @@ from conftest import ADDON
 from test_render import BAND_NOV
 
 # features EEVEE does not render at all (its built-in ignores them too) and the node does not
-# compensate: its EEVEE output must be what it is without them
+# compensate: its EEVEE output must be what it is without them (the rough diffuse where Cycles'
+# is not EON's, 4.3 to 5.0: nodes/compat.py)
 IGNORED_BY_EEVEE = {"Rough diffuse": {"Diffuse Roughness": 0.0}}
+
+
+def ignored_by_eevee():
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    return {name: inputs for name, inputs in IGNORED_BY_EEVEE.items()
+            if not (name == "Rough diffuse" and compat.CYCLES_DIFFUSE_IS_EON)}
 # rows checked on their own beside the coverage scene's: a lobe alone (black base, no specular):
 # the sheen reads Cycles' albedo, the subsurface closure is the built-in's
 EXTRA = {
@@ -95,12 +102,14 @@ FEATURE_BOUNDS = {
     "Glass": (0.003, 0.006),  # 0.02% / 0.07%
     "Anisotropic metal": (0.019, 0.04),  # 1.31% / 2.8%
     "Thin-film dielectric": (0.0145, 0.03),  # 0.95% / 2.0% (4.2: 1.05% / 2.4%)
-    # Cycles' Oren-Nayar against EEVEE's Lambert, the built-in the same: 4.26% / 5.2%; 7.45% / 9.0% on
-    # 4.5 and 5.0, whose Cycles reads a rough diffuse otherwise
-    "Rough diffuse": (0.08, 0.1),
+    "Rough diffuse": (0.004, 0.0075),  # 0.11% / 0.18% (Cycles' EON albedo, 5.1 on)
     "Edge-tinted gold": (0.0036, 0.0081),  # 0.09% / 0.25%
     "Emissive": (0.0044, 0.0088),  # 0.15% / 0.30%
 }
+
+# 4.5 and 5.0 (Cycles' rough diffuse not EON's): EEVEE's Lambert against it, node and built-in
+# alike, 7.45% / 9.0%
+ROUGH_DIFFUSE_UNCOMPENSATED = (0.08, 0.1)
 
 
 def test_eevee_moves_towards_cycles_each_feature_within_its_bound(coverage):
@@ -117,8 +126,10 @@ def test_eevee_moves_towards_cycles_each_feature_within_its_bound(coverage):
               f"built-in {raw_builtin[:, k].mean():.4f}, worst {(raw_ours[:, k] - raw_builtin[:, k]).max():+.4f})")
     print(f"coverage, every feature: ours mean {ours.mean():.4f}, built-in {builtin.mean():.4f}")
     assert ours.mean() < builtin.mean()
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    bounds = dict(FEATURE_BOUNDS, **({} if compat.CYCLES_DIFFUSE_IS_EON else {"Rough diffuse": ROUGH_DIFFUSE_UNCOMPENSATED}))
     for k, name in enumerate(names):  # each feature near its figure in docs/accuracy.md
-        mean_bound, max_bound = FEATURE_BOUNDS[name]
+        mean_bound, max_bound = bounds[name]
         assert ours[:, k].mean() <= mean_bound and ours[:, k].max() <= max_bound, name
     # never further than the built-in by 0.5% is the aim; two spheres where the built-in lands on
     # Cycles by its own errors cancelling read more (ring, roughness 0.9): the sheen fabric's blue 0.65% (4.2: 0.94%), the
@@ -257,6 +268,31 @@ def test_a_rough_coloured_anisotropic_metal_is_compensated_at_cycles_roughness(a
     assert ours.max() <= 0.06 and ours.mean() <= 0.03 and builtin.mean() >= 0.1
 
 
+def test_a_rough_diffuse_reflects_cycles_oren_nayar_albedo(addon):
+    """Cycles' EON Oren-Nayar reflects less than rho for a colour (luts/diffuse.py), EEVEE's
+    Lambert rho: greys 0.8 / 0.5 / 0.2 at Diffuse Roughness 0.5 and 1 read within 0.4% of Cycles
+    with the node, up to 17.6% over it with the built-in (5.3.0); Cycles unchanged."""
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    if not compat.CYCLES_DIFFUSE_IS_EON:
+        pytest.skip("this Cycles' rough diffuse is not EON's (nodes/compat.py)")
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    rows = [(f"Grey {rho}", (lambda rho: lambda sigma: furnace.principled_material(
+                f"Grey {rho} rough {sigma}", {"Base Color": (rho, rho, rho, 1.0), "Diffuse Roughness": sigma},
+                0.5, "MULTI_GGX"))(rho)) for rho in (0.8, 0.5, 0.2)]
+    rows.append(("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0))))
+    scene, grid = furnace.build_scene("Rough diffuse", rows, [0.5, 1.0], cell_px=64)
+    keys = [(name, "ANY") for name, _ in rows]
+    greys = {obj.material_slots[0].material for obj in scene.objects
+             if obj.type == "MESH" and obj.name.startswith("Grey")}
+    before, after, _ = converted_renders(scene, grid, keys, greys, ("EEVEE", "CYCLES"))
+    furnace.remove_scene(scene)
+    assert np.array_equal(after.pixels["CYCLES"], before.pixels["CYCLES"])
+    ours, builtin = errors(after, before, [0, 1, 2]), errors(before, before, [0, 1, 2])
+    print(f"rough diffuse, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
+          f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
+    assert ours.max() <= 0.01 and builtin.max() >= 0.1
+
+
 def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
     """The node draws what it draws without thin film or diffuse roughness, as EEVEE's built-in
     does; Cycles gets them through its own Principled."""
@@ -264,11 +300,12 @@ def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
     features, grid, _, after, _, scene = coverage
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     nodes = importlib.import_module(ADDON + ".nodes")
-    changed = [name for name in IGNORED_BY_EEVEE if name in features]
+    ignored = ignored_by_eevee()
+    changed = [name for name in ignored if name in features]
     for obj in (obj for obj in scene.objects if obj.type == "MESH"):
         feature = obj.name.rsplit(" r", 1)[0]
         for node in nodes.library.group_nodes(obj.material_slots[0].material) if feature in changed else ():
-            for key, value in IGNORED_BY_EEVEE[feature].items():
+            for key, value in ignored[feature].items():
                 node.inputs[key].default_value = value
     bpy.context.view_layer.update()
     without = furnace.render(scene, "EEVEE", 16)

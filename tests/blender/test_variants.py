@@ -62,6 +62,22 @@ def fetches(tree):
     return sum(n.bl_idname == "ShaderNodeTexImage" for n in tree.nodes)
 
 
+def test_a_rough_diffuse_gets_its_lobe_where_cycles_renders_eon_s(nodes):
+    """Diffuse Roughness (4.3 on) is a lobe where Cycles' rough diffuse is EON's (5.1 on), not
+    under subsurface (EEVEE's own closure), and no texel fetch."""
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    if compat.VERSION < (4, 3, 0):
+        pytest.skip("the Principled BSDF has Diffuse Roughness from 4.3 on")
+    rough = {"dielectric", "rough diffuse"} if compat.CYCLES_DIFFUSE_IS_EON else {"dielectric"}
+    for name, inputs, wanted in (("Rough", {"Diffuse Roughness": 0.5}, rough),
+                                 ("Rough skin", {"Diffuse Roughness": 0.5, "Subsurface Weight": 1.0},
+                                  {"dielectric", "subsurface"})):
+        m = material(name, inputs)
+        nodes.convert.convert([m])
+        group = nodes.library.group_nodes(m)[0].node_tree
+        assert nodes.library.carried(group) == wanted and fetches(group) == 4, name
+
+
 @pytest.mark.parametrize("name", CASES)
 def test_each_material_gets_the_group_holding_its_lobes(nodes, name):
     inputs, wanted, texels = CASES[name]
