@@ -1,7 +1,7 @@
 """The coverage scene (scenes/coverage.py) under one of Blender's studio-light HDRIs: EEVEE
 (built-in Principled, then converted) against Cycles, each sphere's light averaged over its disc:
 ./dev measure features [--world forest.exr] [--matched] [--metals] [--solid]
-    [--cycles-samples N]
+    [--cycles-samples N] [--cell PIXELS]
 
 With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders);
 with --metals the rows are plain gold, the edge-tinted gold and a white metal instead. With
@@ -72,11 +72,13 @@ def main():
     parser.add_argument("--metals", action="store_true")
     parser.add_argument("--solid", action="store_true")
     parser.add_argument("--cycles-samples", type=int, default=256)
+    parser.add_argument("--cell", type=int, default=64, help="sphere cell size in pixels")
     args = parser.parse_args()
     features = METALS if args.metals else coverage.available()
     rows = [(n, (lambda n, i, s: lambda r: coverage.material(f"{n} {r:.1f}", i, s, r))(n, *spec))
             for n, spec in features.items()]
-    scene, grid = furnace.build_scene("Feature parity", rows, coverage.ROUGHNESS, world=hdri_world(args.world))
+    scene, grid = furnace.build_scene("Feature parity", rows, coverage.ROUGHNESS, cell_px=args.cell,
+                                      world=hdri_world(args.world))
     if args.matched:
         with bpy.context.temp_override(scene=scene):
             bpy.ops.compensated_pbr.match_cycles_lighting()
@@ -96,7 +98,8 @@ def main():
           "built-in mean / max | worst sphere against the built-in |\n|---|---|---|---|")
     columns = range(len(coverage.ROUGHNESS))
     references = [(row, name, [before.pixels["CYCLES"]] * len(columns)) for row, name in enumerate(features)]
-    references += [(row, f"{list(features)[row]} (solid)", [solid[row, c] for c in columns]) for row in transmissive]
+    references += [(row, f"{list(features)[row]} (solid)", [solid[row, c] for c in columns]) for row in transmissive
+                   if args.solid]
     for row, name, reference in references:
         cycles = [disc(reference[c], row, c) for c in columns]
         signed = {side: np.array([disc(image, row, c) / cycles[c] - 1 for c in columns])

@@ -1,0 +1,115 @@
+"""Published material presets (scenes/presets.py: MaterialX's example library, OpenPBR, Standard
+Surface, glTF PBR and Disney's principled BRDF, mapped onto the Principled BSDF), as authored
+and 0.3 rougher, in the white furnace: every preset converts, Cycles renders each as before, and
+EEVEE with the node is nearer Cycles than its built-in on average and on every sphere but the
+one residue named below."""
+
+import importlib
+
+import numpy as np
+import pytest
+
+from conftest import ADDON
+
+
+@pytest.fixture
+def presets(addon):
+    import bpy
+    bpy.ops.wm.read_homefile(use_empty=True)
+    return importlib.import_module(ADDON + ".scenes.presets")
+
+
+def convert_scene(scene):
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    materials = {slot.material for obj in scene.objects for slot in obj.material_slots
+                 if obj.type == "MESH" and not obj.name.startswith("Lambert")}
+    return convert.convert(sorted(materials, key=lambda m: m.name))
+
+
+def test_every_preset_converts_and_cycles_renders_it_as_before(presets):
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    scene, _ = presets.build_scene(lambert=False, cell_px=32)
+    before = furnace.render(scene, "CYCLES", 4)
+    report = convert_scene(scene)
+    after = furnace.render(scene, "CYCLES", 4)
+    furnace.remove_scene(scene)
+    assert len(report.converted) == 2 * len(presets.PRESETS) >= 40 and not report.skipped
+    assert np.array_equal(after, before)
+
+
+# The one sphere pair where the node is further from Cycles than the built-in by more than 0.5%:
+# the Standard Surface velvet's green (no base green, sheen tint 0.058: 0.0007 of the light),
+# where EEVEE's deferred closure store reads a few 1e-4 under what it is given (test_features'
+# deferred-store test); rendered forward (Blended) the node is the nearer (the next test).
+RESIDUE = {"Standard Surface velvet"}
+
+
+@pytest.mark.newest
+def test_the_node_is_nearer_cycles_than_the_built_in_on_the_presets(presets):
+    """Disc means, EEVEE's floor divided out; a glass against Cycles' surface, as in the coverage
+    scene (the honey, a tinted glass, reads its tint twice in EEVEE's refraction closure and once
+    in this furnace's Cycles: 60% off in blue, node and built-in alike). Measured (5.3.0, 64-pixel spheres, Cycles 64): the node
+    6.3% on average, the built-in 19%, which the subsurface presets (both engines 17-43% off:
+    EEVEE's closure) and the thin films (the built-in ignores the film) dominate."""
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
+    scene, grid = presets.build_scene()
+    keys = [(name, "ANY") for name in grid.rows]
+    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
+    convert_scene(scene)
+    after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
+    importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
+    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
+
+    def disc(image, row, column):
+        return grid.cell(image, row, column)[..., :3][inside].mean(axis=0)
+    lambert = len(presets.PRESETS)
+    node, builtin, over = [], [], set()
+    for row, name in enumerate(presets.PRESETS):
+        for column in range(len(grid.roughness)):
+            floor = disc(before.pixels["EEVEE"], lambert, column).mean()
+            cycles = disc(before.pixels["CYCLES"], row, column)
+            ours = np.abs(disc(after.pixels["EEVEE"], row, column) / floor / cycles - 1).max()
+            theirs = np.abs(disc(before.pixels["EEVEE"], row, column) / floor / cycles - 1).max()
+            node.append(ours)
+            builtin.append(theirs)
+            if ours - theirs > 0.005:
+                over.add(name)
+    print(f"presets, white world: node mean {np.mean(node):.4f}, built-in {np.mean(builtin):.4f}; further than the "
+          f"built-in by more than 0.5%: {sorted(over)}")
+    assert np.mean(node) <= 0.5 * np.mean(builtin)
+    assert over <= RESIDUE
+
+
+@pytest.mark.newest
+def test_the_velvet_s_residue_is_eevee_s_deferred_store(presets):
+    """Rendered forward (Blended: no closure store), the Standard Surface velvet's node lands
+    nearer Cycles than the built-in, channel by channel (deferred: the node's green 35% under
+    Cycles, the built-in's 13% over, 5.3.0)."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
+    model, _, values = presets.PRESETS["Standard Surface velvet"]
+    inputs = presets.available_inputs(presets.principled(model, values))
+    rows = [("Velvet", lambda rougher: presets.material("Velvet", inputs, rougher)),
+            ("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
+    scene, grid = furnace.build_scene("Velvet", rows, presets.ROUGHER, cell_px=64)
+    for obj in scene.objects:
+        for slot in obj.material_slots:
+            slot.material.surface_render_method = "BLENDED"
+    keys = [("Velvet", "ANY"), ("Lambert", "ANY")]
+    before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 256)
+    convert_scene(scene)
+    after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 256)
+    furnace.remove_scene(scene)
+    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
+
+    def disc(image, row, column):
+        return grid.cell(image, row, column)[..., :3][inside].mean(axis=0)
+    for column in range(len(grid.roughness)):
+        floor = disc(before.pixels["EEVEE"], 1, column).mean()
+        cycles = disc(before.pixels["CYCLES"], 0, column)
+        ours = np.abs(disc(after.pixels["EEVEE"], 0, column) / floor / cycles - 1)
+        theirs = np.abs(disc(before.pixels["EEVEE"], 0, column) / floor / cycles - 1)
+        print(f"velvet, forward, column {column}: node {np.round(ours, 4)}, built-in {np.round(theirs, 4)}")
+        assert ours.max() <= theirs.max()
