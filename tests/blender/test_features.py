@@ -50,6 +50,32 @@ def converted_renders(scene, grid, keys, materials, after_engines=("EEVEE",)):
     return before, measure.render_all(scene, grid, keys, after_engines, 16, 64), report
 
 
+def furnace_rows(title, rows, columns, after_engines=("EEVEE",), column_input="Roughness"):
+    """A furnace scene of ``rows`` ({label: Principled inputs}) x ``columns`` (values of
+    ``column_input``; Roughness 0.5 where it is another input) beside a white Lambert row,
+    rendered, converted and rendered again: (before, after, ours, builtin), the last two the
+    node's and the built-in's errors (``errors``) on those rows."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+
+    def material_of(label, inputs):
+        def material(value):
+            roughness = value if column_input == "Roughness" else 0.5
+            return furnace.principled_material(f"{label} {value:.1f}", dict(inputs, **{column_input: value}),
+                                               roughness, "MULTI_GGX")
+        return material
+    grid_rows = [(label, material_of(label, inputs)) for label, inputs in rows.items()]
+    grid_rows.append(("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse",
+                                                                   (1.0, 1.0, 1.0))))
+    scene, grid = furnace.build_scene(title, grid_rows, columns, cell_px=64)
+    keys = [(label, "ANY") for label, _ in grid_rows]
+    materials = {obj.material_slots[0].material for obj in scene.objects
+                 if obj.type == "MESH" and not obj.name.startswith("Lambert")}
+    before, after, _ = converted_renders(scene, grid, keys, materials, after_engines)
+    furnace.remove_scene(scene)
+    shown = list(range(len(rows)))
+    return before, after, errors(after, before, shown), errors(before, before, shown)
+
+
 @pytest.fixture(scope="module")
 def coverage(addon):
     """The coverage scene with a white Lambert row, rendered before and after converting it."""
@@ -229,17 +255,8 @@ def test_a_glass_of_ior_below_1_keeps_its_total_internal_reflection(addon):
     critical angle, which the table (holding IOR 1 / 0.75) misses: the ring read 94% dark before
     the exact Fresnel joined. Roughness 0 included: there EEVEE's floor, which a mirror does not
     see, makes 1.6% of the error."""
-    furnace = importlib.import_module(ADDON + ".scenes.furnace")
     inputs = {"Base Color": (1.0, 1.0, 1.0, 1.0), "Transmission Weight": 1.0, "IOR": 0.75}
-    rows = [("Glass, IOR 0.75", lambda r: furnace.principled_material(f"Inside glass {r:.1f}", inputs, r, "MULTI_GGX")),
-            ("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
-    scene, grid = furnace.build_scene("Inside glass", rows, [0.0, 0.2, 0.5], cell_px=64)
-    keys = [("Glass, IOR 0.75", "ANY"), ("Lambert", "ANY")]
-    glasses = {obj.material_slots[0].material for obj in scene.objects
-               if obj.type == "MESH" and obj.name.startswith("Glass")}
-    before, after, _ = converted_renders(scene, grid, keys, glasses)
-    furnace.remove_scene(scene)
-    ours, builtin = errors(after, before, [0]), errors(before, before, [0])
+    _, _, ours, builtin = furnace_rows("Inside glass", {"Glass, IOR 0.75": inputs}, [0.0, 0.2, 0.5])
     print(f"glass, IOR 0.75, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
           f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
     assert ours.max() <= 0.02 and builtin.max() >= 0.1
@@ -249,20 +266,10 @@ def test_a_rough_coloured_anisotropic_metal_is_compensated_at_cycles_roughness(a
     """Cycles compensates a stretched lobe as an isotropic one of r' = (alpha_x alpha_y)^(1/4),
     below r once alpha_x clamps at 1 (r > 0.56 at anisotropy 1): a copper at roughness 0.9
     compensated at r read 21% dark in one channel (its Kulla-Conty colour is r's, not r''s);
-    at r' 4% (measured 5.3.0), the rest the view's azimuth against the tangent, which the
-    albedo does not follow (docs/accuracy.md)."""
-    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    at r' 2.6% (5.3.0; its disc 3.5%), the rest the view's azimuth against the tangent, which
+    the albedo does not follow (docs/parity.md)."""
     inputs = {"Base Color": (0.95, 0.64, 0.54, 1.0), "Metallic": 1.0, "Anisotropic": 1.0}
-    rows = [("Anisotropic copper", lambda r: furnace.principled_material(f"Anisotropic copper {r:.1f}", inputs, r,
-                                                                         "MULTI_GGX")),
-            ("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
-    scene, grid = furnace.build_scene("Anisotropic copper", rows, [0.5, 0.9, 1.0], cell_px=64)
-    keys = [("Anisotropic copper", "ANY"), ("Lambert", "ANY")]
-    metals = {obj.material_slots[0].material for obj in scene.objects
-              if obj.type == "MESH" and obj.name.startswith("Anisotropic")}
-    before, after, _ = converted_renders(scene, grid, keys, metals)
-    furnace.remove_scene(scene)
-    ours, builtin = errors(after, before, [0]), errors(before, before, [0])
+    _, _, ours, builtin = furnace_rows("Anisotropic copper", {"Anisotropic copper": inputs}, [0.5, 0.9, 1.0])
     print(f"anisotropic copper, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
           f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
     assert ours.max() <= 0.06 and ours.mean() <= 0.03 and builtin.mean() >= 0.1
@@ -275,19 +282,10 @@ def test_a_rough_diffuse_reflects_cycles_oren_nayar_albedo(addon):
     compat = importlib.import_module(ADDON + ".nodes.compat")
     if not compat.CYCLES_DIFFUSE_IS_EON:
         pytest.skip("this Cycles' rough diffuse is not EON's (nodes/compat.py)")
-    furnace = importlib.import_module(ADDON + ".scenes.furnace")
-    rows = [(f"Grey {rho}", (lambda rho: lambda sigma: furnace.principled_material(
-                f"Grey {rho} rough {sigma}", {"Base Color": (rho, rho, rho, 1.0), "Diffuse Roughness": sigma},
-                0.5, "MULTI_GGX"))(rho)) for rho in (0.8, 0.5, 0.2)]
-    rows.append(("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0))))
-    scene, grid = furnace.build_scene("Rough diffuse", rows, [0.5, 1.0], cell_px=64)
-    keys = [(name, "ANY") for name, _ in rows]
-    greys = {obj.material_slots[0].material for obj in scene.objects
-             if obj.type == "MESH" and obj.name.startswith("Grey")}
-    before, after, _ = converted_renders(scene, grid, keys, greys, ("EEVEE", "CYCLES"))
-    furnace.remove_scene(scene)
+    greys = {f"Grey {rho}": {"Base Color": (rho, rho, rho, 1.0)} for rho in (0.8, 0.5, 0.2)}
+    before, after, ours, builtin = furnace_rows("Rough diffuse", greys, [0.5, 1.0], ("EEVEE", "CYCLES"),
+                                                column_input="Diffuse Roughness")
     assert np.array_equal(after.pixels["CYCLES"], before.pixels["CYCLES"])
-    ours, builtin = errors(after, before, [0, 1, 2]), errors(before, before, [0, 1, 2])
     print(f"rough diffuse, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
           f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
     assert ours.max() <= 0.01 and builtin.max() >= 0.1
