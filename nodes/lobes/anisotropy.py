@@ -5,7 +5,8 @@ isotropic lobe of r' = (alpha_x alpha_y)^(1/4) (``microfacet_ggx_preserve_energy
 below r where alpha_x clamps (r > 0.56 at a = 1). So the base lobe is compensated and drawn
 at r' (``roughness``), and its albedo scaled by E(N.V, r_eff) / E(N.V, r'), r_eff the
 roughness of the isotropic lobe whose albedo matches the stretched one's, averaged over the
-view's azimuth against the tangent (``luts/shading.anisotropic_roughness``): two texel fetches."""
+view's azimuth against the tangent (``luts/shading.anisotropic_roughness``): one texel fetch
+more (E(r') is the base lobe's own)."""
 
 from ...luts.shading import ANISOTROPY_P, ANISOTROPY_STRETCH
 from . import ggx
@@ -34,5 +35,4 @@ def factor(b, s):
                                      b.math("POWER", alpha_y, ANISOTROPY_P)), 0.5)
     r_eff = b.math("POWER", mean, 0.5 / ANISOTROPY_P, label="r_eff = ((ax^p + ay^p) / 2)^(1/2p)")
     stretched = ggx.albedo(b, s.image, s.table, s.NoV, r_eff)
-    compensated_as = ggx.albedo(b, s.image, s.table, s.NoV, s.base_roughness)
-    return b.math("DIVIDE", stretched, compensated_as, label="E(r_eff) / E(r')")
+    return b.math("DIVIDE", stretched, s.lobe.E, label="E(r_eff) / E(r')")  # the base lobe is at r'

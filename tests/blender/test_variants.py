@@ -34,7 +34,7 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 for a metal's GGX
     "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 8),
     "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 8),
     "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
-    "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 6),  # E at 2 more roughnesses
+    "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 5),  # E at r_eff (r' is the lobe's)
     "Negative anisotropy": (dict(GOLD, Anisotropic=-0.5), {"metal"}, 4),  # Cycles clamps it to 0
     "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric", "thin film"}, 4),
 }
