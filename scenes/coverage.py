@@ -2,8 +2,6 @@
 subsurface skin, glass, anisotropic metal, thin-film dielectric, rough diffuse, edge-tinted
 gold, emissive), each a plain Principled BSDF, for converting and comparing EEVEE with Cycles."""
 
-import bpy
-
 from . import furnace
 
 ROUGHNESS = [0.2, 0.5, 0.9]
@@ -27,9 +25,7 @@ FEATURES = {
 
 def available():
     """The features this Blender's Principled has (Diffuse Roughness is from 4.3 on)."""
-    probe = bpy.data.node_groups.new("Coverage probe", "ShaderNodeTree")
-    names = {s.name for s in probe.nodes.new("ShaderNodeBsdfPrincipled").inputs}
-    bpy.data.node_groups.remove(probe)
+    names = furnace.principled_input_names()
     return {name: spec for name, spec in FEATURES.items() if set(spec[0]) <= names}
 
 

@@ -207,6 +207,14 @@ def render(scene, engine, samples):
     return pixels.render_pixels(scene)
 
 
+def principled_input_names():
+    """The inputs this Blender's Principled BSDF has (Diffuse Roughness is from 4.3 on)."""
+    probe = bpy.data.node_groups.new("Principled probe", "ShaderNodeTree")
+    names = {s.name for s in probe.nodes.new("ShaderNodeBsdfPrincipled").inputs}
+    bpy.data.node_groups.remove(probe)
+    return names
+
+
 def shader_material(name, shader, color):
     """A furnace material of one shader node of ``color``: a white Diffuse BSDF reads what
     the world lighting delivers; a black Emission draws the labels."""

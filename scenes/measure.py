@@ -61,3 +61,17 @@ def render_all(scene, grid, keys, engines, eevee_samples, cycles_samples,
         means[engine] = readout.sphere_means(pixels[engine], grid)
     progress(len(engines), len(engines))
     return Measurement(keys, list(grid.roughness), grid, pixels, means, seconds)
+
+
+def disc_errors(before, after, grid, lambert=True):
+    """EEVEE / Cycles - 1 per channel of each sphere's disc mean: (node, built-in), arrays (rows,
+    columns, 3), from ``before`` (built-in EEVEE and Cycles) and ``after`` (converted EEVEE).
+    With ``lambert`` the grid's last row is white Lambertian spheres, whose mean light (EEVEE's
+    world-lighting floor) EEVEE is divided by, and it is left out."""
+    cycles = readout.disc_means(before.pixels["CYCLES"], grid)
+    builtin = readout.disc_means(before.pixels["EEVEE"], grid)
+    node = readout.disc_means(after.pixels["EEVEE"], grid)
+    if lambert:
+        floor = builtin[-1].mean(axis=-1)[:, None]
+        cycles, builtin, node = cycles[:-1], builtin[:-1] / floor, node[:-1] / floor
+    return node / cycles - 1, builtin / cycles - 1

@@ -10,8 +10,6 @@ What the mapping leaves out, each because the Principled BSDF has no such input:
 left out), emission in nits (OpenPBR's light bulb, left out), the coat's darkening and its
 effect on roughness, Disney's specular tint and sheen tint."""
 
-import bpy
-
 from . import furnace
 
 EXAMPLES = "AcademySoftwareFoundation/MaterialX: resources/Materials/Examples/"
@@ -182,9 +180,7 @@ def principled(model, values):
 
 def available_inputs(inputs):
     """``inputs`` this Blender's Principled BSDF has (Diffuse Roughness is from 4.3 on)."""
-    probe = bpy.data.node_groups.new("Preset probe", "ShaderNodeTree")
-    names = {s.name for s in probe.nodes.new("ShaderNodeBsdfPrincipled").inputs}
-    bpy.data.node_groups.remove(probe)
+    names = furnace.principled_input_names()
     return {name: value for name, value in inputs.items() if name in names}
 
 

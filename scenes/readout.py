@@ -46,5 +46,12 @@ def sphere_means(pixels, grid):
     return out
 
 
+def disc_means(pixels, grid):
+    """Mean RGB of each sphere's disc (``disc_mask``): array (rows, columns, 3)."""
+    inside = disc_mask(grid.cell_px, grid.radius_px)
+    return np.array([[grid.cell(pixels, r, c)[..., :3][inside].mean(axis=0) for c in range(len(grid.roughness))]
+                     for r in range(len(grid.rows))])
+
+
 def relative_error(value, reference):
     return value / np.maximum(reference, 1e-6) - 1.0

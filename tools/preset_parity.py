@@ -38,20 +38,10 @@ def measure_world(world_name, cell_px, cycles_samples):
                  if obj.type == "MESH" and not obj.name.startswith("Lambert")}
     report = convert.convert(sorted(materials, key=lambda m: m.name))
     after = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, cycles_samples)
-    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
-
-    def disc(image, row, column):
-        return grid.cell(image, row, column)[..., :3][inside].mean(axis=0)
-    columns = range(len(grid.roughness))
-    floor = ([disc(before.pixels["EEVEE"], len(presets.PRESETS), c).mean() for c in columns]
-             if world_name == "white" else [1.0] * len(grid.roughness))
-    rows = {}
-    for row, name in enumerate(presets.PRESETS):
-        cycles = [disc(before.pixels["CYCLES"], row, c) for c in columns]
-        node = [disc(after.pixels["EEVEE"], row, c) / floor[c] / cycles[c] - 1 for c in columns]
-        builtin = [disc(before.pixels["EEVEE"], row, c) / floor[c] / cycles[c] - 1 for c in columns]
-        rows[name] = {"cycles": [c.tolist() for c in cycles], "node": [e.tolist() for e in node],
-                      "built-in": [e.tolist() for e in builtin]}
+    node, builtin = measure.disc_errors(before, after, grid, lambert=world_name == "white")
+    cycles = readout.disc_means(before.pixels["CYCLES"], grid)
+    rows = {name: {"cycles": cycles[row].tolist(), "node": node[row].tolist(), "built-in": builtin[row].tolist()}
+            for row, name in enumerate(presets.PRESETS)}
     furnace.remove_scene(scene)
     return {"converted": len(report.converted), "skipped": len(report.skipped),
             "cycles unchanged": bool(np.array_equal(before.pixels["CYCLES"], after.pixels["CYCLES"])),

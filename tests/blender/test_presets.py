@@ -52,29 +52,15 @@ def test_the_node_is_nearer_cycles_than_the_built_in_on_the_presets(presets):
     6.3% on average, the built-in 19%, which the subsurface presets (both engines 17-43% off:
     EEVEE's closure) and the thin films (the built-in ignores the film) dominate."""
     measure = importlib.import_module(ADDON + ".scenes.measure")
-    readout = importlib.import_module(ADDON + ".scenes.readout")
     scene, grid = presets.build_scene()
     keys = [(name, "ANY") for name in grid.rows]
     before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
     convert_scene(scene)
     after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
-    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
-
-    def disc(image, row, column):
-        return grid.cell(image, row, column)[..., :3][inside].mean(axis=0)
-    lambert = len(presets.PRESETS)
-    node, builtin, over = [], [], set()
-    for row, name in enumerate(presets.PRESETS):
-        for column in range(len(grid.roughness)):
-            floor = disc(before.pixels["EEVEE"], lambert, column).mean()
-            cycles = disc(before.pixels["CYCLES"], row, column)
-            ours = np.abs(disc(after.pixels["EEVEE"], row, column) / floor / cycles - 1).max()
-            theirs = np.abs(disc(before.pixels["EEVEE"], row, column) / floor / cycles - 1).max()
-            node.append(ours)
-            builtin.append(theirs)
-            if ours - theirs > 0.005:
-                over.add(name)
+    signed_node, signed_builtin = measure.disc_errors(before, after, grid)
+    node, builtin = np.abs(signed_node).max(axis=-1), np.abs(signed_builtin).max(axis=-1)
+    over = {name for name, ours, theirs in zip(presets.PRESETS, node, builtin) if (ours - theirs).max() > 0.005}
     print(f"presets, white world: node mean {np.mean(node):.4f}, built-in {np.mean(builtin):.4f}; further than the "
           f"built-in by more than 0.5%: {sorted(over)}")
     assert np.mean(node) <= 0.5 * np.mean(builtin)
@@ -88,7 +74,6 @@ def test_the_velvet_s_residue_is_eevee_s_deferred_store(presets):
     Cycles, the built-in's 13% over, 5.3.0)."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     measure = importlib.import_module(ADDON + ".scenes.measure")
-    readout = importlib.import_module(ADDON + ".scenes.readout")
     model, _, values = presets.PRESETS["Standard Surface velvet"]
     inputs = presets.available_inputs(presets.principled(model, values))
     rows = [("Velvet", lambda rougher: presets.material("Velvet", inputs, rougher)),
@@ -102,14 +87,7 @@ def test_the_velvet_s_residue_is_eevee_s_deferred_store(presets):
     convert_scene(scene)
     after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 256)
     furnace.remove_scene(scene)
-    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
-
-    def disc(image, row, column):
-        return grid.cell(image, row, column)[..., :3][inside].mean(axis=0)
-    for column in range(len(grid.roughness)):
-        floor = disc(before.pixels["EEVEE"], 1, column).mean()
-        cycles = disc(before.pixels["CYCLES"], 0, column)
-        ours = np.abs(disc(after.pixels["EEVEE"], 0, column) / floor / cycles - 1)
-        theirs = np.abs(disc(before.pixels["EEVEE"], 0, column) / floor / cycles - 1)
+    node, builtin = (np.abs(e[0]) for e in measure.disc_errors(before, after, grid))
+    for column, (ours, theirs) in enumerate(zip(node, builtin)):
         print(f"velvet, forward, column {column}: node {np.round(ours, 4)}, built-in {np.round(theirs, 4)}")
         assert ours.max() <= theirs.max()
