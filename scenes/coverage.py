@@ -45,6 +45,5 @@ def build_scene(features, cell_px=64, lambert=False):
     rows = [(name, (lambda n, i, s: lambda r: material(f"{n} {r:.1f}", i, s, r))(name, *spec))
             for name, spec in features.items()]
     if lambert:
-        rows.append(("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse",
-                                                                  (1.0, 1.0, 1.0))))
+        rows.append(furnace.LAMBERT_ROW)
     return furnace.build_scene("Feature coverage", rows, ROUGHNESS, cell_px=cell_px)

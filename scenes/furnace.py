@@ -230,6 +230,16 @@ def shader_material(name, shader, color):
     return material
 
 
+def white_lambert(_column=None):
+    """A white Diffuse BSDF sphere's material: it reads what EEVEE's world lighting delivers
+    (the floor the comparisons divide out). Takes the grid's column value, as ``build_scene``'s
+    material builders do."""
+    return shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0))
+
+
+LAMBERT_ROW = ("Lambert", white_lambert)  # a grid row of white Lambertian spheres
+
+
 _DATA_COLLECTIONS = {"MESH": "meshes", "CAMERA": "cameras", "LIGHT": "lights", "FONT": "curves"}
 
 

@@ -24,8 +24,7 @@ def measure(presets, modes, roughness, eevee_samples=4, cycles_samples=64, cell_
     rows, builders = preset_rows(presets, modes)
     if lambert:
         rows.append(("Lambert", "DIFFUSE"))
-        builders.append(("White Lambert", lambda r: furnace.shader_material(
-            "White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0))))
+        builders.append(("White Lambert", furnace.white_lambert))
     scene, grid = furnace.build_scene(name, builders, roughness, cell_px=cell_px, lamp=lamp,
                                       labelled=labelled)
     try:

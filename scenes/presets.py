@@ -203,6 +203,5 @@ def build_scene(world=1.0, cell_px=64, lambert=True):
         inputs = available_inputs(principled(model, values))
         rows.append((name, (lambda n, i: lambda rougher: material(n, i, rougher))(name, inputs)))
     if lambert:
-        rows.append(("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse",
-                                                                  (1.0, 1.0, 1.0))))
+        rows.append(furnace.LAMBERT_ROW)
     return furnace.build_scene("Published presets", rows, ROUGHER, cell_px=cell_px, world=world)

@@ -45,7 +45,7 @@ def disc_normals(grid):
 
 def measure(name, cycles_samples, thresholds):
     bpy.ops.wm.read_homefile(use_empty=True)
-    rows = [("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
+    rows = [furnace.LAMBERT_ROW]
     scene, grid = furnace.build_scene("Diffuse world light", rows, [0.5], cell_px=96, world=studio_world(name))
     with bpy.context.temp_override(scene=scene):
         bpy.ops.compensated_pbr.match_cycles_lighting()

@@ -89,21 +89,19 @@ def main():
     after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, args.cycles_samples)
     transmissive = [row for row, spec in enumerate(features.values()) if spec[0].get("Transmission Weight", 0.0) > 0.0]
     solid = solid_references(scene, grid, transmissive, args.cycles_samples) if args.solid else {}
-    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
-
-    def disc(image, row, column):
-        return grid.cell(image, row, column)[..., :3][inside].mean(axis=0)
     lighting = "matched lighting" if args.matched else "EEVEE's defaults"
     print(f"| feature ({args.world}, {lighting}, Blender {bpy.app.version_string}) | node mean / max | "
           "built-in mean / max | worst sphere against the built-in |\n|---|---|---|---|")
     columns = range(len(coverage.ROUGHNESS))
-    references = [(row, name, [before.pixels["CYCLES"]] * len(columns)) for row, name in enumerate(features)]
-    references += [(row, f"{list(features)[row]} (solid)", [solid[row, c] for c in columns]) for row in transmissive
-                   if args.solid]
-    for row, name, reference in references:
-        cycles = [disc(reference[c], row, c) for c in columns]
-        signed = {side: np.array([disc(image, row, c) / cycles[c] - 1 for c in columns])
-                  for side, image in (("node", after.pixels["EEVEE"]), ("built-in", before.pixels["EEVEE"]))}
+    means = {side: readout.disc_means(image, grid)
+             for side, image in (("node", after.pixels["EEVEE"]), ("built-in", before.pixels["EEVEE"]))}
+    surface = readout.disc_means(before.pixels["CYCLES"], grid)
+    references = [(row, name, surface[row]) for row, name in enumerate(features)]
+    references += [(row, f"{list(features)[row]} (solid)",
+                    np.array([readout.disc_means(solid[row, c], grid)[row, c] for c in columns]))
+                   for row in transmissive if args.solid]
+    for row, name, cycles in references:
+        signed = {side: m[row] / cycles - 1 for side, m in means.items()}
         ours, builtin = np.abs(signed["node"]), np.abs(signed["built-in"])
         print(f"| {name} | {ours.mean():.2%} / {ours.max():.2%} | {builtin.mean():.2%} / {builtin.max():.2%} | "
               f"{(ours - builtin).max():+.2%} |")

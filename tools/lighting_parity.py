@@ -25,13 +25,6 @@ PRESETS = ["Gold", "Copper", "White metal", "White dielectric", "Grey dielectric
 ROUGHNESS = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
 
 
-def disc_means(pixels, grid):
-    readout = addon_module("scenes.readout")
-    inside = readout.disc_mask(grid.cell_px, grid.radius_px)
-    return np.array([[grid.cell(pixels, r, c)[..., :3][inside].mean(axis=0) for c in range(len(grid.roughness))]
-                     for r in range(len(grid.rows))])
-
-
 def render_eevee(scene, pixels):
     """The first render (world probe and sun extraction, shaders) and a second, timed apart."""
     start = time.perf_counter()
@@ -50,12 +43,13 @@ def study(name, cycles_samples, eevee_samples, cell_px=64, presets=PRESETS, roug
     measure = addon_module("scenes.measure")
     lighting = addon_module("lighting.settings")
     pixels = addon_module("pixels")
+    readout = addon_module("scenes.readout")
     keys, builders = measure.preset_rows(presets, ["MULTI_GGX", "NODE"])
     world = studio_world(name)
     scene, grid = furnace.build_scene(f"lighting {name}", builders, roughness, world=world, cell_px=cell_px)
     furnace.configure(scene, "CYCLES", cycles_samples)
     start = time.perf_counter()
-    cycles = disc_means(pixels.render_pixels(scene), grid)
+    cycles = readout.disc_means(pixels.render_pixels(scene), grid)
     cycles_s = time.perf_counter() - start
     furnace.configure(scene, "CYCLES", CHECK_SAMPLES)
     cycles_before = pixels.render_pixels(scene)
@@ -68,7 +62,7 @@ def study(name, cycles_samples, eevee_samples, cell_px=64, presets=PRESETS, roug
     reference = cycles[[keys.index((p, "MULTI_GGX")) for p in presets]]
 
     def errors(px, mode):
-        means = disc_means(px, grid)[[keys.index((p, mode)) for p in presets]]
+        means = readout.disc_means(px, grid)[[keys.index((p, mode)) for p in presets]]
         return means / np.maximum(reference, 1e-6) - 1.0
     result = {"world": name, "changes": [[label, str(old), str(new), why] for label, old, new, why in changes],
               "seconds": {"cycles": cycles_s, "default_first": default_first, "default": default_s,

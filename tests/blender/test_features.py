@@ -64,8 +64,7 @@ def furnace_rows(title, rows, columns, after_engines=("EEVEE",), column_input="R
                                                roughness, "MULTI_GGX")
         return material
     grid_rows = [(label, material_of(label, inputs)) for label, inputs in rows.items()]
-    grid_rows.append(("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse",
-                                                                   (1.0, 1.0, 1.0))))
+    grid_rows.append(furnace.LAMBERT_ROW)
     scene, grid = furnace.build_scene(title, grid_rows, columns, cell_px=64)
     keys = [(label, "ANY") for label, _ in grid_rows]
     materials = {obj.material_slots[0].material for obj in scene.objects

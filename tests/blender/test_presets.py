@@ -77,7 +77,7 @@ def test_the_velvet_s_residue_is_eevee_s_deferred_store(presets):
     model, _, values = presets.PRESETS["Standard Surface velvet"]
     inputs = presets.available_inputs(presets.principled(model, values))
     rows = [("Velvet", lambda rougher: presets.material("Velvet", inputs, rougher)),
-            ("Lambert", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse", (1.0, 1.0, 1.0)))]
+            furnace.LAMBERT_ROW]
     scene, grid = furnace.build_scene("Velvet", rows, presets.ROUGHER, cell_px=64)
     for obj in scene.objects:
         for slot in obj.material_slots:

@@ -104,8 +104,7 @@ def grid(addon):
             add(name, mode, (lambda n, i, e, m: lambda r: case_material(n, i, e, r, m))(name, inputs, extra, mode))
     for name, (inputs, settings) in PREDICTED.items():
         add(name, "NODE", (lambda n, i, s: lambda r: case_material(n, i, None, r, "NODE", s))(name, inputs, settings))
-    add("Lambert", "DIFFUSE", lambda r: furnace.shader_material("White Lambert", "ShaderNodeBsdfDiffuse",
-                                                               (1.0, 1.0, 1.0)))
+    add("Lambert", "DIFFUSE", furnace.white_lambert)
     scene, layout = furnace.build_scene("Parity grid", rows, ROUGHNESS)
     try:
         return measure.render_all(scene, layout, keys, ("EEVEE", "CYCLES"), 4, 64)
