@@ -127,41 +127,44 @@ def glass_average_albedo(roughness, etas, count, nodes=32):
                      for eta in etas], axis=-1)
 
 
-# E(mu, alpha_x, alpha_y) = (2 / pi) integral over the view azimuth phi in [0, pi/2] of
-# integral f/F N.L dL for V = (sin cos phi, sin sin phi, mu): the anisotropic GGX lobe's
-# albedo with height-correlated Smith masking, Lambda(w) = (sqrt(1 + (ax^2 wx^2 + ay^2 wy^2)
-# / wz^2) - 1) / 2 (Heitz 2014, eq. 86), averaged over the azimuth of V against the tangent,
-# which a sphere's pixels sweep. Visible normals sampled as Heitz 2018 (listing 1), in full.
-def anisotropic_albedo(NoV, alpha_x, alpha_y, count=2048, azimuths=8):
-    NoV, alpha_x, alpha_y = (np.asarray(v, dtype=np.float64).reshape(-1, 1) for v in
-                             np.broadcast_arrays(NoV, alpha_x, alpha_y))
+# E(mu, alpha_x, alpha_y, phi) = integral f/F N.L dL for V = (sin cos phi, sin sin phi, mu): the
+# anisotropic GGX lobe's albedo with height-correlated Smith masking, Lambda(w) = (sqrt(1 +
+# (ax^2 wx^2 + ay^2 wy^2) / wz^2) - 1) / 2 (Heitz 2014, eq. 86), seen at azimuth phi against the
+# tangent. Visible normals sampled as Heitz 2018 (listing 1), in full.
+def anisotropic_albedo_at(NoV, alpha_x, alpha_y, phi, count=2048):
+    NoV, alpha_x, alpha_y, phi = (np.asarray(v, dtype=np.float64).reshape(-1, 1) for v in
+                                  np.broadcast_arrays(NoV, alpha_x, alpha_y, phi))
     alpha_x, alpha_y = np.maximum(alpha_x, ALPHA_MIN), np.maximum(alpha_y, ALPHA_MIN)
     u1, u2 = hammersley(count)
     sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
-    total = 0.0
-    for phi in (np.arange(azimuths) + 0.5) / azimuths * (0.5 * np.pi):
-        V = (sin_v * np.cos(phi), sin_v * np.sin(phi), NoV)
-        stretched = np.stack([alpha_x * V[0], alpha_y * V[1], V[2] + 0.0 * alpha_x])
-        Vh = stretched / np.linalg.norm(stretched, axis=0)
-        lensq = Vh[0] ** 2 + Vh[1] ** 2
-        inv = np.where(lensq > 0.0, 1.0 / np.sqrt(np.maximum(lensq, 1e-30)), 0.0)
-        T1 = np.stack([np.where(lensq > 0.0, -Vh[1] * inv, 1.0), Vh[0] * inv, 0.0 * Vh[0]])
-        T2 = np.cross(Vh, T1, axis=0)
-        r = np.sqrt(u1)
-        t1, t2 = r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2)
-        s = 0.5 * (1.0 + Vh[2])
-        t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
-        t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
-        Nh = t1 * T1 + t2 * T2 + t3 * Vh
-        H = np.stack([alpha_x * Nh[0], alpha_y * Nh[1], np.maximum(Nh[2], 0.0)])
-        H = H / np.linalg.norm(H, axis=0)
-        VoH = V[0] * H[0] + V[1] * H[1] + V[2] * H[2]
-        L = [2.0 * VoH * H[i] - V[i] for i in range(3)]
-        above = L[2] > 0.0
+    V = (sin_v * np.cos(phi), sin_v * np.sin(phi), NoV)
+    stretched = np.stack([alpha_x * V[0], alpha_y * V[1], V[2] + 0.0 * alpha_x])
+    Vh = stretched / np.linalg.norm(stretched, axis=0)
+    lensq = Vh[0] ** 2 + Vh[1] ** 2
+    inv = np.where(lensq > 0.0, 1.0 / np.sqrt(np.maximum(lensq, 1e-30)), 0.0)
+    T1 = np.stack([np.where(lensq > 0.0, -Vh[1] * inv, 1.0), Vh[0] * inv, 0.0 * Vh[0]])
+    T2 = np.cross(Vh, T1, axis=0)
+    r = np.sqrt(u1)
+    t1, t2 = r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2)
+    s = 0.5 * (1.0 + Vh[2])
+    t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
+    t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
+    Nh = t1 * T1 + t2 * T2 + t3 * Vh
+    H = np.stack([alpha_x * Nh[0], alpha_y * Nh[1], np.maximum(Nh[2], 0.0)])
+    H = H / np.linalg.norm(H, axis=0)
+    VoH = V[0] * H[0] + V[1] * H[1] + V[2] * H[2]
+    L = [2.0 * VoH * H[i] - V[i] for i in range(3)]
+    above = L[2] > 0.0
 
-        def lambda_(w, wz):
-            return 0.5 * (np.sqrt(1.0 + (alpha_x ** 2 * w[0] ** 2 + alpha_y ** 2 * w[1] ** 2) / (wz * wz)) - 1.0)
-        lambda_V = lambda_(V, V[2] + 0.0 * alpha_x)
-        lambda_L = lambda_(L, np.where(above, L[2], 1.0))
-        total = total + np.mean(np.where(above, (1.0 + lambda_V) / (1.0 + lambda_V + lambda_L), 0.0), axis=-1)
-    return total / azimuths
+    def lambda_(w, wz):
+        return 0.5 * (np.sqrt(1.0 + (alpha_x ** 2 * w[0] ** 2 + alpha_y ** 2 * w[1] ** 2) / (wz * wz)) - 1.0)
+    lambda_V = lambda_(V, V[2] + 0.0 * alpha_x)
+    lambda_L = lambda_(L, np.where(above, L[2], 1.0))
+    return np.mean(np.where(above, (1.0 + lambda_V) / (1.0 + lambda_V + lambda_L), 0.0), axis=-1)
+
+
+# E(mu, alpha_x, alpha_y) = (2 / pi) integral over phi in [0, pi/2] of E(mu, alpha_x, alpha_y,
+# phi): averaged over the azimuth of V against the tangent, which a sphere's pixels sweep.
+def anisotropic_albedo(NoV, alpha_x, alpha_y, count=2048, azimuths=8):
+    return sum(anisotropic_albedo_at(NoV, alpha_x, alpha_y, phi, count)
+               for phi in (np.arange(azimuths) + 0.5) / azimuths * (0.5 * np.pi)) / azimuths

@@ -205,15 +205,26 @@ def anisotropic_alphas(roughness, anisotropy):
 # 0.2-1, N.V 0.05-1: within 3.1% of it up to anisotropy 0.8, 4.9% at 1 (0.3% at 0.2); the
 # stretched lobe reflects up to 37% less than the isotropic one there.
 ANISOTROPY_P = 1.75
+# Per pixel the stretched lobe's albedo depends on the view's azimuth phi against the tangent:
+# seen across the tangent the lobe spreads along its rough axis, and more of it leaves below the
+# horizon, the more so the more grazing the view. So alpha_x weighs w = (1 + ANISOTROPY_AZIMUTH
+# (1 - N.V) cos 2 phi) / 2 in the mean (1/2 averaged over phi), fitted to the integral at 8
+# azimuths over roughness 0.2-1, anisotropy 0.2-1, N.V 0.05-1: its mean error 2.6% -> 1.5% (at
+# a grazing N.V of 0.15 still up to 31%, against 42%); over an orthographic sphere with the
+# radial tangent, the discs' albedo within 1.4% of the integral's at roughness 0.3-1,
+# anisotropy 0.3-1, where the azimuth average read up to 2.7% dark.
+ANISOTROPY_AZIMUTH = -0.8
 
 
-def anisotropic_roughness(roughness, anisotropy, p=ANISOTROPY_P):
-    """(r_eff, r') of ``roughness`` at ``anisotropy``."""
+def anisotropic_roughness(roughness, anisotropy, p=ANISOTROPY_P, NoV=1.0, cos_2phi=0.0):
+    """(r_eff, r') of ``roughness`` at ``anisotropy``, seen at ``NoV`` and azimuth phi against
+    the tangent (cos 2 phi = 0: the azimuth average)."""
     alpha_x, alpha_y = anisotropic_alphas(roughness, anisotropy)
-    alpha_eff = (0.5 * (alpha_x ** p + alpha_y ** p)) ** (1.0 / p)
+    w = 0.5 * (1.0 + ANISOTROPY_AZIMUTH * (1.0 - np.asarray(NoV)) * cos_2phi)
+    alpha_eff = (w * alpha_x ** p + (1.0 - w) * alpha_y ** p) ** (1.0 / p)
     return np.sqrt(alpha_eff), (alpha_x * alpha_y) ** 0.25
 
 
-def anisotropic_factor(table, NoV, roughness, anisotropy, p=ANISOTROPY_P):
-    r_eff, r_prime = anisotropic_roughness(roughness, anisotropy, p)
+def anisotropic_factor(table, NoV, roughness, anisotropy, p=ANISOTROPY_P, cos_2phi=0.0):
+    r_eff, r_prime = anisotropic_roughness(roughness, anisotropy, p, NoV, cos_2phi)
     return np.maximum(table.ess(NoV, r_eff), E_MIN) / np.maximum(table.ess(NoV, r_prime), E_MIN)

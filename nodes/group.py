@@ -30,8 +30,9 @@ GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
 # 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes; 5: thin film;
 # 6: the glass compensated (table format 4); 7: E and E_eevee from the corner blocks, Eavg a
-# polynomial (table format 5: fewer texel fetches)
-GROUP_VERSION = 7
+# polynomial (table format 5: fewer texel fetches); 8: the anisotropic lobe at Cycles' r', following the
+# view's azimuth against the tangent; the rough diffuse lobe
+GROUP_VERSION = 8
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)

@@ -125,7 +125,7 @@ FEATURE_BOUNDS = {
     "Sheen fabric": (0.0145, 0.034),  # measured 0.95% / 2.3%
     "Subsurface skin": (0.032, 0.07),  # 2.37% / 5.2%
     "Glass": (0.003, 0.006),  # 0.02% / 0.07%
-    "Anisotropic metal": (0.019, 0.04),  # 1.31% / 2.8%
+    "Anisotropic metal": (0.019, 0.04),  # 1.16% / 2.8%
     "Thin-film dielectric": (0.0145, 0.03),  # 0.95% / 2.0% (4.2: 1.05% / 2.4%)
     "Rough diffuse": (0.004, 0.0075),  # 0.11% / 0.18% (Cycles' EON albedo, 5.1 on)
     "Edge-tinted gold": (0.0036, 0.0081),  # 0.09% / 0.25%
@@ -265,13 +265,17 @@ def test_a_rough_coloured_anisotropic_metal_is_compensated_at_cycles_roughness(a
     """Cycles compensates a stretched lobe as an isotropic one of r' = (alpha_x alpha_y)^(1/4),
     below r once alpha_x clamps at 1 (r > 0.56 at anisotropy 1): a copper at roughness 0.9
     compensated at r read 21% dark in one channel (its Kulla-Conty colour is r's, not r''s);
-    at r' 2.6% (5.3.0; its disc 3.5%), the rest the view's azimuth against the tangent, which
-    the albedo does not follow (docs/parity.md)."""
+    at r' 2.6% (5.3.0). Over the discs the albedo averaged over the view's azimuth against the
+    tangent read 3.5% dark; following the azimuth per pixel, 1.5%."""
+    measure = importlib.import_module(ADDON + ".scenes.measure")
     inputs = {"Base Color": (0.95, 0.64, 0.54, 1.0), "Metallic": 1.0, "Anisotropic": 1.0}
-    _, _, ours, builtin = furnace_rows("Anisotropic copper", {"Anisotropic copper": inputs}, [0.5, 0.9, 1.0])
+    before, after, ours, builtin = furnace_rows("Anisotropic copper", {"Anisotropic copper": inputs},
+                                                [0.5, 0.9, 1.0])
+    discs, _ = measure.disc_errors(before, after, before.grid)
     print(f"anisotropic copper, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
-          f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
+          f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}; discs: ours max {np.abs(discs).max():.4f}")
     assert ours.max() <= 0.06 and ours.mean() <= 0.03 and builtin.mean() >= 0.1
+    assert np.abs(discs).max() <= 0.02
 
 
 def test_a_rough_diffuse_reflects_cycles_oren_nayar_albedo(addon):

@@ -793,6 +793,36 @@ def test_the_anisotropic_factor_follows_the_stretched_lobe_s_albedo():
     assert np.abs(truth - 1).max() >= 0.2  # what there is to follow
 
 
+def sphere_pixels(n=32):
+    """N.V and the view's azimuth phi against Cycles' radial tangent (around Z) of each pixel
+    of an orthographic sphere seen along +Y."""
+    x, z = np.meshgrid((np.arange(n) + 0.5) / n * 2 - 1, (np.arange(n) + 0.5) / n * 2 - 1)
+    inside = x ** 2 + z ** 2 < 0.98
+    x, z = x[inside], z[inside]
+    y = -np.sqrt(1 - x ** 2 - z ** 2)
+    N, V = np.stack([x, y, z]), np.array([0.0, -1.0, 0.0])[:, None]
+    T = np.stack([-y, x, 0 * x]) / np.hypot(x, y)
+    NoV = (N * V).sum(axis=0)
+    V_perp = (V - NoV * N) / np.linalg.norm(V - NoV * N, axis=0)
+    return NoV, np.arccos(np.abs((V_perp * T).sum(axis=0)))
+
+
+def test_the_anisotropic_factor_follows_the_view_azimuth_over_a_sphere():
+    """Each pixel at its N.V and azimuth against the tangent: E(r_eff(N.V, phi)) over a sphere's
+    disc within 1.5% of the stretched lobe's integrated albedo at roughness 0.3-1, anisotropy
+    0.3-1, where the azimuth average reads up to 2.7% dark."""
+    NoV, phi = sphere_pixels()
+    found, averaged = [], []
+    for R in (0.3, 0.6, 0.9, 1.0):
+        for A in (0.3, 0.8, 1.0):
+            alpha_x, alpha_y = shading.anisotropic_alphas(R, A)
+            truth = integrals.anisotropic_albedo_at(NoV, alpha_x, alpha_y, phi, count=512).mean()
+            for cos_2phi, out in ((np.cos(2 * phi), found), (0.0, averaged)):
+                r_eff, _ = shading.anisotropic_roughness(R, A, NoV=NoV, cos_2phi=cos_2phi)
+                out.append(np.maximum(TABLE.ess(NoV, r_eff), shading.E_MIN).mean() / truth - 1)
+    assert np.abs(found).max() <= 0.015 and np.abs(averaged).max() >= 0.025
+
+
 def test_an_isotropic_lobe_integrates_as_the_table():
     NoV, r = np.array([0.2, 0.6, 1.0]), np.array([0.3, 0.6, 0.9])
     assert np.allclose(integrals.anisotropic_albedo(NoV, r * r, r * r, count=4096, azimuths=2),
