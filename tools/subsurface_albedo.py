@@ -23,7 +23,6 @@ subsurface = addon_module("luts.subsurface")
 COLOURS = [(0.05, 0.1, 0.2), (0.3, 0.4, 0.5), (0.6, 0.7, 0.8), (0.85, 0.9, 0.95), (1.0, 0.975, 0.925),
            (0.025, 0.25, 0.45)]
 HALF_SPACE_RADIUS = 0.001
-METHODS = ("RANDOM_WALK", "RANDOM_WALK_SKIN")
 
 
 def grid_rows(method):
@@ -65,7 +64,7 @@ def measure(method, spp):
             W, spec = np.polyfit(A, light, 1)  # the diffuse's light: spec + A W
             continue
         k = (light - spec) / (W * A)
-        samples += [(METHODS.index(method), a, roughness, ior, subsurface_ior, anisotropy, kv) for a, kv in zip(A, k)]
+        samples += [(subsurface.METHODS.index(method), a, roughness, ior, subsurface_ior, anisotropy, kv) for a, kv in zip(A, k)]
     return np.array(samples)
 
 
@@ -88,10 +87,10 @@ def main():
     parser.add_argument("--out", default="", help="write the measured rows here (.npy)")
     parser.add_argument("--load", default="", help="fit rows an earlier run wrote instead of rendering")
     args = parser.parse_args()
-    samples = np.load(args.load) if args.load else np.concatenate([measure(m, args.spp) for m in METHODS])
+    samples = np.load(args.load) if args.load else np.concatenate([measure(m, args.spp) for m in subsurface.METHODS])
     if args.out:
         np.save(args.out, samples)
-    for index, method in enumerate(METHODS):
+    for index, method in enumerate(subsurface.METHODS):
         rows = samples[(samples[:, 0] == index) & (samples[:, 1] >= 0.05)]
         coefficients = fit(rows, method)
         for name, c in (("fit", coefficients), ("shipped", subsurface.COEFFICIENTS[method])):
