@@ -39,7 +39,8 @@ def variables(roughness, ior, anisotropy):
     """(alpha, g, z) as the fit reads them."""
     alpha = np.clip(np.asarray(roughness, float), 0.0, 1.0) ** 2
     g = np.clip(np.asarray(anisotropy, float), 0.0, ANISOTROPY_MAX)
-    z = np.clip(np.sqrt(np.maximum(np.asarray(ior, float) - 1.0, 0.0) / (np.asarray(ior, float) + 1.0)), *Z_RANGE)
+    ior = np.maximum(np.asarray(ior, float), 1.0)
+    z = np.clip(np.sqrt((ior - 1.0) / (ior + 1.0)), *Z_RANGE)
     return alpha, g, z
 
 
