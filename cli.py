@@ -92,7 +92,11 @@ def _parser():
     sub.add_argument("--match-lighting", action="store_true",
                      help="set EEVEE's lighting up from the scene first (on the comparison's copy)")
     sub.add_argument("--split", action="store_true",
-                     help="also give the material's and the lighting's share of the difference")
+                     help="also split the difference into the lamps' and world's light on each surface alone "
+                          "and the light between objects")
+    sub.add_argument("--ladder", action="store_true",
+                     help="also time EEVEE as set, matched, and matched at 4x the samples, each against "
+                          "the same Cycles render (ladder.csv)")
     _fail_above(sub, "the mean relative luminance difference, overall or of any material")
     return parser
 
@@ -253,7 +257,7 @@ def _lookdev(args):
               f"({args.samples} samples)")
     try:
         everything = lookdev.compare(scene, directory, args.eevee_samples, args.samples,
-                                     match_lighting=args.match_lighting, split=args.split)
+                                     match_lighting=args.match_lighting, split=args.split, ladder=args.ladder)
     except world.LightingError as error:
         raise UsageError(f"lighting not matched, nothing rendered: {error}") from None
     stats = everything["eevee"]
@@ -262,11 +266,16 @@ def _lookdev(args):
         if values["mean"] is not None:
             print(f"{name}: mean {values['mean']:.2%}, 95th percentile {values['p95']:.2%}, signed {values['signed']:+.2%}"
                   + _noise_and_blocks(values, lookdev.BLOCK))
+            if "paths_words" in values:
+                print(f"  {values['paths_words']}")
     for share, values in everything.get("split", {}).items():
-        print(f"{share} share: mean {values['overall']['mean']:.2%}"
+        print(f"{share.replace('_', ' ')} share: mean {values['overall']['mean']:.2%}"
               + _noise_and_blocks(values["overall"], lookdev.BLOCK))
+    for line in lookdev.summary(everything)["ladder"]:
+        print(line)
     print(f"wrote {directory}")
-    result = {"directory": directory, "eevee": stats, "split": everything.get("split")}
+    result = {"directory": directory, "eevee": stats, "split": everything.get("split"),
+              "ladder": everything.get("ladder")}
     if args.fail_above is None:
         return SUCCESS, result
     failed = [name for name, values in rows

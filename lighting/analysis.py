@@ -131,11 +131,28 @@ def lambert_radiance(radiance, normals, chunk=256):
 # The same from the world's first two spherical-harmonic bands (Ramamoorthi & Hanrahan 2001,
 # eq. 8-9: A0 = pi, A1 = 2 pi / 3): L_d(n) = L00 Y00 + (2/3) sum_m L1m Y1m(n), Y00 = 1 / (2 sqrt pi),
 # Y1m = sqrt(3 / (4 pi)) (x, y, z). EEVEE lights diffuse surfaces by the world's L1 harmonics
-# (``spherical_harmonics_evaluate_lambert``), so this is what its world light can be at best.
-def lambert_radiance_l1(radiance, normals):
+# (``spherical_harmonics_evaluate_lambert``), de-ringed first (``dering``): with ``dering``
+# this is what its world light can be at best, without it what the bands hold.
+Y00, Y1 = 0.5 / np.sqrt(np.pi), np.sqrt(3.0 / (4.0 * np.pi))
+
+
+def lambert_radiance_l1(radiance, normals, dering=False):
+    L00, L1 = harmonics_l1(radiance)
+    scale = dering_factor(L00, L1) if dering else 1.0
+    return Y00 * L00 + (2.0 / 3.0) * Y1 * scale * (np.asarray(normals) @ L1)
+
+
+def harmonics_l1(radiance):
+    """The world's L00 (3,) and L1 (rows x, y, z; columns R, G, B) radiance coefficients."""
     directions, dw = pixel_geometry(*radiance.shape[:2])
-    weighted = radiance.reshape(-1, 3) * dw.reshape(-1, 1)
-    Y00, Y1 = 0.5 / np.sqrt(np.pi), np.sqrt(3.0 / (4.0 * np.pi))
-    L00 = Y00 * weighted.sum(axis=0)
-    L1 = Y1 * directions.reshape(-1, 3).T @ weighted  # rows x, y, z
-    return Y00 * L00 + (2.0 / 3.0) * Y1 * (np.asarray(normals) @ L1)
+    weighted = radiance[..., :3].reshape(-1, 3) * dw.reshape(-1, 1)
+    return Y00 * weighted.sum(axis=0), Y1 * directions.reshape(-1, 3).T @ weighted
+
+
+# EEVEE's de-ringing (``spherical_harmonics_dering``, eevee_spherical_harmonics_lib.glsl): the L1
+# band scaled by f = min over channels of |L00| / max_m |L1m| x Y00 / Y1, where f < 1, so that the
+# radiance the bands stand for stays positive; one factor for all channels, so no colour drift.
+# A single bright direction d gives f = 1 / (3 max_i |d_i|): a third along an axis.
+def dering_factor(L00, L1):
+    f = np.min(np.abs(L00) / np.maximum(1e-8, np.abs(L1).max(axis=0))) * Y00 / Y1
+    return float(min(f, 1.0))

@@ -1,4 +1,4 @@
-"""The Match Cycles Lighting operator."""
+"""The Match Cycles Lighting and Restore Lighting operators."""
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
@@ -28,4 +28,28 @@ class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (COMPENSATED_PBR_OT_match_cycles_lighting,)
+class COMPENSATED_PBR_OT_restore_lighting(bpy.types.Operator):
+    """Put back every EEVEE lighting setting Match Cycles Lighting changed in this scene and its
+    world, to the values from before the first match"""
+
+    bl_idname = "compensated_pbr.restore_lighting"
+    bl_label = "Restore Lighting"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene is not None and settings.is_matched(context.scene)
+
+    def execute(self, context):
+        try:
+            rows = settings.restore(context.scene)
+        except world.LightingError as error:
+            self.report({"ERROR"}, iface_("Nothing changed: {}").format(error))
+            return {"CANCELLED"}
+        for label, matched, restored in rows:
+            self.report({"INFO"}, f"{label}: {matched} -> {restored}")
+        self.report({"INFO"}, iface_("Restored lighting: {} setting(s) put back").format(len(rows)))
+        return {"FINISHED"}
+
+
+CLASSES = (COMPENSATED_PBR_OT_match_cycles_lighting, COMPENSATED_PBR_OT_restore_lighting)

@@ -1,12 +1,16 @@
 """Set EEVEE's lighting up from the scene's own world and objects, so that it represents what
 Cycles integrates; every choice comes with its reason. Only EEVEE's settings (the world's
-EEVEE light settings and ``scene.eevee``) are written, never what Cycles reads. The world is
-read by ``world.world_radiance``; ``analysis.analyse`` decides the sun extraction.
+EEVEE light settings and ``scene.eevee``) are written, never what Cycles reads, and what was
+changed is recorded on the scene so that ``restore`` puts it back. The world is read by
+``world.world_radiance``; ``analysis.analyse`` decides the sun extraction.
 """
+
+import json
 
 import bpy
 import numpy as np
 
+from ..nodes import identity
 from . import analysis
 from .world import LightingError, world_radiance
 
@@ -117,11 +121,49 @@ def choices(scene):
 
 def match(scene):
     """Apply ``choices(scene)``; returns [(label, old, new, reason)] for every choice, old ==
-    new where it was already so."""
-    rows = []
-    for choice in choices(scene):
+    new where it was already so. What it changes is recorded on the scene, its value from
+    before the first match kept, for ``restore``."""
+    found, record, rows = choices(scene), _record(scene), []
+    if record["world"] not in (None, scene.world.name):
+        raise LightingError(f"the scene's lighting was matched with world '{record['world']}': "
+                            "restore it first (Restore Lighting), then match again")
+    for choice in found:
         old = getattr(choice.owner, choice.name)
         if choice.changes():
+            record["settings"].setdefault(choice.label, old)
             setattr(choice.owner, choice.name, choice.value)
         rows.append((choice.label, old, getattr(choice.owner, choice.name), choice.reason))
+    if record["settings"]:
+        scene[identity.MATCHED_LIGHTING] = json.dumps(dict(record, world=scene.world.name))
     return rows
+
+
+def is_matched(scene):
+    return identity.MATCHED_LIGHTING in scene
+
+
+def restore(scene):
+    """Put back every setting ``match`` changed on ``scene`` (and its world then) to its value
+    from before the first match; returns [(label, matched value, restored value)]. Raises
+    LightingError, changing nothing, where nothing was matched or the world is gone."""
+    if not is_matched(scene):
+        raise LightingError(f"scene '{scene.name}' has no matched lighting to restore")
+    record = _record(scene)
+    world = bpy.data.worlds.get(record["world"])
+    if world is None and any(label.startswith("world.") for label in record["settings"]):
+        raise LightingError(f"world '{record['world']}', whose settings were matched, is no longer in the file")
+    rows = []
+    for label, value in record["settings"].items():
+        where, name = label.split(".", 1)
+        owner = world if where == "world" else scene.eevee
+        rows.append((label, getattr(owner, name), value))
+        setattr(owner, name, value)
+    del scene[identity.MATCHED_LIGHTING]
+    return rows
+
+
+def _record(scene):
+    """{"world": the matched world's name or None, "settings": {label: value before matching}}."""
+    if not is_matched(scene):
+        return {"world": None, "settings": {}}
+    return json.loads(scene[identity.MATCHED_LIGHTING])

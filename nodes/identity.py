@@ -31,6 +31,9 @@ WORLD = "cpbr_world"  # the furnace job's uniform world
 READOUT = "cpbr_readout"  # the furnace readout the panel shows
 LOOKDEV = "cpbr_lookdev"  # the last lookdev comparison's summary the panel shows
 
+# on a scene whose lighting Match Cycles Lighting set up
+MATCHED_LIGHTING = "cpbr_matched_lighting"  # the world and the settings' values from before, for restore
+
 
 def is_ours(tree):
     """Whether ``tree`` is a Compensated PBR node group, local or linked from a library."""

@@ -11,19 +11,25 @@ reference and half their difference estimates its noise (for independent halves,
 error has the spread of half their difference). Besides the per-pixel figures, the relative
 difference of the light summed over 8 x 8-pixel blocks of each material says where the light
 differs with the per-pixel noise averaged out, and its sign says whether EEVEE is darker.
+Both engines also write their light passes, from which ``light_paths`` says which light
+differs (diffuse or specular, the light received or the colour), overall and per material.
 """
 
+import csv
+import io
 import os
 import tempfile
+import time
 
 import bpy
 import numpy as np
 
 from .. import pixels
-from ..lighting import analysis, settings
+from ..lighting import analysis, settings, world as world_reading
 from ..luts import exr
-from ..nodes import compat, library
-from . import picture, report
+from ..nodes import compat, identity, library
+from . import light_paths, picture, report
+from .files import atomic_write
 
 SCALE = 0.10  # the heatmap spans -10% to +10% relative difference
 BLOCK = 8  # pixels a side of the blocks the block figures sum light over
@@ -120,19 +126,50 @@ def _draw_text(image, text, x, y, scale=_TEXT_SCALE):
         glyph = np.array([int(b) for b in _GLYPHS.get(char, "0" * 15)]).reshape(5, 3)
         block = np.kron(glyph, np.ones((scale, scale), dtype=int)).astype(bool)
         h, w = block.shape
-        if x + w <= image.shape[1] and y + h <= image.shape[0]:
+        if 0 <= x and x + w <= image.shape[1] and y + h <= image.shape[0]:  # a narrow render: no label
             image[y:y + h, x:x + w][block] = 0
         x += w + scale
 
 
+LIGHT_PASSES = ("use_pass_diffuse_direct", "use_pass_diffuse_indirect", "use_pass_diffuse_color",
+                "use_pass_glossy_direct", "use_pass_glossy_indirect", "use_pass_glossy_color",
+                "use_pass_transmission_direct", "use_pass_transmission_indirect", "use_pass_transmission_color")
+
+
 def render_engine(scene, engine, samples):
+    """``scene``'s first view layer rendered in ``engine``: the image (H, W, 4) and its
+    light-path passes (``light_paths.passes_from_channels``). Each engine writes the passes it
+    has; the flags are set on ``scene``, the comparison's own copy."""
     scene.render.engine = compat.EEVEE_ENGINE if engine == "EEVEE" else "CYCLES"
     if engine == "EEVEE":
         scene.eevee.taa_render_samples = samples
     else:
         scene.cycles.samples = samples
         scene.cycles.use_denoising = False
-    return pixels.render_pixels(scene)
+    view_layer = scene.view_layers[0]
+    for flag in LIGHT_PASSES:
+        setattr(view_layer, flag, True)
+    channels = _render_channels(scene, view_layer)
+    image = np.stack([channels[f"Combined.{c}"].astype(np.float32) for c in "RGBA"], axis=-1)
+    return image, light_paths.passes_from_channels(channels)
+
+
+def _render_channels(scene, view_layer):
+    """Render ``view_layer`` to an uncompressed multilayer EXR: {"Pass.Channel": H x W array}."""
+    image_settings = scene.render.image_settings
+    fd, path = tempfile.mkstemp(suffix=".exr", dir=bpy.app.tempdir or None)
+    os.close(fd)
+    try:
+        pixels.set_exr_output(image_settings, multilayer=True)
+        image_settings.exr_codec = "NONE"  # what exr.read_uncompressed reads
+        scene.render.filepath = path
+        bpy.ops.render.render(write_still=True, scene=scene.name, layer=view_layer.name)
+        with open(path, "rb") as f:
+            channels = exr.read_uncompressed(f.read())
+    finally:
+        os.remove(path)
+    prefix = f"{view_layer.name}."
+    return {name[len(prefix):]: value for name, value in channels.items() if name.startswith(prefix)}
 
 
 def material_index(scene):
@@ -140,9 +177,6 @@ def material_index(scene):
     materials = [m for m in bpy.data.materials if m.users]
     saved = {m.name: m.pass_index for m in materials}
     view_layer = scene.view_layers[0]
-    settings = scene.render.image_settings
-    fd, path = tempfile.mkstemp(suffix=".exr", dir=bpy.app.tempdir or None)
-    os.close(fd)
     try:
         for number, material in enumerate(materials, start=1):
             material.pass_index = number
@@ -150,18 +184,12 @@ def material_index(scene):
         scene.cycles.samples = 1
         scene.cycles.use_denoising = False
         view_layer.use_pass_material_index = True
-        pixels.set_exr_output(settings, multilayer=True)
-        settings.exr_codec = "NONE"  # what exr.read_uncompressed reads
-        scene.render.filepath = path
-        bpy.ops.render.render(write_still=True, scene=scene.name, layer=view_layer.name)
-        with open(path, "rb") as f:
-            channels = exr.read_uncompressed(f.read())
+        channels = _render_channels(scene, view_layer)
     finally:
         for material in materials:
             material.pass_index = saved[material.name]
-        os.remove(path)
     # the pass is called "IndexMA" before 5.0 and "Material Index" from 5.0
-    key = next(name for name in channels if name.endswith(("IndexMA.X", "Material Index.X")))
+    key = next(name for name in channels if name in ("IndexMA.X", "Material Index.X"))
     ids = np.round(channels[key].astype(np.float32)).astype(int)
     return ids, {number: m.name for number, m in enumerate(materials, start=1)}
 
@@ -171,23 +199,34 @@ VISIBILITY = ("visible_diffuse", "visible_glossy", "visible_transmission", "visi
 
 
 def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompensated=False,
-            match_lighting=False, split=False):
+            match_lighting=False, split=False, ladder=False):
     """Render ``scene``'s camera view in both engines and write images and statistics into
     ``directory``. ``match_lighting`` sets EEVEE's lighting up from the scene first (on the
     copy and a copy of its world); ``split`` renders both engines again with every object
-    seeing only lamps and the world, which gives the material's share of the difference (the
-    rest is lighting: inter-reflection, shadows). Returns the statistics."""
+    seeing only lamps and the world, which gives the share of the difference in the light of
+    the lamps and the world on each surface alone (the rest is the light between objects:
+    bounce, shadows, reflections of objects). ``ladder`` renders EEVEE set-ups from cheap to
+    dear (``_ladder``), each timed, against the same Cycles reference. Returns the statistics."""
     if scene.camera is None:
         raise ValueError(f"scene '{scene.name}' has no camera")
     temp = scene.copy()
     temp.name = f"{scene.name} (lookdev)"
     world = temp.world.copy() if match_lighting and temp.world is not None else None
     matched = []
+    images, passes = {}, {}
+
+    def keep(key, rendered):
+        images[key], passes[key] = rendered
     try:
         if match_lighting:
             temp.world = world
+            temp.pop(identity.MATCHED_LIGHTING, None)  # the user's own match and restore are theirs
             matched = settings.match(temp)
-        images = dict(_cycles_halves(temp, cycles_samples, "cycles"), eevee=render_engine(temp, "EEVEE", eevee_samples))
+        start = time.perf_counter()
+        for key, rendered in _cycles_halves(temp, cycles_samples, "cycles").items():
+            keep(key, rendered)
+        cycles_seconds = time.perf_counter() - start
+        keep("eevee", render_engine(temp, "EEVEE", eevee_samples))
         if with_uncompensated:
             nodes = [node for material in bpy.data.materials if material.library is None
                      for node in library.group_nodes(material)]
@@ -195,53 +234,136 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
             try:
                 for node in nodes:
                     node.inputs["Compensation"].default_value = 0.0
-                images["eevee_uncompensated"] = render_engine(temp, "EEVEE", eevee_samples)
+                keep("eevee_uncompensated", render_engine(temp, "EEVEE", eevee_samples))
             finally:
                 for node, value in zip(nodes, saved):
                     node.inputs["Compensation"].default_value = value
         if split:
-            images.update(_isolated_renders(temp, eevee_samples, cycles_samples))
+            for key, rendered in _isolated_renders(temp, eevee_samples, cycles_samples).items():
+                keep(key, rendered)
+        rungs = _ladder(scene, eevee_samples) if ladder else None
         ids, names = material_index(temp)
     finally:
         bpy.data.scenes.remove(temp)
         if world is not None:
             bpy.data.worlds.remove(world)
-    return _write(directory, images, ids, names, matched)
+    stats = _write(directory, images, ids, names, matched, passes)
+    if rungs is not None:
+        stats["ladder"] = _write_ladder(directory, rungs, images, ids, names, cycles_seconds, cycles_samples)
+        report.write_json(os.path.join(directory, "lookdev.json"), stats, _meta(matched), key="renders")
+    return stats
+
+
+LADDER_MORE_SAMPLES = 4  # the dearest rung: matched lighting at 4 times the EEVEE samples
+
+
+def _ladder(scene, eevee_samples):
+    """EEVEE set-ups from cheap to dear, each on a copy of ``scene`` and of its world: the
+    scene's own settings ("as set"), Match Cycles Lighting's, and those at more samples. Each is timed after an untimed
+    one-sample render of the same set-up (compiling shaders is not render time). Returns
+    {"rungs": [(label, samples, seconds, image)], "note": why the matched rungs are missing, or None}."""
+    copy = scene.copy()
+    world = copy.world.copy() if copy.world is not None else None
+    rungs, note = [], None
+
+    def timed(label, samples):
+        render_engine(copy, "EEVEE", 1)
+        start = time.perf_counter()
+        image, _ = render_engine(copy, "EEVEE", samples)
+        rungs.append((label, samples, time.perf_counter() - start, image))
+    try:
+        copy.world = world
+        copy.pop(identity.MATCHED_LIGHTING, None)
+        timed("as set", eevee_samples)
+        try:
+            settings.match(copy)
+        except world_reading.LightingError as error:
+            note = f"lighting not matched: {error}"
+        else:
+            timed("matched", eevee_samples)
+            more = LADDER_MORE_SAMPLES * eevee_samples
+            timed(f"matched, {more} samples", more)
+    finally:
+        bpy.data.scenes.remove(copy)
+        if world is not None:
+            bpy.data.worlds.remove(world)
+    return {"rungs": rungs, "note": note}
+
+
+def _write_ladder(directory, ladder, images, ids, names, cycles_seconds, cycles_samples):
+    """Each rung's time, against Cycles', and its block figures (overall and per material)
+    against the Cycles reference: ladder.csv and the statistics' "ladder" entry."""
+    masks = {name: ids == number for number, name in names.items() if (ids == number).any()}
+    rows = []
+    for label, samples, seconds, image in ladder["rungs"]:
+        overall = block_statistics(image, images["cycles"], ids > 0)
+        rows.append({"setup": label, "eevee_samples": samples, "seconds": seconds,
+                     "of_cycles": seconds / cycles_seconds if cycles_seconds > 0 else None,
+                     "block_mean": overall["block_mean"], "block_signed": overall["block_signed"],
+                     "materials": {name: block_statistics(image, images["cycles"], mask)["block_mean"]
+                                   for name, mask in sorted(masks.items())}})
+    buffer = io.StringIO()
+    writer = csv.writer(buffer)
+    writer.writerow(["setup", "eevee_samples", "seconds", "of_cycles_time", "block_mean", "block_signed"]
+                    + sorted(masks))
+    writer.writerow(["Cycles", cycles_samples, round(cycles_seconds, 3), 1.0, 0.0, 0.0] + [0.0] * len(masks))
+    for row in rows:
+        writer.writerow([row["setup"], row["eevee_samples"], round(row["seconds"], 3), _rounded(row["of_cycles"]),
+                         _rounded(row["block_mean"]), _rounded(row["block_signed"])]
+                        + [_rounded(row["materials"][name]) for name in sorted(masks)])
+    atomic_write(os.path.join(directory, "ladder.csv"), buffer.getvalue())
+    return {"cycles_seconds": cycles_seconds, "cycles_samples": cycles_samples, "rungs": rows,
+            "note": ladder["note"]}
+
+
+def _rounded(value):
+    return None if value is None else round(value, 5)
 
 
 def _isolated_renders(scene, eevee_samples, cycles_samples):
     """Both engines with every object seen by the camera only (furnace-style ray visibility):
-    each surface lit by lamps and the world alone. The objects are shared with the user's
-    scene, so their visibility is put back afterwards."""
-    objects = list(scene.objects)
+    each surface lit by the lamps and the world alone. Lamps keep theirs (a lamp's ray
+    visibility switches its light off). EEVEE's screen-space effects (ray tracing, fast GI) and
+    its shadows see every object on screen whatever its ray visibility (a metal sphere would
+    still reflect the floor), so they are off for these renders. The objects are shared with
+    the user's scene, so their visibility is put back afterwards."""
+    objects = [obj for obj in scene.objects if obj.type != "LIGHT"]
     saved = [[getattr(obj, key) for key in VISIBILITY] for obj in objects]
+    effects = {name: getattr(scene.eevee, name) for name in compat.EEVEE_EFFECT_SWITCHES if hasattr(scene.eevee, name)}
     try:
         for obj in objects:
             for key in VISIBILITY:
                 setattr(obj, key, False)
+        compat.disable_eevee_effects(scene.eevee)
         return dict(_cycles_halves(scene, cycles_samples, "cycles_isolated"),
                     eevee_isolated=render_engine(scene, "EEVEE", eevee_samples))
     finally:
         for obj, values in zip(objects, saved):
             for key, value in zip(VISIBILITY, values):
                 setattr(obj, key, value)
+        for name, value in effects.items():
+            setattr(scene.eevee, name, value)
 
 
 def _cycles_halves(scene, samples, key):
-    """Cycles at half of ``samples`` twice, seeds 0 and 1: {key: their mean, key + "_a", key + "_b"}."""
+    """Cycles at half of ``samples`` twice, seeds 0 and 1: {key: their mean, key + "_a", key + "_b"},
+    each an (image, passes) pair."""
     halves = []
     for seed in (0, 1):
         scene.cycles.seed = seed
         halves.append(render_engine(scene, "CYCLES", max(1, samples // 2)))
-    return {key: (halves[0] + halves[1]) / 2.0, f"{key}_a": halves[0], f"{key}_b": halves[1]}
+    (image_a, passes_a), (image_b, passes_b) = halves
+    return {key: ((image_a + image_b) / 2.0, light_paths.mean_passes(passes_a, passes_b)),
+            f"{key}_a": halves[0], f"{key}_b": halves[1]}
 
 
-def _write(directory, images, ids, names, matched=()):
+def _write(directory, images, ids, names, matched=(), passes=None):
     """Statistics of every EEVEE image against the Cycles reference, each with the reference's
-    noise floor when its two halves are in ``images`` (the lighting share's noise is the sum
-    of the full and the isolated reference's, an upper bound); pictures and lookdev.json."""
+    noise floor when its two halves are in ``images`` (the between-objects share's noise is the sum
+    of the full and the isolated reference's, an upper bound), and split by light path where
+    ``passes`` holds the renders' passes; pictures and lookdev.json."""
     os.makedirs(directory, exist_ok=True)
-    stats = {}
+    stats, passes = {}, passes or {}
     masks = dict({None: ids > 0}, **{names[i]: ids == i for i in sorted(set(np.unique(ids)) - {0})})
 
     def noise(reference, mask):
@@ -253,49 +375,76 @@ def _write(directory, images, ids, names, matched=()):
         rows = {name: row(mask) for name, mask in masks.items()}
         return {"overall": rows.pop(None), "materials": rows}
 
+    def paths(test, reference, mask):
+        if not {test, f"{reference}_a", f"{reference}_b"} <= passes.keys():
+            return {}
+        rows = light_paths.with_noise(passes[test], passes[f"{reference}_a"], passes[f"{reference}_b"], mask)
+        return {"paths": rows, "paths_words": light_paths.describe(rows)}
+
     def compared(difference, test, reference):
         return per_mask(lambda mask: dict(statistics(difference, mask),
                                           **block_statistics(images[test], images[reference], mask),
-                                          **noise(reference, mask)))
+                                          **noise(reference, mask), **paths(test, reference, mask)))
     for key in [k for k in images if k.startswith("eevee") and not k.endswith("_isolated")]:
         difference = relative_difference(images[key], images["cycles"])
         stats[key] = compared(difference, key, "cycles")
         picture.write_png(os.path.join(directory, f"{key}_difference.png"), heatmap(difference))
     if "eevee_isolated" in images:
-        material = relative_difference(images["eevee_isolated"], images["cycles_isolated"])
-        lighting = relative_difference(images["eevee"], images["cycles"]) - material
+        alone = relative_difference(images["eevee_isolated"], images["cycles_isolated"])
+        between = relative_difference(images["eevee"], images["cycles"]) - alone
 
-        def lighting_row(mask):  # a difference of differences: no image of its own to sum in blocks
+        def between_row(mask):  # a difference of differences: no image of its own to sum in blocks
             full, isolated = noise("cycles", mask), noise("cycles_isolated", mask)
-            return dict(statistics(lighting, mask), blocks=None, block_mean=None, block_signed=None,
-                        **{k: None if full[k] is None else full[k] + isolated[k] for k in full})
-        stats["split"] = {"material": compared(material, "eevee_isolated", "cycles_isolated"),
-                          "lighting": per_mask(lighting_row)}
-        picture.write_png(os.path.join(directory, "material_difference.png"), heatmap(material))
-        picture.write_png(os.path.join(directory, "lighting_difference.png"), heatmap(lighting))
+            return dict(statistics(between, mask), blocks=None, block_mean=None, block_signed=None,
+                        **{k: None if None in (full[k], isolated[k]) else full[k] + isolated[k] for k in full})
+        stats["split"] = {"lamps_and_world": compared(alone, "eevee_isolated", "cycles_isolated"),
+                          "between_objects": per_mask(between_row)}
+        picture.write_png(os.path.join(directory, "lamps_and_world_difference.png"), heatmap(alone))
+        picture.write_png(os.path.join(directory, "between_objects_difference.png"), heatmap(between))
     for key, image in images.items():
         if not key.endswith(("_a", "_b")):
             picture.write_png(os.path.join(directory, f"{key}.png"), picture.to_srgb8(image))
+    path_maps = []
+    if {"eevee", "cycles"} <= passes.keys():  # the light each path receives: which light differs, where
+        for path in light_paths.PATHS:
+            path_maps.append(heatmap(light_paths.light_difference(passes["eevee"], passes["cycles"], path)))
+            picture.write_png(os.path.join(directory, f"{path}_light_difference.png"), path_maps[-1])
     order = [k for k in ("eevee", "cycles", "eevee_uncompensated") if k in images]
-    sheet = [picture.to_srgb8(images[k]) for k in order]
+    sheet = [picture.to_srgb8(images[k]) for k in order] + path_maps
     if "eevee_isolated" in images:
-        sheet += [heatmap(material), heatmap(lighting)]  # the material's share, then the lighting's
+        sheet += [heatmap(alone), heatmap(between)]  # the lamps' and world's share, then the rest's
     picture.write_png(os.path.join(directory, "contact_sheet.png"), picture.side_by_side(sheet, gap=16))
-    report.write_json(os.path.join(directory, "lookdev.json"), stats,
-                      {"heatmap_scale": SCALE, "blender": bpy.app.version_string,
-                       "matched_lighting": [[label, str(old), str(new), why] for label, old, new, why in matched]},
-                      key="renders")
+    report.write_json(os.path.join(directory, "lookdev.json"), stats, _meta(matched), key="renders")
     return stats
+
+
+def _meta(matched):
+    return {"heatmap_scale": SCALE, "blender": bpy.app.version_string,
+            "matched_lighting": [[label, str(old), str(new), why] for label, old, new, why in matched]}
 
 
 def summary(stats):
     """What the panel and the operator's report show: [(label, mean)] overall and per material,
-    and the Cycles reference's noise floor of each overall figure (None where not measured)."""
-    rows = [(key.replace("_", " "), value) for key, value in stats.items() if key != "split"]
-    rows += [(f"{share} share", value) for share, value in stats.get("split", {}).items()]
+    the Cycles reference's noise floor of each overall figure (None where not measured), the
+    compensated render's light paths in words, overall and per material (where measured), and
+    the ladder's rungs as lines ("matched: 2.8% at 1/24 of Cycles' time", block figures)."""
+    rows = [(key.replace("_", " "), value) for key, value in stats.items() if key.startswith("eevee")]
+    rows += [(f"{share.replace('_', ' ')} share", value) for share, value in stats.get("split", {}).items()]
     materials = sorted({name for _, value in rows for name in value["materials"]})
     return {"overall": [(label, value["overall"]["mean"] or 0.0) for label, value in rows],
             "noise": [(label, value["overall"].get("noise")) for label, value in rows],
             "materials": [[name] + [(value["materials"].get(name) or {}).get("mean") or 0.0 for _, value in rows]
                           for name in materials],
-            "labels": [label for label, _ in rows]}
+            "labels": [label for label, _ in rows],
+            "paths": [[name, value["paths_words"]] for name, value in
+                      [("overall", stats["eevee"]["overall"])] + sorted(stats["eevee"]["materials"].items())
+                      if "paths_words" in value],
+            "ladder": [f"{row['setup']}: {row['block_mean']:.1%} at {_share_of_time(row['of_cycles'])}"
+                       for row in stats.get("ladder", {}).get("rungs", []) if row["of_cycles"] and row["block_mean"] is not None]}
+
+
+def _share_of_time(of_cycles):
+    """0.04 -> "1/25 of Cycles' time", 0.64 -> "0.64 of Cycles' time", 2.7 -> "2.7 times Cycles' time"."""
+    if of_cycles <= 0.5:
+        return f"1/{1.0 / of_cycles:.0f} of Cycles' time"
+    return f"{of_cycles:.2g} of Cycles' time" if of_cycles < 1.0 else f"{of_cycles:.2g} times Cycles' time"

@@ -102,9 +102,14 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
         description="Compare with EEVEE's lighting set up from the scene (Match Cycles Lighting), "
                     "on the comparison's own copy: your scene and world stay as they are")
     split: bpy.props.BoolProperty(
-        name="Split Material and Lighting", default=False,
-        description="Render both engines again with every object lit only by lamps and the world: "
-                    "that difference is the material's, the rest is lighting (inter-reflection, shadows)")
+        name="Split Light Between Objects", default=False,
+        description="Render both engines again with every object lit only by the lamps and the world: "
+                    "that difference is the lamps' and world's light on each surface alone, the rest is "
+                    "the light between objects (bounce, shadows, reflections of objects)")
+    ladder: bpy.props.BoolProperty(
+        name="Accuracy Against Time", default=False,
+        description="Also render EEVEE as set, with matched lighting, and matched at 4 times the samples, "
+                    "each timed, and compare each with the same Cycles render")
     directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="")
 
     def execute(self, context):
@@ -117,14 +122,16 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
         directory = bpy.path.abspath(self.directory) if self.directory else default_directory("lookdev")
         try:
             stats = lookdev.compare(scene, directory, self.eevee_samples, self.cycles_samples,
-                                    self.with_uncompensated, self.match_lighting, self.split)
+                                    self.with_uncompensated, self.match_lighting, self.split, self.ladder)
         except world.LightingError as error:
             self.report({"ERROR"}, iface_("Lighting not matched, nothing rendered: {}").format(error))
             return {"CANCELLED"}
-        context.window_manager[identity.LOOKDEV] = json.dumps(lookdev.summary(stats))
         shown = lookdev.summary(stats)
+        context.window_manager[identity.LOOKDEV] = json.dumps(shown)
         self.report({"INFO"}, "; ".join(f"{label}: mean {mean:.1%}" + ("" if noise is None else f" (Cycles' noise {noise:.1%})")
                                         for (label, mean), (_, noise) in zip(shown["overall"], shown["noise"]))
+                    + "".join(f" | {name}: {words}" for name, words in shown["paths"][:1])
+                    + "".join(f" | {line}" for line in shown["ladder"])
                     + iface_("; wrote {}").format(directory))
         return {"FINISHED"}
 

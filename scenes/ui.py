@@ -5,7 +5,7 @@ import json
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from ..lighting.operators import COMPENSATED_PBR_OT_match_cycles_lighting
+from ..lighting.operators import COMPENSATED_PBR_OT_match_cycles_lighting, COMPENSATED_PBR_OT_restore_lighting
 from ..nodes import identity
 from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare
 
@@ -17,6 +17,7 @@ def draw_render_menu(self, context):
     op.render = "BOTH"
     self.layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
     self.layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
+    self.layout.operator(COMPENSATED_PBR_OT_restore_lighting.bl_idname, icon="LOOP_BACK")
 
 
 class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
@@ -29,7 +30,9 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
         layout = self.layout
         layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
         layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
-        layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
+        row = layout.row(align=True)
+        row.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
+        row.operator(COMPENSATED_PBR_OT_restore_lighting.bl_idname, icon="LOOP_BACK")
         lookdev = context.window_manager.get(identity.LOOKDEV)
         if lookdev:
             data = json.loads(lookdev)
@@ -49,6 +52,17 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
                 grid.label(text=name)
                 for mean in means:
                     grid.label(text=f"{100 * mean:.1f}%")
+            if data.get("ladder"):
+                layout.label(text=iface_("Accuracy against time (per 8 x 8 block)"))
+                for line in data["ladder"]:
+                    layout.label(text=f"    {line}")
+            if data.get("paths"):
+                layout.label(text=iface_("Which light differs (EEVEE against Cycles)"))
+                for name, words in data["paths"]:
+                    box = layout.column(align=True)
+                    box.label(text=name)
+                    for phrase in words.split("; "):
+                        box.label(text=f"    {phrase}")
         readout = context.scene.get(identity.READOUT)
         if not readout:
             return

@@ -10,7 +10,8 @@ lighting matched (Match Cycles Lighting); the sphere's light averaged over its d
 * exact: the world integrated over each pixel's hemisphere in numpy (lighting/analysis.py),
   which Cycles should land on (the check that normals and image are aligned);
 * L1: what the world's first two spherical-harmonic bands give (EEVEE lights diffuse surfaces by
-  them), the extracted sun added exactly;
+  them), the extracted sun added exactly; and the same bands de-ringed as EEVEE de-rings them,
+  on the sphere and on an upward floor;
 * EEVEE at world probe resolutions 128, 512 and 2048 (the matched sun kept).
 
 Prints a table per world, per channel (R, G, B).
@@ -68,8 +69,13 @@ def measure(name, cycles_samples, thresholds):
     radiance = world_light.block_mean(radiance, max(1, radiance.shape[1] // 512))  # integrals over 512 columns
     probe, sun = world_light.probe_and_sun(radiance, threshold)
     exact = world_light.lambert_radiance(radiance, normals).mean(axis=0)
-    l1 = (world_light.lambert_radiance_l1(probe, normals) + world_light.lambert_radiance(sun, normals)).mean(axis=0)
-    return threshold, cycles, exact, l1, eevee, by_threshold
+    sun_light = world_light.lambert_radiance(sun, normals)
+    l1 = (world_light.lambert_radiance_l1(probe, normals) + sun_light).mean(axis=0)
+    deringed = (world_light.lambert_radiance_l1(probe, normals, dering=True) + sun_light).mean(axis=0)
+    up = np.array([[0.0, 0.0, 1.0]])  # a floor: where the de-ringing takes the most
+    floor = (world_light.lambert_radiance_l1(probe, up, dering=True) + world_light.lambert_radiance(sun, up))[0]
+    floor /= world_light.lambert_radiance(radiance, up)[0]
+    return threshold, cycles, exact, l1, deringed, floor, eevee, by_threshold
 
 
 def main():
@@ -83,13 +89,16 @@ def main():
     def pct(values):
         return " ".join(f"{v:+.1%}" for v in values)
     print(f"| world (Blender {bpy.app.version_string}) | sun threshold | Cycles / exact - 1 | L1 / exact - 1 | "
+          "L1 de-ringed / exact - 1 | an upward floor: L1 de-ringed / exact - 1 | "
           + " | ".join(f"EEVEE / Cycles - 1, probe {p}" for p in PROBES)
           + "".join(f" | 2048, sun threshold {t:g}" for t in args.sun_thresholds) + " |")
-    print("|---|---|---|---|" + "---|" * (len(PROBES) + len(args.sun_thresholds)))
+    print("|---|---|---|---|---|---|" + "---|" * (len(PROBES) + len(args.sun_thresholds)))
     for name in args.worlds:
-        threshold, cycles, exact, l1, eevee, by_threshold = measure(name, args.cycles_samples, args.sun_thresholds)
+        threshold, cycles, exact, l1, deringed, floor, eevee, by_threshold = measure(
+            name, args.cycles_samples, args.sun_thresholds)
         label = "Sky Texture" if name == "sky" else f"{name}.exr"
         print(f"| {label} | {threshold:g} | {pct(cycles / exact - 1)} | {pct(l1 / exact - 1)} | "
+              f"{pct(deringed / exact - 1)} | {pct(floor - 1)} | "
               + " | ".join(pct(eevee[p] / cycles - 1) for p in PROBES)
               + "".join(f" | {pct(by_threshold[t] / cycles - 1)}" for t in args.sun_thresholds) + " |", flush=True)
 

@@ -1,13 +1,14 @@
 """A lookdev comparison on a scene not built for it:
 
-    ./dev measure zoo [--out DIR] [--world gradient|city|forest|...] [--match-lighting] [--split]
+    ./dev measure zoo [--out DIR] [--world gradient|city|forest|...] [--match-lighting] [--split] [--ladder]
 
 A "material zoo": eight textured Principled BSDF materials (noise-driven colour and
 roughness, metals and dielectrics, one coated) on spheres and a ground plane, lit by a
 sky gradient world (or one of Blender's shipped HDRIs) and one area lamp with shadows, seen
 by a perspective camera. The materials are converted with the add-on's operator, then
 compared with Cycles, with and without compensation; optionally on matched lighting and with
-the difference split into the material's and the lighting's share.
+the difference split into the lamps' and world's light on each surface alone and the light
+between objects.
 """
 
 import argparse
@@ -105,12 +106,13 @@ def main():
     parser.add_argument("--world", default="gradient")
     parser.add_argument("--match-lighting", action="store_true")
     parser.add_argument("--split", action="store_true")
+    parser.add_argument("--ladder", action="store_true")
     args = parser.parse_args()
     build_zoo(args.world)
     print(bpy.ops.compensated_pbr.convert_materials(scope="ALL"))
     bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=16, cycles_samples=args.cycles_samples,
                                             with_uncompensated=True, match_lighting=args.match_lighting,
-                                            split=args.split, directory=args.out)
+                                            split=args.split, ladder=args.ladder, directory=args.out)
     with open(f"{args.out}/lookdev.json") as f:
         stats = json.load(f)["renders"]
     print(f"Blender {bpy.app.version_string}, Cycles {args.cycles_samples} samples, EEVEE 16")
@@ -123,8 +125,13 @@ def main():
         print(f"{name:22s}{100 * ours['mean']:17.1f}%{100 * ours['p95']:7.1f}%{100 * ours['signed']:+7.1f}%"
               f"{100 * ours['block_mean']:7.1f}%{100 * ours['block_signed']:+9.1f}%{100 * ours['noise']:7.2f}%"
               f"{100 * ours['block_noise']:8.2f}%{100 * plain['mean']:19.1f}%{100 * plain['p95']:7.1f}%")
+        print(f"{'':22s}{ours.get('paths_words', '')}")
+    if "ladder" in stats:
+        ladder = stats["ladder"]
+        print(f"ladder (Cycles {ladder['cycles_samples']} samples: {ladder['cycles_seconds']:.1f} s): " + "; ".join(
+            f"{row['setup']} {row['seconds']:.1f} s, {100 * row['block_mean']:.1f}% per block" for row in ladder["rungs"]))
     for share, value in stats.get("split", {}).items():
-        print(f"{share} share: overall {100 * value['overall']['mean']:.1f}%; " + ", ".join(
+        print(f"{share.replace('_', ' ')} share: overall {100 * value['overall']['mean']:.1f}%; " + ", ".join(
             f"{name} {100 * v['mean']:.1f}%" for name, v in value["materials"].items()))
 
 

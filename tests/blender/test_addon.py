@@ -12,7 +12,7 @@ from conftest import ADDON, ROOT, run_blender_without_addon
 OPERATORS = ("COMPENSATED_PBR_OT_convert_materials", "COMPENSATED_PBR_OT_restore_materials",
              "COMPENSATED_PBR_OT_add_node", "COMPENSATED_PBR_OT_repair_lut", "COMPENSATED_PBR_OT_load_lut",
              "COMPENSATED_PBR_OT_furnace_scene", "COMPENSATED_PBR_OT_lookdev_compare",
-             "COMPENSATED_PBR_OT_match_cycles_lighting")
+             "COMPENSATED_PBR_OT_match_cycles_lighting", "COMPENSATED_PBR_OT_restore_lighting")
 PANELS = ("COMPENSATED_PBR_PT_material", "COMPENSATED_PBR_PT_furnace")
 MENU_ENTRIES = {"NODE_MT_category_shader_shader": "draw_add_shader",
                 "MATERIAL_MT_context_menu": "draw_material_specials",

@@ -120,7 +120,8 @@ def test_one_bright_disc_is_extracted_at_its_own_size(world_light):
 def test_lambert_radiance_and_its_first_harmonics(world_light):
     """A uniform world: both give its radiance; a world linear in direction, L = 1 + 0.5 z: its
     harmonics hold it all, so both give 1 + z / 3 (the cosine lobe's average of 0.5 z); a small
-    bright disc: the harmonics spread it (tools/diffuse_world_light.py measures EEVEE against both)."""
+    bright disc: the harmonics spread it, and EEVEE's de-ringing takes the negative light below
+    out of them (tools/diffuse_world_light.py measures EEVEE against all three)."""
     normals = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.6, 0.0, 0.8]])
     uniform = np.full((128, 256, 3), 0.8)
     assert world_light.lambert_radiance(uniform, normals) == pytest.approx(0.8, rel=1e-3)
@@ -134,6 +135,15 @@ def test_lambert_radiance_and_its_first_harmonics(world_light):
     disc = np.repeat(disc, 3, axis=-1)
     exact, l1 = world_light.lambert_radiance(disc, normals), world_light.lambert_radiance_l1(disc, normals)
     assert exact[1] == pytest.approx(0.0, abs=1e-9) and l1[1, 0] < -0.1 * exact[0, 0]  # L1 rings negative
+    # EEVEE's de-ringing scales that disc's L1 by about 1 / 3 (that of a bright direction along an
+    # axis): in that limit the light below is 1 / 12 of the exact light above, no longer negative,
+    # and the light above drops from 3 / 4 of the exact ((1 + 2) / 4) to 5 / 12 ((1 + 2 / 3) / 4)
+    assert world_light.dering_factor(*world_light.harmonics_l1(disc)) == pytest.approx(1.0 / 3.0, rel=0.02)
+    deringed = world_light.lambert_radiance_l1(disc, normals, dering=True)
+    assert l1[0, 0] == pytest.approx(0.75 * exact[0, 0], rel=0.02)
+    assert deringed[0, 0] == pytest.approx(5.0 / 12.0 * exact[0, 0], rel=0.02)
+    assert deringed[1, 0] == pytest.approx(exact[0, 0] / 12.0, rel=0.05)
+    assert world_light.dering_factor(*world_light.harmonics_l1(linear)) == 1.0  # positive as it is
     probe, sun = world_light.probe_and_sun(disc, 10.0)
     assert probe.max() == pytest.approx(10.0) and np.allclose(probe + sun, disc)
 
@@ -292,3 +302,61 @@ def test_matched_lighting_moves_eevee_towards_cycles_under_city(addon, capsys):
     # 4.2.23, whose city.exr holds other pixels, 2.14% / 4.44% -> 1.41% / 3.85% (3.00%); 4.5.15
     # 2.01% / 4.07% -> 1.85% / 3.90% (3.32%); 5.0.1 1.99% / 4.05% -> 1.83% / 3.88% (3.30%)
     assert matched["mean"] <= (0.008 if bpy.app.version >= (5, 3, 0) else 0.02) and matched["max"] <= 0.04
+
+
+def cycles_render(scene):
+    pixels = importlib.import_module(ADDON + ".pixels")
+    scene.render.engine, scene.cycles.samples, scene.cycles.seed = "CYCLES", 2, 0
+    scene.render.resolution_x = scene.render.resolution_y = 24
+    return pixels.render_pixels(scene)
+
+
+def test_restore_puts_every_matched_setting_back_and_cycles_never_moves(lighting):
+    scene = bpy.context.scene
+    world = hdri_world("city")
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    bpy.ops.object.camera_add(location=(0, -4, 0), rotation=(math.pi / 2, 0, 0))
+    scene.camera = bpy.context.active_object
+    world.sun_angle, scene.eevee.clamp_surface_indirect = 0.2, 3.0  # the user's own, not the defaults
+    cycles = cycles_render(scene)
+    bpy.ops.ed.undo_push(message="built")
+    before = eevee_state(scene)
+    assert bpy.ops.compensated_pbr.match_cycles_lighting() == {"FINISHED"}
+    matched = eevee_state(scene)
+    assert matched != before and bpy.ops.compensated_pbr.restore_lighting.poll()
+    record = scene[identity().MATCHED_LIGHTING]
+    assert bpy.ops.compensated_pbr.match_cycles_lighting() == {"FINISHED"}  # again: nothing changes,
+    assert eevee_state(scene) == matched and scene[identity().MATCHED_LIGHTING] == record  # nor the record
+    world.sun_angle = 0.5  # the user edits a matched setting, and matching again sets it back:
+    assert bpy.ops.compensated_pbr.match_cycles_lighting() == {"FINISHED"}  # the record still holds 0.2
+    assert eevee_state(scene) == matched
+    assert np.array_equal(cycles_render(scene), cycles)
+    bpy.ops.ed.undo_push(message="matched")
+    assert bpy.ops.compensated_pbr.restore_lighting() == {"FINISHED"}
+    assert eevee_state(scene) == before and identity().MATCHED_LIGHTING not in scene
+    assert not bpy.ops.compensated_pbr.restore_lighting.poll()  # nothing left to restore
+    assert np.array_equal(cycles_render(scene), cycles)
+    bpy.ops.ed.undo_push(message="restored")
+    bpy.ops.ed.undo()
+    assert eevee_state(bpy.context.scene) == matched  # the restore is undone
+
+
+def identity():
+    return importlib.import_module(ADDON + ".nodes.identity")
+
+
+def test_restore_and_a_new_match_refuse_when_the_world_changed_and_change_nothing(lighting):
+    scene = bpy.context.scene
+    city = hdri_world("city")
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    lighting.match(scene)
+    hdri_world("forest")  # the user swaps the world: matching it now would lose city's record
+    before = eevee_state(scene)
+    with pytest.raises(lighting.LightingError, match="matched with world 'city': restore it first"):
+        lighting.match(scene)
+    assert eevee_state(scene) == before
+    bpy.data.worlds.remove(city)
+    record = scene[identity().MATCHED_LIGHTING]
+    with pytest.raises(RuntimeError, match="Nothing changed: world 'city', whose settings were matched, is no longer in the file"):
+        bpy.ops.compensated_pbr.restore_lighting()
+    assert scene[identity().MATCHED_LIGHTING] == record and eevee_state(scene) == before

@@ -44,8 +44,10 @@ def test_lookdev_writes_images_and_statistics_and_changes_nothing(addon, zoo, tm
     assert compensation == pytest.approx([0.7] + [1.0] * (len(nodes) - 1))   # uncompensated render
     image = bpy.data.images.load(str(tmp_path / "eevee_difference.png"))
     assert tuple(image.size) == (96, 64 + 28)  # the render and its colour bar
-    sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
-    assert tuple(sheet.size) == (3 * 96 + 2 * 16, 64)
+    sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))  # EEVEE, Cycles, uncompensated
+    assert tuple(sheet.size) == (5 * 96 + 4 * 16, 64 + 28)               # and the two paths' light
+    assert (tmp_path / "diffuse_light_difference.png").exists() and (tmp_path / "specular_light_difference.png").exists()
+    assert not zoo.view_layers[0].use_pass_diffuse_direct  # the passes were asked of the copy only
     stats = json.loads((tmp_path / "lookdev.json").read_text())["renders"]
     assert set(stats) == {"eevee", "eevee_uncompensated"}
     assert set(stats["eevee"]["materials"]) == {"Zoo A", "Zoo B"}
@@ -143,23 +145,142 @@ def test_the_default_folders_sit_next_to_the_blend_whatever_its_path_holds(addon
     bpy.ops.wm.read_homefile(use_empty=True)
 
 
-def test_the_split_gives_the_material_share_and_the_rest_to_lighting(addon, tmp_path):
+def test_the_split_gives_the_lamps_and_world_share_and_the_rest_to_light_between_objects(addon, tmp_path):
     lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
     rng = np.random.default_rng(2)
     cycles, isolated = ((0.2 + rng.random((40, 60, 4))).astype(np.float32) for _ in range(2))
     ids = np.ones((40, 60), dtype=int)
     images = {"cycles": cycles, "eevee": cycles * np.float32(1.05),  # 5% apart in all
-              "cycles_isolated": isolated, "eevee_isolated": isolated * np.float32(1.02)}  # 2% of it the material's
+              "cycles_isolated": isolated, "eevee_isolated": isolated * np.float32(1.02)}  # 2% of it lamps' and world's
     stats = lookdev._write(str(tmp_path), images, ids, {1: "M"})
     assert set(stats) == {"eevee", "split"}
-    assert stats["split"]["material"]["overall"]["mean"] == pytest.approx(0.02, rel=1e-4)
-    assert stats["split"]["lighting"]["overall"]["mean"] == pytest.approx(0.03, rel=1e-3)
-    assert stats["split"]["lighting"]["materials"]["M"]["mean"] == pytest.approx(0.03, rel=1e-3)
+    assert stats["split"]["lamps_and_world"]["overall"]["mean"] == pytest.approx(0.02, rel=1e-4)
+    assert stats["split"]["between_objects"]["overall"]["mean"] == pytest.approx(0.03, rel=1e-3)
+    assert stats["split"]["between_objects"]["materials"]["M"]["mean"] == pytest.approx(0.03, rel=1e-3)
     sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
-    assert tuple(sheet.size) == (4 * 60 + 3 * 16, 40 + 28)  # EEVEE, Cycles, material, lighting heatmaps
+    assert tuple(sheet.size) == (4 * 60 + 3 * 16, 40 + 28)  # EEVEE, Cycles, the two shares' heatmaps
     summary = lookdev.summary(stats)
-    assert summary["labels"] == ["eevee", "material share", "lighting share"]
+    assert summary["labels"] == ["eevee", "lamps and world share", "between objects share"]
     assert summary["materials"][0][0] == "M" and summary["materials"][0][2] == pytest.approx(0.02, rel=1e-4)
+
+
+def test_a_material_black_when_alone_has_no_between_objects_noise_rather_than_an_error(addon, tmp_path):
+    """A surface lit only by other objects (a lamp-lit floor's bounce, the lamp off when alone):
+    its isolated reference is black, so it has no blocks there, and its between-objects row says
+    it has no noise figure instead of failing the comparison."""
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    rng = np.random.default_rng(3)
+    full = [(0.2 + rng.random((16, 16, 4))).astype(np.float32) for _ in range(2)]
+    alone = [image.copy() for image in full]
+    ids = np.ones((16, 16), dtype=int)
+    ids[:, 8:] = 2
+    for image in alone:
+        image[:, 8:] = 0.0
+    images = {"cycles": (full[0] + full[1]) / 2, "cycles_a": full[0], "cycles_b": full[1], "eevee": full[0],
+              "cycles_isolated": (alone[0] + alone[1]) / 2, "cycles_isolated_a": alone[0],
+              "cycles_isolated_b": alone[1], "eevee_isolated": alone[0]}
+    between = lookdev._write(str(tmp_path), images, ids, {1: "Lit", 2: "Bounce only"})["split"]["between_objects"]
+    assert between["materials"]["Bounce only"]["block_noise"] is None
+    assert between["materials"]["Lit"]["block_noise"] > 0.0
+
+
+def test_each_surface_alone_is_still_lit_by_the_lamps(addon, empty_file):
+    """The split's renders of each surface alone turn the objects' ray visibility off, not the
+    lamps': a lamp without diffuse and glossy visibility lights nothing in either engine."""
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    scene = bpy.context.scene
+    scene.world = compat.new_world("Black")
+    scene.world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
+    scene.render.resolution_x, scene.render.resolution_y = 32, 32
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    bpy.context.active_object.data.materials.append(compat.new_material("Lit"))
+    bpy.ops.object.light_add(type="POINT", location=(0, -3, 2))
+    lamp = bpy.context.active_object
+    lamp.data.energy, lamp.data.use_shadow = 500.0, False
+    bpy.ops.object.camera_add(location=(0, -5, 0), rotation=(np.pi / 2, 0, 0))
+    scene.camera = bpy.context.active_object
+    renders = lookdev._isolated_renders(scene, eevee_samples=1, cycles_samples=2)
+    for key in ("eevee_isolated", "cycles_isolated"):
+        assert lookdev.luminance(renders[key][0]).max() > 0.1, key
+    assert lamp.visible_diffuse and lamp.visible_glossy
+    assert not any(o.visible_diffuse is False for o in scene.objects)  # put back
+
+
+def test_each_surface_alone_does_not_reflect_the_floor_in_eevee_s_screen_space_rays(addon, empty_file):
+    """A mirror sphere over a glowing floor in a black world: alone, it reflects only the black
+    world in Cycles, and EEVEE's screen-space ray tracing, which sees every object on screen
+    whatever its ray visibility, is off so that EEVEE's sphere is black too."""
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    scene = bpy.context.scene
+    scene.world = compat.new_world("Black")
+    scene.world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
+    scene.render.resolution_x, scene.render.resolution_y = 64, 64
+    mirror = compat.new_material("Mirror")
+    principled = mirror.node_tree.nodes["Principled BSDF"]
+    principled.inputs["Metallic"].default_value, principled.inputs["Roughness"].default_value = 1.0, 0.0
+    bpy.ops.mesh.primitive_uv_sphere_add(location=(0, 0, 1.2))
+    bpy.ops.object.shade_smooth()
+    bpy.context.active_object.data.materials.append(mirror)
+    glow = compat.new_material("Glow")
+    tree = glow.node_tree
+    emission = tree.nodes.new("ShaderNodeEmission")
+    emission.inputs["Strength"].default_value = 5.0
+    tree.links.new(emission.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    bpy.ops.mesh.primitive_plane_add(size=40)
+    bpy.context.active_object.data.materials.append(glow)
+    bpy.ops.object.camera_add(location=(0, -5, 2.0), rotation=(1.42, 0, 0))
+    scene.camera = bpy.context.active_object
+    scene.eevee.use_raytracing = True
+    ids, names = lookdev.material_index(scene)
+    sphere = ids == next(i for i, name in names.items() if name == "Mirror")
+    for axis in (0, 1):  # two pixels in from the outline, where EEVEE's anti-aliasing blends in the floor
+        for shift in (-2, -1, 1, 2):
+            sphere &= np.roll(sphere, shift, axis=axis)
+    rows = np.nonzero(sphere.any(axis=1))[0]
+    sphere[:(rows[0] + rows[-1]) // 2] = False  # its lower half, which faces the floor
+    renders = lookdev._isolated_renders(scene, eevee_samples=16, cycles_samples=2)  # EEVEE's rays gather
+    for key in ("eevee_isolated", "cycles_isolated"):                                 # over its samples
+        assert lookdev.luminance(renders[key][0])[sphere].mean() < 0.02, key  # 5.3.0: 0.37 with ray tracing
+    assert scene.eevee.use_raytracing  # put back
+
+
+def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo, tmp_path):
+    import csv
+    import os
+    folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
+    zoo.world.use_nodes = True
+    tree = zoo.world.node_tree
+    texture = tree.nodes.new("ShaderNodeTexEnvironment")
+    texture.image = bpy.data.images.load(os.path.join(folder, "forest.exr"))
+    tree.links.new(texture.outputs["Color"], tree.nodes["Background"].inputs["Color"])
+    before, worlds, scenes = user_state(), len(bpy.data.worlds), len(bpy.data.scenes)
+    settings = (zoo.world.sun_angle, zoo.world.probe_resolution, zoo.eevee.use_raytracing)
+    assert bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=1, cycles_samples=4, ladder=True,
+                                                   directory=str(tmp_path)) == {"FINISHED"}
+    assert user_state() == before and (len(bpy.data.worlds), len(bpy.data.scenes)) == (worlds, scenes)
+    assert (zoo.world.sun_angle, zoo.world.probe_resolution, zoo.eevee.use_raytracing) == settings
+    renders = json.loads((tmp_path / "lookdev.json").read_text())["renders"]
+    ladder = renders["ladder"]
+    assert [row["setup"] for row in ladder["rungs"]] == ["as set", "matched", "matched, 4 samples"]
+    as_set, matched = ladder["rungs"][0]["block_mean"], ladder["rungs"][1]["block_mean"]
+    assert as_set == pytest.approx(renders["eevee"]["overall"]["block_mean"], rel=1e-6)  # the same render
+    assert abs(matched - as_set) > 1e-3  # matched lighting moves forest's sun and probe
+    assert ladder["note"] is None and ladder["cycles_seconds"] > 0.0
+    for row in ladder["rungs"]:
+        assert row["seconds"] > 0.0 and row["of_cycles"] == pytest.approx(row["seconds"] / ladder["cycles_seconds"])
+        assert set(row["materials"]) == {"Zoo A", "Zoo B"} and 0.0 < row["block_mean"] < 1.0
+    with open(tmp_path / "ladder.csv") as f:
+        table = list(csv.reader(f))
+    assert table[0][:6] == ["setup", "eevee_samples", "seconds", "of_cycles_time", "block_mean", "block_signed"]
+    assert [line[0] for line in table[1:]] == ["Cycles", "as set", "matched", "matched, 4 samples"]
+    panel = json.loads(bpy.context.window_manager["cpbr_lookdev"])
+    assert len(panel["ladder"]) == 3 and panel["ladder"][1].startswith("matched: ")
+    assert panel["ladder"][1].endswith("Cycles' time") and "% at " in panel["ladder"][1]
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    assert [lookdev._share_of_time(r) for r in (0.04, 0.64, 2.7)] == [
+        "1/25 of Cycles' time", "0.64 of Cycles' time", "2.7 times Cycles' time"]
 
 
 def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo, tmp_path):
@@ -184,8 +305,101 @@ def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo,
             zoo.eevee.clamp_surface_indirect) == settings  # matched on the comparison's copy only
     assert [(o.visible_glossy, o.visible_shadow, o.visible_diffuse) for o in zoo.objects] == visibility
     document = json.loads((tmp_path / "lookdev.json").read_text())
-    assert set(document["renders"]["split"]) == {"material", "lighting"}
-    assert set(document["renders"]["split"]["material"]["materials"]) == {"Zoo A", "Zoo B"}
+    assert set(document["renders"]["split"]) == {"lamps_and_world", "between_objects"}
+    assert set(document["renders"]["split"]["lamps_and_world"]["materials"]) == {"Zoo A", "Zoo B"}
+    assert "paths_words" in document["renders"]["split"]["lamps_and_world"]["overall"]
     assert any(label == "world.sun_angle" for label, *_ in document["meta"]["matched_lighting"])
     panel = json.loads(bpy.context.window_manager["cpbr_lookdev"])
-    assert panel["labels"] == ["eevee", "material share", "lighting share"]
+    assert panel["labels"] == ["eevee", "lamps and world share", "between objects share"]
+    assert panel["paths"][0][0] == "overall" and "light" in panel["paths"][0][1]
+
+
+def light_path_channels(short, diffuse, glossy, rest=0.0, transmission=None, noise=0.0):
+    """The channels of a render's passes, as a multilayer EXR holds them: ``diffuse`` and
+    ``glossy`` are (colour, direct, indirect or None) of one grey; ``noise`` is added to the
+    direct light's first column (a reference's half)."""
+    light_paths = importlib.import_module(ADDON + ".scenes.light_paths")
+    shape = (6, 8)
+    channels, combined = {}, np.full(shape, rest)
+    for part, values in (("diffuse", diffuse), ("glossy", glossy), ("transmission", transmission)):
+        if values is None:
+            continue
+        colour, direct, indirect = values
+        direct = np.full(shape, direct)
+        direct[:, 0] += noise
+        for kind, value in (("colour", np.full(shape, colour)), ("direct", direct), ("indirect", indirect)):
+            if value is not None:
+                name = light_paths.PASS_NAMES[part][kind][1 if short else 0]
+                channels.update({f"{name}.{c}": np.broadcast_to(value, shape).astype(np.float32) for c in "RGB"})
+        combined = combined + colour * (direct + (indirect or 0.0))
+    channels.update({f"Combined.{c}": combined.astype(np.float32) for c in "RGB"})
+    return light_paths.passes_from_channels(channels)
+
+
+def test_the_light_paths_say_which_light_differs_and_add_up_to_the_difference(addon):
+    light_paths = importlib.import_module(ADDON + ".scenes.light_paths")
+    # Cycles (long pass names): diffuse light 0.8 direct + 0.2 from other surfaces; glossy and
+    # transmission, together colour 0.3 receiving 0.23 / 0.3; EEVEE (short names, Direct only,
+    # its Specular holding both): the bounce missing, specular light 10% lower, its colour 10% higher
+    halves = [light_path_channels(False, (0.5, 0.8, 0.2), (0.2, 1.0, 0.0), 0.05, (0.1, 0.3, 0.0), noise)
+              for noise in (0.04, -0.04)]
+    eevee = light_path_channels(True, (0.5, 0.8, None), (0.33, 0.9 * 0.23 / 0.3, None), 0.05)
+    mask = np.ones((6, 8), dtype=bool)
+    rows = light_paths.with_noise(eevee, *halves, mask)
+    diffuse, specular = rows["diffuse"], rows["specular"]
+    assert diffuse["light"] == pytest.approx(-0.2) and diffuse["colour"] == pytest.approx(0.0, abs=1e-6)
+    assert diffuse["indirect"] == pytest.approx(0.2) and diffuse["over_direct"] == pytest.approx(0.0, abs=1e-6)
+    assert specular["colour"] == pytest.approx(0.1) and specular["light"] == pytest.approx(-0.1)
+    reference = light_paths.mean_passes(*halves)
+    total = lambda x: float((x["combined"] @ light_paths.LUMINANCE).sum())  # noqa: E731
+    assert diffuse["part"] + specular["part"] + rows["rest"]["part"] == pytest.approx(total(eevee) / total(reference) - 1.0)
+    assert (1 + specular["colour"]) * (1 + specular["light"]) == pytest.approx(
+        (eevee["specular"]["light_colour"] @ light_paths.LUMINANCE).sum()
+        / (reference["specular"]["light_colour"] @ light_paths.LUMINANCE).sum())
+    # the halves' direct light differs by 0.08 in one column of eight: 0.4% of the diffuse light each way
+    assert diffuse["noise"]["light"] == pytest.approx(abs(light_paths.figures(eevee, halves[0], mask)["diffuse"]["light"]
+                                                          - light_paths.figures(eevee, halves[1], mask)["diffuse"]["light"]) / 2)
+    assert 0.003 < diffuse["noise"]["light"] < 0.006
+    words = light_paths.describe(rows)
+    assert words.startswith("diffuse light 20% darker in EEVEE (Cycles: 20% of it from other surfaces; "
+                            "EEVEE's within ")
+    assert "of Cycles' direct light alone); specular light 10% darker in EEVEE; " in words
+    assert words.endswith("; diffuse colour within 1%; specular colour 10% brighter in EEVEE")
+    assert light_paths.describe(light_paths.with_noise(reference, *halves, mask)) == (
+        "diffuse light within 1% (Cycles: 20% of it from other surfaces; EEVEE's 25% brighter than Cycles' direct"
+        " light alone); specular light within 1%; colours within 1%")
+
+
+def test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee(addon, empty_file, tmp_path):
+    """A grey sphere on a grey floor under a sky that is white above the horizon and black below:
+    in Cycles a good part of the light on the sphere comes up from the lit floor; EEVEE, with no
+    light probe volume, sees the black lower sky there instead and has about Cycles' direct light
+    only. The comparison says so in words."""
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    scene = bpy.context.scene
+    scene.world = compat.new_world("Sky above the horizon")
+    tree = scene.world.node_tree
+    coordinates, axes, above = (tree.nodes.new(kind) for kind in
+                                ("ShaderNodeTexCoord", "ShaderNodeSeparateXYZ", "ShaderNodeMath"))
+    above.operation, above.inputs[1].default_value = "GREATER_THAN", 0.0
+    tree.links.new(coordinates.outputs["Generated"], axes.inputs[0])
+    tree.links.new(axes.outputs["Z"], above.inputs[0])
+    tree.links.new(above.outputs[0], tree.nodes["Background"].inputs["Strength"])
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    for name, add in (("Sphere", lambda: bpy.ops.mesh.primitive_uv_sphere_add(location=(0, 0, 1))),
+                      ("Floor", lambda: bpy.ops.mesh.primitive_plane_add(size=40))):
+        add()
+        material = compat.new_material(name)
+        material.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (0.8, 0.8, 0.8, 1.0)
+        bpy.context.active_object.data.materials.append(material)
+    bpy.ops.object.camera_add(location=(0, -5, 1.6), rotation=(1.45, 0, 0))
+    scene.camera = bpy.context.active_object
+    bpy.ops.compensated_pbr.convert_materials(scope="ALL")
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    stats = lookdev.compare(scene, str(tmp_path), eevee_samples=1, cycles_samples=16)
+    sphere = stats["eevee"]["materials"]["Sphere"]
+    diffuse = sphere["paths"]["diffuse"]
+    print(sphere["paths_words"])
+    assert diffuse["indirect"] > 0.2 and diffuse["light"] < -0.15 and abs(diffuse["over_direct"]) < 0.05
+    assert abs(diffuse["colour"]) < 0.01 and diffuse["noise"]["light"] < 0.01
+    assert sphere["paths_words"].startswith("diffuse light ") and "darker in EEVEE (Cycles: " in sphere["paths_words"]
