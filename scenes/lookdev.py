@@ -247,11 +247,8 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
         bpy.data.scenes.remove(temp)
         if world is not None:
             bpy.data.worlds.remove(world)
-    stats = _write(directory, images, ids, names, matched, passes)
-    if rungs is not None:
-        stats["ladder"] = _write_ladder(directory, rungs, images, ids, names, cycles_seconds, cycles_samples)
-        report.write_json(os.path.join(directory, "lookdev.json"), stats, _meta(matched), key="renders")
-    return stats
+    return _write(directory, images, ids, names, matched, passes,
+                  None if rungs is None else dict(rungs, cycles_seconds=cycles_seconds, cycles_samples=cycles_samples))
 
 
 LADDER_MORE_SAMPLES = 4  # the dearest rung: matched lighting at 4 times the EEVEE samples
@@ -259,9 +256,10 @@ LADDER_MORE_SAMPLES = 4  # the dearest rung: matched lighting at 4 times the EEV
 
 def _ladder(scene, eevee_samples):
     """EEVEE set-ups from cheap to dear, each on a copy of ``scene`` and of its world: the
-    scene's own settings ("as set"), Match Cycles Lighting's, and those at more samples. Each is timed after an untimed
-    one-sample render of the same set-up (compiling shaders is not render time). Returns
-    {"rungs": [(label, samples, seconds, image)], "note": why the matched rungs are missing, or None}."""
+    scene's own settings ("as set"), Match Cycles Lighting's, and those at more samples. Each
+    is timed after an untimed one-sample render of the same set-up (compiling shaders is not
+    render time). Returns {"rungs": [(label, samples, seconds, image)], "note": why the
+    matched rungs are missing, or None}."""
     copy = scene.copy()
     world = copy.world.copy() if copy.world is not None else None
     rungs, note = [], None
@@ -290,27 +288,29 @@ def _ladder(scene, eevee_samples):
     return {"rungs": rungs, "note": note}
 
 
-def _write_ladder(directory, ladder, images, ids, names, cycles_seconds, cycles_samples):
-    """Each rung's time, against Cycles', and its block figures (overall and per material)
-    against the Cycles reference: ladder.csv and the statistics' "ladder" entry."""
-    masks = {name: ids == number for number, name in names.items() if (ids == number).any()}
+def _write_ladder(directory, ladder, reference, masks):
+    """Each rung's time, against Cycles', and its block figures against the Cycles
+    ``reference``, overall (``masks[None]``) and per material: ladder.csv and the statistics'
+    "ladder" entry."""
+    cycles_seconds, cycles_samples = ladder["cycles_seconds"], ladder["cycles_samples"]
+    materials = sorted(name for name in masks if name is not None)
     rows = []
     for label, samples, seconds, image in ladder["rungs"]:
-        overall = block_statistics(image, images["cycles"], ids > 0)
+        overall = block_statistics(image, reference, masks[None])
         rows.append({"setup": label, "eevee_samples": samples, "seconds": seconds,
                      "of_cycles": seconds / cycles_seconds if cycles_seconds > 0 else None,
                      "block_mean": overall["block_mean"], "block_signed": overall["block_signed"],
-                     "materials": {name: block_statistics(image, images["cycles"], mask)["block_mean"]
-                                   for name, mask in sorted(masks.items())}})
+                     "materials": {name: block_statistics(image, reference, masks[name])["block_mean"]
+                                   for name in materials}})
     buffer = io.StringIO()
     writer = csv.writer(buffer)
     writer.writerow(["setup", "eevee_samples", "seconds", "of_cycles_time", "block_mean", "block_signed"]
-                    + sorted(masks))
-    writer.writerow(["Cycles", cycles_samples, round(cycles_seconds, 3), 1.0, 0.0, 0.0] + [0.0] * len(masks))
+                    + materials)
+    writer.writerow(["Cycles", cycles_samples, round(cycles_seconds, 3), 1.0, 0.0, 0.0] + [0.0] * len(materials))
     for row in rows:
         writer.writerow([row["setup"], row["eevee_samples"], round(row["seconds"], 3), _rounded(row["of_cycles"]),
                          _rounded(row["block_mean"]), _rounded(row["block_signed"])]
-                        + [_rounded(row["materials"][name]) for name in sorted(masks)])
+                        + [_rounded(row["materials"][name]) for name in materials])
     atomic_write(os.path.join(directory, "ladder.csv"), buffer.getvalue())
     return {"cycles_seconds": cycles_seconds, "cycles_samples": cycles_samples, "rungs": rows,
             "note": ladder["note"]}
@@ -323,10 +323,11 @@ def _rounded(value):
 def _isolated_renders(scene, eevee_samples, cycles_samples):
     """Both engines with every object seen by the camera only (furnace-style ray visibility):
     each surface lit by the lamps and the world alone. Lamps keep theirs (a lamp's ray
-    visibility switches its light off). EEVEE's screen-space effects (ray tracing, fast GI) and
-    its shadows see every object on screen whatever its ray visibility (a metal sphere would
-    still reflect the floor), so they are off for these renders. The objects are shared with
-    the user's scene, so their visibility is put back afterwards."""
+    visibility switches its light off). EEVEE's screen-space effects (ray tracing, fast GI) see
+    every object on screen whatever its ray visibility (a metal sphere would still reflect the
+    floor), so they are off for these renders, and EEVEE's shadows with them (Cycles' surfaces
+    alone cast none). The objects are shared with the user's scene, so their visibility is put
+    back afterwards."""
     objects = [obj for obj in scene.objects if obj.type != "LIGHT"]
     saved = [[getattr(obj, key) for key in VISIBILITY] for obj in objects]
     effects = {name: getattr(scene.eevee, name) for name in compat.EEVEE_EFFECT_SWITCHES if hasattr(scene.eevee, name)}
@@ -357,11 +358,12 @@ def _cycles_halves(scene, samples, key):
             f"{key}_a": halves[0], f"{key}_b": halves[1]}
 
 
-def _write(directory, images, ids, names, matched=(), passes=None):
+def _write(directory, images, ids, names, matched=(), passes=None, ladder=None):
     """Statistics of every EEVEE image against the Cycles reference, each with the reference's
     noise floor when its two halves are in ``images`` (the between-objects share's noise is the sum
     of the full and the isolated reference's, an upper bound), and split by light path where
-    ``passes`` holds the renders' passes; pictures and lookdev.json."""
+    ``passes`` holds the renders' passes; the ``ladder``'s rungs (``_ladder``, with Cycles'
+    seconds and samples) where given; pictures and lookdev.json."""
     os.makedirs(directory, exist_ok=True)
     stats, passes = {}, passes or {}
     masks = dict({None: ids > 0}, **{names[i]: ids == i for i in sorted(set(np.unique(ids)) - {0})})
@@ -414,13 +416,13 @@ def _write(directory, images, ids, names, matched=(), passes=None):
     if "eevee_isolated" in images:
         sheet += [heatmap(alone), heatmap(between)]  # the lamps' and world's share, then the rest's
     picture.write_png(os.path.join(directory, "contact_sheet.png"), picture.side_by_side(sheet, gap=16))
-    report.write_json(os.path.join(directory, "lookdev.json"), stats, _meta(matched), key="renders")
+    if ladder is not None:
+        stats["ladder"] = _write_ladder(directory, ladder, images["cycles"], masks)
+    report.write_json(os.path.join(directory, "lookdev.json"), stats,
+                      {"heatmap_scale": SCALE, "blender": bpy.app.version_string,
+                       "matched_lighting": [[label, str(old), str(new), why] for label, old, new, why in matched]},
+                      key="renders")
     return stats
-
-
-def _meta(matched):
-    return {"heatmap_scale": SCALE, "blender": bpy.app.version_string,
-            "matched_lighting": [[label, str(old), str(new), why] for label, old, new, why in matched]}
 
 
 def summary(stats):

@@ -184,15 +184,21 @@ def test_a_material_black_when_alone_has_no_between_objects_noise_rather_than_an
     assert between["materials"]["Lit"]["block_noise"] > 0.0
 
 
-def test_each_surface_alone_is_still_lit_by_the_lamps(addon, empty_file):
-    """The split's renders of each surface alone turn the objects' ray visibility off, not the
-    lamps': a lamp without diffuse and glossy visibility lights nothing in either engine."""
+def black_world(size):
+    """The current scene under a black world at ``size`` x ``size`` pixels, and the modules."""
     lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
     compat = importlib.import_module(ADDON + ".nodes.compat")
     scene = bpy.context.scene
     scene.world = compat.new_world("Black")
     scene.world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
-    scene.render.resolution_x, scene.render.resolution_y = 32, 32
+    scene.render.resolution_x = scene.render.resolution_y = size
+    return lookdev, compat, scene
+
+
+def test_each_surface_alone_is_still_lit_by_the_lamps(addon, empty_file):
+    """The split's renders of each surface alone turn the objects' ray visibility off, not the
+    lamps': a lamp without diffuse and glossy visibility lights nothing in either engine."""
+    lookdev, compat, scene = black_world(32)
     bpy.ops.mesh.primitive_uv_sphere_add()
     bpy.context.active_object.data.materials.append(compat.new_material("Lit"))
     bpy.ops.object.light_add(type="POINT", location=(0, -3, 2))
@@ -204,19 +210,14 @@ def test_each_surface_alone_is_still_lit_by_the_lamps(addon, empty_file):
     for key in ("eevee_isolated", "cycles_isolated"):
         assert lookdev.luminance(renders[key][0]).max() > 0.1, key
     assert lamp.visible_diffuse and lamp.visible_glossy
-    assert not any(o.visible_diffuse is False for o in scene.objects)  # put back
+    assert all(o.visible_diffuse for o in scene.objects)  # put back
 
 
 def test_each_surface_alone_does_not_reflect_the_floor_in_eevee_s_screen_space_rays(addon, empty_file):
     """A mirror sphere over a glowing floor in a black world: alone, it reflects only the black
     world in Cycles, and EEVEE's screen-space ray tracing, which sees every object on screen
     whatever its ray visibility, is off so that EEVEE's sphere is black too."""
-    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
-    compat = importlib.import_module(ADDON + ".nodes.compat")
-    scene = bpy.context.scene
-    scene.world = compat.new_world("Black")
-    scene.world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
-    scene.render.resolution_x, scene.render.resolution_y = 64, 64
+    lookdev, compat, scene = black_world(64)
     mirror = compat.new_material("Mirror")
     principled = mirror.node_tree.nodes["Principled BSDF"]
     principled.inputs["Metallic"].default_value, principled.inputs["Roughness"].default_value = 1.0, 0.0
