@@ -20,7 +20,8 @@ S_cycles[combined], and these parts add up to the region's difference.
 
 import numpy as np
 
-LUMINANCE = np.array([0.2126, 0.7152, 0.0722])  # Rec. 709, as lighting.analysis
+from ..lighting.analysis import LUMINANCE
+
 PATHS = ("diffuse", "specular")
 WITHIN = 0.01  # a figure this close to 0 (or within its noise, if larger) reads "within"
 SMALL_PATH = 0.05  # a path carrying less of Cycles' light than this is not described

@@ -15,6 +15,7 @@ Both engines also write their light passes, from which ``light_paths`` says whic
 differs (diffuse or specular, the light received or the colour), overall and per material.
 """
 
+import contextlib
 import csv
 import io
 import os
@@ -209,18 +210,13 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
     dear (``_ladder``), each timed, against the same Cycles reference. Returns the statistics."""
     if scene.camera is None:
         raise ValueError(f"scene '{scene.name}' has no camera")
-    temp = scene.copy()
-    temp.name = f"{scene.name} (lookdev)"
-    world = temp.world.copy() if match_lighting and temp.world is not None else None
     matched = []
     images, passes = {}, {}
 
     def keep(key, rendered):
         images[key], passes[key] = rendered
-    try:
+    with _copy_of(scene, own_world=match_lighting) as temp:
         if match_lighting:
-            temp.world = world
-            temp.pop(identity.MATCHED_LIGHTING, None)  # the user's own match and restore are theirs
             matched = settings.match(temp)
         start = time.perf_counter()
         for key, rendered in _cycles_halves(temp, cycles_samples, "cycles").items():
@@ -243,10 +239,6 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
                 keep(key, rendered)
         rungs = _ladder(scene, eevee_samples) if ladder else None
         ids, names = material_index(temp)
-    finally:
-        bpy.data.scenes.remove(temp)
-        if world is not None:
-            bpy.data.worlds.remove(world)
     return _write(directory, images, ids, names, matched, passes,
                   None if rungs is None else dict(rungs, cycles_seconds=cycles_seconds, cycles_samples=cycles_samples))
 
@@ -260,18 +252,13 @@ def _ladder(scene, eevee_samples):
     is timed after an untimed one-sample render of the same set-up (compiling shaders is not
     render time). Returns {"rungs": [(label, samples, seconds, image)], "note": why the
     matched rungs are missing, or None}."""
-    copy = scene.copy()
-    world = copy.world.copy() if copy.world is not None else None
     rungs, note = [], None
-
-    def timed(label, samples):
-        render_engine(copy, "EEVEE", 1)
-        start = time.perf_counter()
-        image, _ = render_engine(copy, "EEVEE", samples)
-        rungs.append((label, samples, time.perf_counter() - start, image))
-    try:
-        copy.world = world
-        copy.pop(identity.MATCHED_LIGHTING, None)
+    with _copy_of(scene, own_world=True) as copy:
+        def timed(label, samples):
+            render_engine(copy, "EEVEE", 1)
+            start = time.perf_counter()
+            image, _ = render_engine(copy, "EEVEE", samples)
+            rungs.append((label, samples, time.perf_counter() - start, image))
         timed("as set", eevee_samples)
         try:
             settings.match(copy)
@@ -281,11 +268,26 @@ def _ladder(scene, eevee_samples):
             timed("matched", eevee_samples)
             more = LADDER_MORE_SAMPLES * eevee_samples
             timed(f"matched, {more} samples", more)
+    return {"rungs": rungs, "note": note}
+
+
+@contextlib.contextmanager
+def _copy_of(scene, own_world):
+    """A linked copy of ``scene`` (same objects, its own render settings), with a copy of its
+    world where ``own_world`` (lighting to be matched on it), removed afterwards. The user's own
+    Match Cycles Lighting record is not carried: their match and restore are theirs."""
+    copy = scene.copy()
+    copy.name = f"{scene.name} (lookdev)"
+    copy.pop(identity.MATCHED_LIGHTING, None)
+    world = copy.world.copy() if own_world and copy.world is not None else None
+    try:
+        if world is not None:
+            copy.world = world
+        yield copy
     finally:
         bpy.data.scenes.remove(copy)
         if world is not None:
             bpy.data.worlds.remove(world)
-    return {"rungs": rungs, "note": note}
 
 
 def _write_ladder(directory, ladder, reference, masks):
