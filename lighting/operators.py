@@ -9,15 +9,22 @@ from . import settings, world
 class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
     """Set EEVEE's world and scene lighting up from this scene's own world and objects, so that
     EEVEE lights the scene as Cycles does (sun extraction, world probe, clamp, shadows, ray
-    tracing); Cycles' settings are not touched"""
+    tracing, a baked probe volume for the light between objects); Cycles' settings are not
+    touched"""
 
     bl_idname = "compensated_pbr.match_cycles_lighting"
     bl_label = "Match Cycles Lighting"
     bl_options = {"REGISTER", "UNDO"}
 
+    bounce: bpy.props.BoolProperty(
+        name="Bake Bounce Light",
+        description="Where objects light one another, add a Light Probe Volume around them and bake it "
+                    "(EEVEE's only light from other objects off screen; the bake takes a while)",
+        default=True)
+
     def execute(self, context):
         try:
-            rows = settings.match(context.scene)
+            rows = settings.match(context.scene, bounce=self.bounce)
         except world.LightingError as error:
             self.report({"ERROR"}, iface_("Nothing changed: {}").format(error))
             return {"CANCELLED"}
@@ -30,7 +37,7 @@ class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
 
 class COMPENSATED_PBR_OT_restore_lighting(bpy.types.Operator):
     """Put back every EEVEE lighting setting Match Cycles Lighting changed in this scene and its
-    world, to the values from before the first match"""
+    world, to the values from before the first match, and remove the probe volume it added"""
 
     bl_idname = "compensated_pbr.restore_lighting"
     bl_label = "Restore Lighting"

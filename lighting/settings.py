@@ -1,7 +1,8 @@
 """Set EEVEE's lighting up from the scene's own world and objects, so that it represents what
-Cycles integrates; every choice comes with its reason. Only EEVEE's settings (the world's
-EEVEE light settings and ``scene.eevee``) are written, never what Cycles reads, and what was
-changed is recorded on the scene so that ``restore`` puts it back. The world is read by
+Cycles integrates; every choice comes with its reason. Only what EEVEE reads is written
+(the world's EEVEE light settings, ``scene.eevee``, a baked Light Probe Volume for the light
+between objects), never what Cycles reads, and what was changed or added is recorded on the
+scene so that ``restore`` puts it back or removes it. The world is read by
 ``world.world_radiance``; ``analysis.analyse`` decides the sun extraction.
 """
 
@@ -11,7 +12,7 @@ import bpy
 import numpy as np
 
 from ..nodes import identity
-from . import analysis
+from . import analysis, volume
 from .world import LightingError, world_radiance
 
 PROBE_RESOLUTION = "2048"
@@ -119,10 +120,14 @@ def choices(scene):
     return [c for c in found if hasattr(c.owner, c.name)]
 
 
-def match(scene):
-    """Apply ``choices(scene)``; returns [(label, old, new, reason)] for every choice, old ==
-    new where it was already so. What it changes is recorded on the scene, its value from
-    before the first match kept, for ``restore``."""
+BOUNCE = "bounce volume"
+
+
+def match(scene, bounce=True):
+    """Apply ``choices(scene)`` and, where ``bounce`` and objects light one another, add and bake
+    a Light Probe Volume for that light (``volume``); returns [(label, old, new, reason)] for
+    every choice, old == new where it was already so. What it changes or adds is recorded on the
+    scene, each setting's value from before the first match kept, for ``restore``."""
     found, record, rows = choices(scene), _record(scene), []
     if record["world"] not in (None, scene.world.name):
         raise LightingError(f"the scene's lighting was matched with world '{record['world']}': "
@@ -133,9 +138,27 @@ def match(scene):
             record["settings"].setdefault(choice.label, old)
             setattr(choice.owner, choice.name, choice.value)
         rows.append((choice.label, old, getattr(choice.owner, choice.name), choice.reason))
-    if record["settings"]:
+    if bounce:
+        rows.append(_match_volume(scene, record))
+    if record["settings"] or record["volume"]:
         scene[identity.MATCHED_LIGHTING] = json.dumps(dict(record, world=scene.world.name))
     return rows
+
+
+def _match_volume(scene, record):
+    """The bounce volume's row; the volume added, refitted or left as it is, after the world's
+    settings (the bake sees the world as EEVEE will light with it)."""
+    fit, why = volume.plan(scene, _renderable(scene))
+    probe = bpy.data.objects.get(record["volume"]) if record["volume"] else None
+    old = "none" if probe is None else volume.describe(volume.fit_of(probe))
+    if fit is None or (probe is not None and volume.fit_of(probe) == fit):
+        return (BOUNCE, old, old, why)
+    if probe is None:
+        probe, seconds = volume.add(scene, fit)
+        record["volume"] = probe.name
+    else:
+        seconds = volume.refit(scene, probe, fit)
+    return (BOUNCE, old, volume.describe(fit), f"{why}; baked at {volume.BAKE_SAMPLES} samples in {seconds:.0f} s")
 
 
 def is_matched(scene):
@@ -153,6 +176,10 @@ def restore(scene):
     if world is None and any(label.startswith("world.") for label in record["settings"]):
         raise LightingError(f"world '{record['world']}', whose settings were matched, is no longer in the file")
     rows = []
+    if record["volume"]:
+        probe = bpy.data.objects.get(record["volume"])
+        rows.append((BOUNCE, "none" if probe is None else volume.describe(volume.fit_of(probe)), "none"))
+        volume.remove(record["volume"])
     for label, value in record["settings"].items():
         where, name = label.split(".", 1)
         owner = world if where == "world" else scene.eevee
@@ -163,7 +190,10 @@ def restore(scene):
 
 
 def _record(scene):
-    """{"world": the matched world's name or None, "settings": {label: value before matching}}."""
+    """{"world": the matched world's name or None, "settings": {label: value before matching},
+    "volume": the name of the bounce volume match added, or None}."""
     if not is_matched(scene):
-        return {"world": None, "settings": {}}
-    return json.loads(scene[identity.MATCHED_LIGHTING])
+        return {"world": None, "settings": {}, "volume": None}
+    record = json.loads(scene[identity.MATCHED_LIGHTING])
+    record.setdefault("volume", None)  # a record from before the volume
+    return record

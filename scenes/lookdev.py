@@ -248,26 +248,37 @@ LADDER_MORE_SAMPLES = 4  # the dearest rung: matched lighting at 4 times the EEV
 
 def _ladder(scene, eevee_samples):
     """EEVEE set-ups from cheap to dear, each on a copy of ``scene`` and of its world: the
-    scene's own settings ("as set"), Match Cycles Lighting's, and those at more samples. Each
+    scene's own settings ("as set"), Match Cycles Lighting's, with its bounce volume where the
+    scene has one, and those at more samples. Each
     is timed after an untimed one-sample render of the same set-up (compiling shaders is not
-    render time). Returns {"rungs": [(label, samples, seconds, image)], "note": why the
-    matched rungs are missing, or None}."""
+    render time); the bounce volume's rung also carries the seconds its match and bake took.
+    Returns {"rungs": [(label, samples, seconds, bake seconds or None, image)], "note": why
+    rungs are missing, or None}."""
     rungs, note = [], None
     with _copy_of(scene, own_world=True) as copy:
         def timed(label, samples):
             render_engine(copy, "EEVEE", 1)
             start = time.perf_counter()
             image, _ = render_engine(copy, "EEVEE", samples)
-            rungs.append((label, samples, time.perf_counter() - start, image))
+            rungs.append((label, samples, time.perf_counter() - start, None, image))
         timed("as set", eevee_samples)
         try:
-            settings.match(copy)
+            settings.match(copy, bounce=False)
         except world_reading.LightingError as error:
             note = f"lighting not matched: {error}"
         else:
             timed("matched", eevee_samples)
+            start = time.perf_counter()
+            label, _, volume, why = settings.match(copy)[-1]
+            bake_seconds = time.perf_counter() - start
+            bounce = volume != "none"
+            if bounce:
+                timed("matched, bounce volume", eevee_samples)
+                rungs[-1] = rungs[-1][:3] + (bake_seconds,) + rungs[-1][4:]
+            else:
+                note = f"no bounce volume: {why}"
             more = LADDER_MORE_SAMPLES * eevee_samples
-            timed(f"matched, {more} samples", more)
+            timed(f"matched{', bounce volume' if bounce else ''}, {more} samples", more)
     return {"rungs": rungs, "note": note}
 
 
@@ -285,6 +296,8 @@ def _copy_of(scene, own_world):
             copy.world = world
         yield copy
     finally:
+        if settings.is_matched(copy):
+            settings.restore(copy)  # removes the bounce volume match added to the copy
         bpy.data.scenes.remove(copy)
         if world is not None:
             bpy.data.worlds.remove(world)
@@ -297,20 +310,21 @@ def _write_ladder(directory, ladder, reference, masks):
     cycles_seconds, cycles_samples = ladder["cycles_seconds"], ladder["cycles_samples"]
     materials = sorted(name for name in masks if name is not None)
     rows = []
-    for label, samples, seconds, image in ladder["rungs"]:
+    for label, samples, seconds, bake_seconds, image in ladder["rungs"]:
         overall = block_statistics(image, reference, masks[None])
-        rows.append({"setup": label, "eevee_samples": samples, "seconds": seconds,
+        rows.append({"setup": label, "eevee_samples": samples, "seconds": seconds, "bake_seconds": bake_seconds,
                      "of_cycles": seconds / cycles_seconds if cycles_seconds > 0 else None,
                      "block_mean": overall["block_mean"], "block_signed": overall["block_signed"],
                      "materials": {name: block_statistics(image, reference, masks[name])["block_mean"]
                                    for name in materials}})
     buffer = io.StringIO()
     writer = csv.writer(buffer)
-    writer.writerow(["setup", "eevee_samples", "seconds", "of_cycles_time", "block_mean", "block_signed"]
-                    + materials)
-    writer.writerow(["Cycles", cycles_samples, round(cycles_seconds, 3), 1.0, 0.0, 0.0] + [0.0] * len(materials))
+    writer.writerow(["setup", "eevee_samples", "seconds", "bake_seconds", "of_cycles_time", "block_mean",
+                     "block_signed"] + materials)
+    writer.writerow(["Cycles", cycles_samples, round(cycles_seconds, 3), "", 1.0, 0.0, 0.0] + [0.0] * len(materials))
     for row in rows:
-        writer.writerow([row["setup"], row["eevee_samples"], round(row["seconds"], 3), _rounded(row["of_cycles"]),
+        bake = "" if row["bake_seconds"] is None else round(row["bake_seconds"], 3)
+        writer.writerow([row["setup"], row["eevee_samples"], round(row["seconds"], 3), bake, _rounded(row["of_cycles"]),
                          _rounded(row["block_mean"]), _rounded(row["block_signed"])]
                         + [_rounded(row["materials"][name]) for name in materials])
     atomic_write(os.path.join(directory, "ladder.csv"), buffer.getvalue())
@@ -328,21 +342,23 @@ def _isolated_renders(scene, eevee_samples, cycles_samples):
     visibility switches its light off). EEVEE's screen-space effects (ray tracing, fast GI) see
     every object on screen whatever its ray visibility (a metal sphere would still reflect the
     floor), so they are off for these renders, and EEVEE's shadows with them (Cycles' surfaces
-    alone cast none). The objects are shared with the user's scene, so their visibility is put
-    back afterwards."""
+    alone cast none), and light probes are hidden (a baked volume holds the light between
+    objects). The objects are shared with the user's scene, so their visibility is put back
+    afterwards."""
     objects = [obj for obj in scene.objects if obj.type != "LIGHT"]
-    saved = [[getattr(obj, key) for key in VISIBILITY] for obj in objects]
+    saved = [[getattr(obj, key) for key in VISIBILITY + ("hide_render",)] for obj in objects]
     effects = {name: getattr(scene.eevee, name) for name in compat.EEVEE_EFFECT_SWITCHES if hasattr(scene.eevee, name)}
     try:
         for obj in objects:
             for key in VISIBILITY:
                 setattr(obj, key, False)
+            obj.hide_render = obj.hide_render or obj.type == "LIGHT_PROBE"
         compat.disable_eevee_effects(scene.eevee)
         return dict(_cycles_halves(scene, cycles_samples, "cycles_isolated"),
                     eevee_isolated=render_engine(scene, "EEVEE", eevee_samples))
     finally:
         for obj, values in zip(objects, saved):
-            for key, value in zip(VISIBILITY, values):
+            for key, value in zip(VISIBILITY + ("hide_render",), values):
                 setattr(obj, key, value)
         for name, value in effects.items():
             setattr(scene.eevee, name, value)

@@ -221,7 +221,7 @@ def test_a_procedural_sky_is_rendered_then_its_sun_disc_extracted_unless_the_cam
     assert (len(bpy.data.scenes), len(bpy.data.objects)) == (scenes, objects)  # the bake scene is gone
     if camera == "sun ahead":
         assert (world.sun_threshold, world.sun_angle, world.probe_resolution, scene.eevee.clamp_surface_indirect) == before
-        assert set(rows) == {"world.sun_threshold", "eevee.use_shadows", "eevee.use_raytracing"}
+        assert set(rows) == {"world.sun_threshold", "eevee.use_shadows", "eevee.use_raytracing", "bounce volume"}
         assert re.fullmatch(re.escape(lighting.SKY_AHEAD) + r" \(the sun 2\d deg off the camera's view; "
                             r"\d\.\d deg above \d+, \d+% of the world's energy, rendered by Cycles\)",
                             rows["world.sun_threshold"][2]), rows["world.sun_threshold"][2]
@@ -360,3 +360,74 @@ def test_restore_and_a_new_match_refuse_when_the_world_changed_and_change_nothin
     with pytest.raises(RuntimeError, match="Nothing changed: world 'city', whose settings were matched, is no longer in the file"):
         bpy.ops.compensated_pbr.restore_lighting()
     assert scene[identity().MATCHED_LIGHTING] == record and eevee_state(scene) == before
+
+
+@pytest.fixture
+def bounds(addon):
+    return importlib.import_module(ADDON + ".lighting.bounds")
+
+
+def box(bounds, name, centre, half, rotation_z=0.0):
+    c, s = math.cos(rotation_z), math.sin(rotation_z)
+    matrix = [[c, -s, 0, centre[0]], [s, c, 0, centre[1]], [0, 0, 1, centre[2]], [0, 0, 0, 1]]
+    return bounds.Box(name, matrix, [-h for h in half], half)
+
+
+def test_objects_lit_by_others_and_the_volume_that_holds_them(bounds):
+    floor = box(bounds, "Floor", (0, 0, 0), (20, 20, 0))
+    sphere = box(bounds, "Sphere", (0, 0, 1), (1, 1, 1))
+    lit = {b.name: share for b, share in bounds.lit_by_others([sphere, floor])}
+    assert lit.keys() == {"Sphere", "Floor"} and abs(lit["Sphere"] - 0.5) < 0.03  # the floor fills half its view
+    fit = bounds.volume_fit([b for b, _ in bounds.lit_by_others([sphere, floor])])
+    spacing = 2.0 / bounds.PROBES_PER_OBJECT  # a quarter of the sphere
+    # one spacing beyond the sphere on every side but the floor's: the volume stops at the floor
+    assert np.allclose(fit.centre, (0, 0, 1 + spacing / 2)) and np.allclose(fit.half, (1 + spacing, 1 + spacing, 1 + spacing / 2))
+    assert fit.resolution == (7, 7, 6)
+    far = box(bounds, "Far", (10, 0, 5), (1, 1, 1))  # four metres of gap: 3% of its view
+    assert bounds.lit_by_others([far, box(bounds, "Other", (14, 0, 5), (1, 1, 1))]) == []
+    # a box turned 45 degrees: a ray just past its unturned corner still meets it
+    turned = box(bounds, "Turned", (0, 0, 0), (1, 1, 1), rotation_z=math.pi / 4)
+    rays = np.array([[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+    assert turned.hit(np.array([1.3, -5.0, 0.0]), rays[:1]).tolist() == [True]
+    assert box(bounds, "Square", (0, 0, 0), (1, 1, 1)).hit(np.array([1.3, -5.0, 0.0]), rays[:1]).tolist() == [False]
+    assert turned.hit(np.array([1.5, -5.0, 0.0]), rays[:1]).tolist() == [False]
+
+
+def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_it(lighting, monkeypatch):
+    """The volume only when asked and where objects light one another, fitted, baked, listed with
+    its reason; a second match leaves it; restore removes it and its data; Cycles never moves."""
+    volume = importlib.import_module(ADDON + ".lighting.volume")
+    monkeypatch.setattr(volume, "BAKE_SAMPLES", 4)  # the bake's quality is measured in test_lookdev
+    scene = bpy.context.scene
+    hdri_world("city")
+    bpy.ops.mesh.primitive_uv_sphere_add(location=(0, 0, 1))
+    bpy.ops.mesh.primitive_plane_add(size=40)
+    bpy.ops.object.camera_add(location=(0, -6, 1.5), rotation=(1.5, 0, 0))
+    scene.camera = bpy.context.active_object
+    active = scene.view_layers[0].objects.active
+    cycles = cycles_render(scene)
+    assert bpy.ops.compensated_pbr.match_cycles_lighting(bounce=False) == {"FINISHED"}
+    assert not bpy.data.lightprobes  # not asked for
+    rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene)}
+    old, new, why = rows["bounce volume"]
+    assert old == "none" and new == "7 x 7 x 6 probes over 3 x 3 x 2.5"
+    assert re.fullmatch(r"2 object\(s\) lit by other objects \(share of their view: Plane 50%, Sphere 4\d%\), whose "
+                        r"light from them EEVEE has only through a baked probe volume; baked at 4 samples in \d+ s", why)
+    probes = [o for o in scene.objects if o.type == "LIGHT_PROBE"]
+    assert [o.name for o in probes] == [volume.NAME] and probes[0].data.capture_world
+    assert scene.view_layers[0].objects.active == active  # the user's active object back after the bake
+    again = lighting.match(scene)[-1]
+    assert again[1] == again[2] == new and len(bpy.data.lightprobes) == 1  # a second match leaves it
+    assert np.array_equal(cycles_render(scene), cycles)
+    scene.objects["Sphere"].location.x = 3.0  # the sphere moved: the same volume refitted, baked again
+    cycles = cycles_render(scene)
+    moved = lighting.match(scene)[-1]
+    assert moved[1] == new and moved[2] != new and moved[3].endswith(" s") and len(bpy.data.lightprobes) == 1
+    assert scene.objects[volume.NAME].location.x == pytest.approx(3.0)
+    restored = lighting.restore(scene)
+    assert ("bounce volume", moved[2], "none") in restored
+    assert not bpy.data.lightprobes and volume.NAME not in bpy.data.objects
+    assert np.array_equal(cycles_render(scene), cycles)
+    bpy.data.objects.remove(scene.objects["Plane"])  # a sphere alone: no volume
+    rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene)}
+    assert rows["bounce volume"] == ("none", "none", "no object is lit by other objects (none fills 10% of another's view)")

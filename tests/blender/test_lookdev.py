@@ -264,7 +264,9 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
     assert (zoo.world.sun_angle, zoo.world.probe_resolution, zoo.eevee.use_raytracing) == settings
     renders = json.loads((tmp_path / "lookdev.json").read_text())["renders"]
     ladder = renders["ladder"]
-    assert [row["setup"] for row in ladder["rungs"]] == ["as set", "matched", "matched, 4 samples"]
+    assert [row["setup"] for row in ladder["rungs"]] == ["as set", "matched", "matched, bounce volume",
+                                                         "matched, bounce volume, 4 samples"]  # the spheres light each other
+    assert [row["bake_seconds"] is not None for row in ladder["rungs"]] == [False, False, True, False]
     as_set, matched = ladder["rungs"][0]["block_mean"], ladder["rungs"][1]["block_mean"]
     assert as_set == pytest.approx(renders["eevee"]["overall"]["block_mean"], rel=1e-6)  # the same render
     assert abs(matched - as_set) > 1e-3  # matched lighting moves forest's sun and probe
@@ -274,10 +276,13 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
         assert set(row["materials"]) == {"Zoo A", "Zoo B"} and 0.0 < row["block_mean"] < 1.0
     with open(tmp_path / "ladder.csv") as f:
         table = list(csv.reader(f))
-    assert table[0][:6] == ["setup", "eevee_samples", "seconds", "of_cycles_time", "block_mean", "block_signed"]
-    assert [line[0] for line in table[1:]] == ["Cycles", "as set", "matched", "matched, 4 samples"]
+    assert table[0][:7] == ["setup", "eevee_samples", "seconds", "bake_seconds", "of_cycles_time", "block_mean",
+                            "block_signed"]
+    assert [line[0] for line in table[1:]] == ["Cycles", "as set", "matched", "matched, bounce volume",
+                                               "matched, bounce volume, 4 samples"]
+    assert not bpy.data.lightprobes  # the copy's volume went with the copy
     panel = json.loads(bpy.context.window_manager["cpbr_lookdev"])
-    assert len(panel["ladder"]) == 3 and panel["ladder"][1].startswith("matched: ")
+    assert len(panel["ladder"]) == 4 and panel["ladder"][1].startswith("matched: ")
     assert panel["ladder"][1].endswith("Cycles' time") and "% at " in panel["ladder"][1]
     lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
     assert [lookdev._share_of_time(r) for r in (0.04, 0.64, 2.7)] == [
@@ -404,3 +409,10 @@ def test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee(addon, empty
     assert diffuse["indirect"] > 0.2 and diffuse["light"] < -0.15 and abs(diffuse["over_direct"]) < 0.05
     assert abs(diffuse["colour"]) < 0.01 and diffuse["noise"]["light"] < 0.01
     assert sphere["paths_words"].startswith("diffuse light ") and "darker in EEVEE (Cycles: " in sphere["paths_words"]
+    # Match Cycles Lighting bakes a probe volume around the sphere: the floor's bounce reaches it
+    matched = lookdev.compare(scene, str(tmp_path / "matched"), eevee_samples=1, cycles_samples=16, match_lighting=True)
+    light = matched["eevee"]["materials"]["Sphere"]["paths"]["diffuse"]["light"]
+    print(matched["eevee"]["materials"]["Sphere"]["paths_words"], matched["eevee"]["overall"]["block_mean"])
+    assert light > -0.15 and light > diffuse["light"] + 0.2  # 5.3.0: -38% -> -7%
+    assert matched["eevee"]["overall"]["block_mean"] < stats["eevee"]["overall"]["block_mean"] - 0.05
+    assert not bpy.data.lightprobes
