@@ -253,8 +253,8 @@ def _ladder(scene, eevee_samples):
     is timed after an untimed one-sample render of the same set-up (compiling shaders is not
     render time); the bounce volume's rung also carries the seconds its match and bake took.
     Returns {"rungs": [(label, samples, seconds, bake seconds or None, image)], "note": why
-    rungs are missing, or None}."""
-    rungs, note = [], None
+    rungs are missing, or None, "bounce_volume": the volume baked and why, or None}."""
+    rungs, note, volume = [], None, None
     with _copy_of(scene, own_world=True) as copy:
         def timed(label, samples):
             render_engine(copy, "EEVEE", 1)
@@ -275,11 +275,12 @@ def _ladder(scene, eevee_samples):
             if bounce:
                 timed("matched, bounce volume", eevee_samples)
                 rungs[-1] = rungs[-1][:3] + (bake_seconds,) + rungs[-1][4:]
+                volume = f"{volume}: {why}"
             else:
-                note = f"no bounce volume: {why}"
+                note, volume = f"no bounce volume: {why}", None
             more = LADDER_MORE_SAMPLES * eevee_samples
             timed(f"matched{', bounce volume' if bounce else ''}, {more} samples", more)
-    return {"rungs": rungs, "note": note}
+    return {"rungs": rungs, "note": note, "bounce_volume": volume}
 
 
 @contextlib.contextmanager
@@ -329,7 +330,7 @@ def _write_ladder(directory, ladder, reference, masks):
                         + [_rounded(row["materials"][name]) for name in materials])
     atomic_write(os.path.join(directory, "ladder.csv"), buffer.getvalue())
     return {"cycles_seconds": cycles_seconds, "cycles_samples": cycles_samples, "rungs": rows,
-            "note": ladder["note"]}
+            "note": ladder["note"], "bounce_volume": ladder["bounce_volume"]}
 
 
 def _rounded(value):

@@ -130,6 +130,7 @@ def main():
         ladder = stats["ladder"]
         print(f"ladder (Cycles {ladder['cycles_samples']} samples: {ladder['cycles_seconds']:.1f} s): " + "; ".join(
             f"{row['setup']} {row['seconds']:.1f} s, {100 * row['block_mean']:.1f}% per block" for row in ladder["rungs"]))
+        print(f"bounce volume: {ladder['bounce_volume'] or ladder['note']}")
     for share, value in stats.get("split", {}).items():
         print(f"{share.replace('_', ' ')} share: overall {100 * value['overall']['mean']:.1f}%; " + ", ".join(
             f"{name} {100 * v['mean']:.1f}%" for name, v in value["materials"].items()))

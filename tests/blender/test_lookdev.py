@@ -2,6 +2,7 @@
 
 import importlib
 import json
+import re
 
 import bpy
 import numpy as np
@@ -271,6 +272,7 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
     assert as_set == pytest.approx(renders["eevee"]["overall"]["block_mean"], rel=1e-6)  # the same render
     assert abs(matched - as_set) > 1e-3  # matched lighting moves forest's sun and probe
     assert ladder["note"] is None and ladder["cycles_seconds"] > 0.0
+    assert re.match(r"12 x 7 x 7 probes over 5.2 x 3 x 3: 2 object\(s\) lit by other objects", ladder["bounce_volume"])
     for row in ladder["rungs"]:
         assert row["seconds"] > 0.0 and row["of_cycles"] == pytest.approx(row["seconds"] / ladder["cycles_seconds"])
         assert set(row["materials"]) == {"Zoo A", "Zoo B"} and 0.0 < row["block_mean"] < 1.0
@@ -412,7 +414,11 @@ def test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee(addon, empty
     # Match Cycles Lighting bakes a probe volume around the sphere: the floor's bounce reaches it
     matched = lookdev.compare(scene, str(tmp_path / "matched"), eevee_samples=1, cycles_samples=16, match_lighting=True)
     light = matched["eevee"]["materials"]["Sphere"]["paths"]["diffuse"]["light"]
-    print(matched["eevee"]["materials"]["Sphere"]["paths_words"], matched["eevee"]["overall"]["block_mean"])
-    assert light > -0.15 and light > diffuse["light"] + 0.2  # 5.3.0: -38% -> -7%
-    assert matched["eevee"]["overall"]["block_mean"] < stats["eevee"]["overall"]["block_mean"] - 0.05
+    print(matched["eevee"]["materials"]["Sphere"]["paths_words"], stats["eevee"]["overall"]["block_mean"],
+          matched["eevee"]["overall"]["block_mean"])
+    # measured -38% -> 5.3.0 -9%, 5.0.1 -8%; before 5.0 EEVEE draws the same volume's light weaker
+    # (4.2.23 and 4.5.15: -23%, the whole image 24.7% -> 23.2% per block)
+    old_eevee = bpy.app.version < (5, 0, 0)
+    assert light > (-0.3 if old_eevee else -0.15) and light > diffuse["light"] + (0.1 if old_eevee else 0.2)
+    assert matched["eevee"]["overall"]["block_mean"] < stats["eevee"]["overall"]["block_mean"] - (0.01 if old_eevee else 0.05)
     assert not bpy.data.lightprobes
