@@ -12,7 +12,7 @@ from . import bounds
 NAME = "Compensated PBR Bounce Light"
 # A sphere resting on a lit floor (5.3.0): its diffuse light against Cycles' -38% without a
 # volume; with one of 8 x 8 x 8 probes baked at 64 samples -11%, 128 -7.3%, 256 -7.0% (34 s and
-# 64 s here for 128 and 256; EEVEE's default 2048 would take minutes more on a CPU).
+# 64 s here for 128 and 256; EEVEE's default 2048 took 13 minutes for 4 x 4 x 4 on this CPU).
 BAKE_SAMPLES = 128
 # The world's light is captured through the volume, occluded by the objects in it: without it
 # EEVEE adds the world probe's unoccluded light and the sphere on the floor read -43%.
@@ -55,15 +55,14 @@ def fit_of(probe):
 def add(scene, fit):
     """A new volume probe object in ``scene`` fitted to ``fit``, baked; returns (object, seconds)."""
     data = bpy.data.lightprobes.new(NAME, "VOLUME")
-    data.resolution_x, data.resolution_y, data.resolution_z = fit.resolution
     data.bake_samples, data.capture_world = BAKE_SAMPLES, CAPTURE_WORLD
     probe = bpy.data.objects.new(NAME, data)
-    probe.location, probe.scale = fit.centre, fit.half
     scene.collection.objects.link(probe)
-    return probe, bake(scene, probe)
+    return probe, refit(scene, probe, fit)
 
 
 def refit(scene, probe, fit):
+    """Fit ``probe`` to ``fit`` and bake it; returns the seconds."""
     probe.location, probe.scale = fit.centre, fit.half
     probe.data.resolution_x, probe.data.resolution_y, probe.data.resolution_z = fit.resolution
     return bake(scene, probe)

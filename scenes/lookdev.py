@@ -256,11 +256,11 @@ def _ladder(scene, eevee_samples):
     rungs are missing, or None, "bounce_volume": the volume baked and why, or None}."""
     rungs, note, volume = [], None, None
     with _copy_of(scene, own_world=True) as copy:
-        def timed(label, samples):
+        def timed(label, samples, bake_seconds=None):
             render_engine(copy, "EEVEE", 1)
             start = time.perf_counter()
             image, _ = render_engine(copy, "EEVEE", samples)
-            rungs.append((label, samples, time.perf_counter() - start, None, image))
+            rungs.append((label, samples, time.perf_counter() - start, bake_seconds, image))
         timed("as set", eevee_samples)
         try:
             settings.match(copy, bounce=False)
@@ -269,15 +269,14 @@ def _ladder(scene, eevee_samples):
         else:
             timed("matched", eevee_samples)
             start = time.perf_counter()
-            label, _, volume, why = settings.match(copy)[-1]
+            _, _, fitted, why = settings.match(copy)[-1]
             bake_seconds = time.perf_counter() - start
-            bounce = volume != "none"
+            bounce = fitted != "none"
             if bounce:
-                timed("matched, bounce volume", eevee_samples)
-                rungs[-1] = rungs[-1][:3] + (bake_seconds,) + rungs[-1][4:]
-                volume = f"{volume}: {why}"
+                timed("matched, bounce volume", eevee_samples, bake_seconds)
+                volume = f"{fitted}: {why}"
             else:
-                note, volume = f"no bounce volume: {why}", None
+                note = f"no bounce volume: {why}"
             more = LADDER_MORE_SAMPLES * eevee_samples
             timed(f"matched{', bounce volume' if bounce else ''}, {more} samples", more)
     return {"rungs": rungs, "note": note, "bounce_volume": volume}

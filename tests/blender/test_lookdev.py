@@ -248,9 +248,16 @@ def test_each_surface_alone_does_not_reflect_the_floor_in_eevee_s_screen_space_r
     assert scene.eevee.use_raytracing  # put back
 
 
-def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo, tmp_path):
+def few_bake_samples(monkeypatch):
+    """The bounce volume baked coarsely, where a test checks what is written, not the bake's light
+    (test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee measures that)."""
+    monkeypatch.setattr(importlib.import_module(ADDON + ".lighting.volume"), "BAKE_SAMPLES", 4)
+
+
+def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo, tmp_path, monkeypatch):
     import csv
     import os
+    few_bake_samples(monkeypatch)
     folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
     zoo.world.use_nodes = True
     tree = zoo.world.node_tree
@@ -291,8 +298,9 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
         "1/25 of Cycles' time", "0.64 of Cycles' time", "2.7 times Cycles' time"]
 
 
-def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo, tmp_path):
+def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo, tmp_path, monkeypatch):
     import os
+    few_bake_samples(monkeypatch)
     folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
     tree = zoo.world.node_tree if zoo.world.node_tree else None
     if tree is None:
