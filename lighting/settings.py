@@ -149,8 +149,8 @@ def _match_volume(scene, record):
     """The bounce volume's row; the volume added, refitted or left as it is, after the world's
     settings (the bake sees the world as EEVEE will light with it)."""
     fit, why = volume.plan(scene, _renderable(scene))
-    probe = bpy.data.objects.get(record["volume"]) if record["volume"] else None
-    old = "none" if probe is None else volume.describe(volume.fit_of(probe))
+    probe = volume.find(record["volume"])
+    old = volume.described(probe)
     if fit is None or (probe is not None and volume.fit_of(probe) == fit):
         return (BOUNCE, old, old, why)
     if probe is None:
@@ -177,8 +177,7 @@ def restore(scene):
         raise LightingError(f"world '{record['world']}', whose settings were matched, is no longer in the file")
     rows = []
     if record["volume"]:
-        probe = bpy.data.objects.get(record["volume"])
-        rows.append((BOUNCE, "none" if probe is None else volume.describe(volume.fit_of(probe)), "none"))
+        rows.append((BOUNCE, volume.described(volume.find(record["volume"])), "none"))
         volume.remove(record["volume"])
     for label, value in record["settings"].items():
         where, name = label.split(".", 1)

@@ -47,6 +47,16 @@ def describe(fit):
     return f"{' x '.join(str(r) for r in fit.resolution)} probes over {size}"
 
 
+def find(name):
+    """The volume probe object named ``name`` (the one a match added), or None."""
+    probe = bpy.data.objects.get(name) if name else None
+    return probe if probe is not None and probe.type == "LIGHT_PROBE" else None
+
+
+def described(probe):
+    return "none" if probe is None else describe(fit_of(probe))
+
+
 def fit_of(probe):
     return bounds.Fit(tuple(probe.location), tuple(probe.scale), (probe.data.resolution_x, probe.data.resolution_y,
                                                                  probe.data.resolution_z))
@@ -83,8 +93,8 @@ def bake(scene, probe):
 
 
 def remove(name):
-    probe = bpy.data.objects.get(name)
-    if probe is not None and probe.type == "LIGHT_PROBE":
+    probe = find(name)
+    if probe is not None:
         data = probe.data
         bpy.data.objects.remove(probe)
         if data.users == 0:
