@@ -118,6 +118,21 @@ def probe_and_sun(radiance, threshold):
     return rgb - sun, sun
 
 
+# E_sun = integral over the sun's part of the world of L_sun(w) dw: the irradiance a surface
+# facing the sun receives from it (the sun small: its cosine about 1 over the region), which is
+# what a Sun lamp's Strength is (W/m^2); its direction the light-weighted mean of the region's.
+def sun_irradiance(radiance, threshold):
+    """(irradiance RGB, unit direction) of the part of ``radiance`` a Sun Threshold of
+    ``threshold`` extracts (``probe_and_sun``); None where it extracts nothing."""
+    _, sun = probe_and_sun(radiance, threshold)
+    directions, dw = pixel_geometry(*sun.shape[:2])
+    weight = (sun @ LUMINANCE) * dw
+    if weight.sum() <= 0.0:
+        return None
+    direction = (weight[..., None] * directions).sum(axis=(0, 1))
+    return (sun * dw[..., None]).sum(axis=(0, 1)), direction / np.linalg.norm(direction)
+
+
 # L_d(n) = (1 / pi) integral L(w) max(0, n.w) dw: what a white Lambertian surface of normal n
 # reflects under the world, as a sum over the image's pixels (what Cycles integrates).
 def lambert_radiance(radiance, normals, chunk=256):

@@ -70,11 +70,12 @@ def _degrees_from_view(scene, direction):
     return float(np.degrees(np.arccos(np.clip(view @ direction / np.linalg.norm(view), -1.0, 1.0))))
 
 
-def choices(scene):
+def choices(scene, read=None):
     """What EEVEE should use for ``scene``, each Choice with its reason. Raises LightingError
-    (before anything is changed) when the world cannot be read."""
+    (before anything is changed) when the world cannot be read. ``read``: the world's
+    ``world_radiance`` where already read."""
     world = scene.world
-    radiance, source = world_radiance(world)
+    radiance, source = read or world_radiance(world)
     try:
         light = analysis.analyse(radiance)
     except ValueError as error:
@@ -128,7 +129,8 @@ def match(scene, bounce=True):
     a Light Probe Volume for that light (``volume``); returns [(label, old, new, reason)] for
     every choice, old == new where it was already so. What it changes or adds is recorded on the
     scene, each setting's value from before the first match kept, for ``restore``."""
-    found, record, rows = choices(scene), _record(scene), []
+    read = world_radiance(scene.world)
+    found, record, rows = choices(scene, read), _record(scene), []
     if record["world"] not in (None, scene.world.name):
         raise LightingError(f"the scene's lighting was matched with world '{record['world']}': "
                             "restore it first (Restore Lighting), then match again")
@@ -139,26 +141,34 @@ def match(scene, bounce=True):
             setattr(choice.owner, choice.name, choice.value)
         rows.append((choice.label, old, getattr(choice.owner, choice.name), choice.reason))
     if bounce:
-        rows.append(_match_volume(scene, record))
+        rows.append(_match_volume(scene, record, _bake_sun(scene.world, read[0])))
     if record["settings"] or record["volume"]:
         scene[identity.MATCHED_LIGHTING] = json.dumps(dict(record, world=scene.world.name))
     return rows
 
 
-def _match_volume(scene, record):
+def _bake_sun(world, radiance):
+    """The sun ``world``'s Sun Threshold extracts, as a volume.Sun for the bake; None where none."""
+    extracted = analysis.sun_irradiance(radiance, world.sun_threshold) if world.sun_threshold > 0.0 else None
+    return None if extracted is None else volume.Sun(*extracted, world.sun_angle)
+
+
+def _match_volume(scene, record, sun):
     """The bounce volume's row; the volume added, refitted or left as it is, after the world's
-    settings (the bake sees the world as EEVEE will light with it)."""
+    settings (the bake sees the world as EEVEE will light with it, its extracted ``sun`` as a
+    lamp)."""
     fit, why = volume.plan(scene, _renderable(scene))
     probe = volume.find(record["volume"])
     old = volume.described(probe)
     if fit is None or (probe is not None and volume.fit_of(probe) == fit):
         return (BOUNCE, old, old, why)
     if probe is None:
-        probe, seconds = volume.add(scene, fit)
+        probe, seconds = volume.add(scene, fit, sun)
         record["volume"] = probe.name
     else:
-        seconds = volume.refit(scene, probe, fit)
-    return (BOUNCE, old, volume.describe(fit), f"{why}; baked at {volume.BAKE_SAMPLES} samples in {seconds:.0f} s")
+        seconds = volume.refit(scene, probe, fit, sun)
+    lit = "" if sun is None else ", the extracted sun lighting the bake as a lamp (EEVEE's bake leaves it out)"
+    return (BOUNCE, old, volume.describe(fit), f"{why}; baked at {volume.BAKE_SAMPLES} samples in {seconds:.0f} s{lit}")
 
 
 def is_matched(scene):

@@ -6,6 +6,7 @@ Match Cycles Lighting adds it, Restore Lighting removes it."""
 import time
 
 import bpy
+from mathutils import Vector
 
 from . import bounds
 
@@ -17,6 +18,24 @@ BAKE_SAMPLES = 128
 # The world's light is captured through the volume, occluded by the objects in it: without it
 # EEVEE adds the world probe's unoccluded light and the sphere on the floor read -43%.
 CAPTURE_WORLD = True
+
+
+# EEVEE's bake leaves out the sun it extracts from the world (world.sun_threshold): surfaces
+# the sun lights bounce none of its light into the volume. A room lit through a window by a Sky
+# Texture's sun (5.3.0): baked as EEVEE bakes, the ceiling read 0.065 and the plaster 0.025 (the
+# same bake with the sun disc off: the same to 5 digits); with the sun as a lamp during the
+# bake, 0.135 and 0.055 (Cycles about 0.2 and 0.11). So the bake is lit by a Sun lamp of the
+# extracted sun's strength, direction and angle, removed after it; lamps are never stored in
+# the volume (the sunlit floor: 0.780 -> 0.791), so the render's sun is not counted twice.
+BAKE_SUN = "Compensated PBR Bake Sun"
+
+
+class Sun:
+    """The world's extracted sun as a lamp sees it: irradiance RGB (W/m^2), unit direction
+    towards it, angle (radians)."""
+
+    def __init__(self, irradiance, direction, angle):
+        self.irradiance, self.direction, self.angle = irradiance, direction, angle
 
 
 def boxes(objects):
@@ -62,26 +81,29 @@ def fit_of(probe):
                                                                  probe.data.resolution_z))
 
 
-def add(scene, fit):
-    """A new volume probe object in ``scene`` fitted to ``fit``, baked; returns (object, seconds)."""
+def add(scene, fit, sun=None):
+    """A new volume probe object in ``scene`` fitted to ``fit``, baked (``bake``); returns
+    (object, seconds)."""
     data = bpy.data.lightprobes.new(NAME, "VOLUME")
     data.bake_samples, data.capture_world = BAKE_SAMPLES, CAPTURE_WORLD
     probe = bpy.data.objects.new(NAME, data)
     scene.collection.objects.link(probe)
-    return probe, refit(scene, probe, fit)
+    return probe, refit(scene, probe, fit, sun)
 
 
-def refit(scene, probe, fit):
-    """Fit ``probe`` to ``fit`` and bake it; returns the seconds."""
+def refit(scene, probe, fit, sun=None):
+    """Fit ``probe`` to ``fit`` and bake it (``bake``); returns the seconds."""
     probe.location, probe.scale = fit.centre, fit.half
     probe.data.resolution_x, probe.data.resolution_y, probe.data.resolution_z = fit.resolution
-    return bake(scene, probe)
+    return bake(scene, probe, sun)
 
 
-def bake(scene, probe):
-    """Bake ``probe`` alone (the user's own volumes keep their bakes); returns the seconds."""
+def bake(scene, probe, sun=None):
+    """Bake ``probe`` alone (the user's own volumes keep their bakes), lit by ``sun`` (a Sun,
+    the world's extracted sun) as a lamp where given; returns the seconds."""
     view_layer = scene.view_layers[0]
     active = view_layer.objects.active
+    lamp = None if sun is None else _bake_sun(scene, sun)
     start = time.perf_counter()
     try:
         view_layer.objects.active = probe
@@ -89,7 +111,21 @@ def bake(scene, probe):
             bpy.ops.object.lightprobe_cache_bake(subset="ACTIVE")
     finally:
         view_layer.objects.active = active
+        if lamp is not None:
+            data = lamp.data
+            bpy.data.objects.remove(lamp)
+            bpy.data.lights.remove(data)
     return time.perf_counter() - start
+
+
+def _bake_sun(scene, sun):
+    data = bpy.data.lights.new(BAKE_SUN, "SUN")
+    strength = float(max(sun.irradiance))  # a lamp's colour stays within 0-1
+    data.energy, data.color, data.angle = strength, tuple(float(c) for c in sun.irradiance / strength), sun.angle
+    lamp = bpy.data.objects.new(BAKE_SUN, data)
+    lamp.rotation_euler = Vector(tuple(sun.direction)).to_track_quat("Z", "Y").to_euler()  # its -Z from the sun
+    scene.collection.objects.link(lamp)
+    return lamp
 
 
 def remove(name):

@@ -29,7 +29,7 @@ from .. import pixels
 from ..lighting import analysis, settings, world as world_reading
 from ..luts import exr
 from ..nodes import compat, identity, library
-from . import light_paths, picture, report
+from . import light_paths, picture, plot, report
 from .files import atomic_write
 
 SCALE = 0.10  # the heatmap spans -10% to +10% relative difference
@@ -97,8 +97,7 @@ def colour_bar(width, scale, height=28):
     bar = heatmap_rgb(ramp)
     labels = np.full((height - 12, width, 3), 255, dtype=np.uint8)
     for text, align in ((f"-{scale:.0%}", 0.0), ("0", 0.5), (f"+{scale:.0%}", 1.0)):
-        text_width = len(text) * 4 * _TEXT_SCALE
-        _draw_text(labels, text, int(2 + align * (width - text_width - 4)), 4)
+        picture.draw_text(labels, text, int(2 + align * (width - picture.text_width(text) - 4)), 4)
     return np.concatenate([bar, labels], axis=0)
 
 
@@ -108,28 +107,6 @@ def heatmap_rgb(t):
     white, red, blue = np.ones(3), np.array([0.85, 0.1, 0.1]), np.array([0.1, 0.25, 0.85])
     rgb = np.where(t > 0, white + (red - white) * t, white + (blue - white) * -t)
     return np.round(rgb * 255).astype(np.uint8)
-
-
-# 3 x 5 pixel glyphs for the colour bar's labels: the bar needs these 14 characters only, fewer
-# lines than binding a font renderer to an image would take
-_GLYPHS = {"0": "111101101101111", "1": "010110010010111", "2": "111001111100111",
-           "3": "111001111001111", "4": "101101111001001", "5": "111100111001111",
-           "6": "111100111101111", "7": "111001001001001", "8": "111101111101111",
-           "9": "111101111001111", "%": "101001010100101", "+": "000010111010000",
-           "-": "000000111000000", ".": "000000000000010"}
-
-
-_TEXT_SCALE = 2
-
-
-def _draw_text(image, text, x, y, scale=_TEXT_SCALE):
-    for char in text:
-        glyph = np.array([int(b) for b in _GLYPHS.get(char, "0" * 15)]).reshape(5, 3)
-        block = np.kron(glyph, np.ones((scale, scale), dtype=int)).astype(bool)
-        h, w = block.shape
-        if 0 <= x and x + w <= image.shape[1] and y + h <= image.shape[0]:  # a narrow render: no label
-            image[y:y + h, x:x + w][block] = 0
-        x += w + scale
 
 
 LIGHT_PASSES = ("use_pass_diffuse_direct", "use_pass_diffuse_indirect", "use_pass_diffuse_color",
@@ -303,10 +280,10 @@ def _copy_of(scene, own_world):
             bpy.data.worlds.remove(world)
 
 
-def _write_ladder(directory, ladder, reference, masks):
+def _write_ladder(directory, ladder, reference, masks, block_noise):
     """Each rung's time, against Cycles', and its block figures against the Cycles
-    ``reference``, overall (``masks[None]``) and per material: ladder.csv and the statistics'
-    "ladder" entry."""
+    ``reference``, overall (``masks[None]``) and per material: ladder.csv, ladder.png (error
+    over time, the reference's ``block_noise`` marked) and the statistics' "ladder" entry."""
     cycles_seconds, cycles_samples = ladder["cycles_seconds"], ladder["cycles_samples"]
     materials = sorted(name for name in masks if name is not None)
     rows = []
@@ -328,8 +305,10 @@ def _write_ladder(directory, ladder, reference, masks):
                          _rounded(row["block_mean"]), _rounded(row["block_signed"])]
                         + [_rounded(row["materials"][name]) for name in materials])
     atomic_write(os.path.join(directory, "ladder.csv"), buffer.getvalue())
-    return {"cycles_seconds": cycles_seconds, "cycles_samples": cycles_samples, "rungs": rows,
-            "note": ladder["note"], "bounce_volume": ladder["bounce_volume"]}
+    written = {"cycles_seconds": cycles_seconds, "cycles_samples": cycles_samples, "rungs": rows,
+               "block_noise": block_noise, "note": ladder["note"], "bounce_volume": ladder["bounce_volume"]}
+    picture.write_png(os.path.join(directory, "ladder.png"), plot.ladder_plot(written))
+    return written
 
 
 def _rounded(value):
@@ -435,7 +414,8 @@ def _write(directory, images, ids, names, matched=(), passes=None, ladder=None):
         sheet += [heatmap(alone), heatmap(between)]  # the lamps' and world's share, then the rest's
     picture.write_png(os.path.join(directory, "contact_sheet.png"), picture.side_by_side(sheet, gap=16))
     if ladder is not None:
-        stats["ladder"] = _write_ladder(directory, ladder, images["cycles"], masks)
+        stats["ladder"] = _write_ladder(directory, ladder, images["cycles"], masks,
+                                        noise("cycles", masks[None])["block_noise"])
     report.write_json(os.path.join(directory, "lookdev.json"), stats,
                       {"heatmap_scale": SCALE, "blender": bpy.app.version_string,
                        "matched_lighting": [[label, str(old), str(new), why] for label, old, new, why in matched]},

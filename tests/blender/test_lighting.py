@@ -311,6 +311,19 @@ def cycles_render(scene):
     return pixels.render_pixels(scene)
 
 
+def eevee_render(scene):
+    """One EEVEE sample at 48 x 48, top row first."""
+    pixels = importlib.import_module(ADDON + ".pixels")
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    scene.render.engine, scene.eevee.taa_render_samples = compat.EEVEE_ENGINE, 1
+    scene.render.resolution_x = scene.render.resolution_y = 48
+    return pixels.render_pixels(scene)
+
+
+def luminance(rgba):
+    return rgba[..., :3] @ np.array([0.2126, 0.7152, 0.0722])
+
+
 def test_restore_puts_every_matched_setting_back_and_cycles_never_moves(lighting):
     scene = bpy.context.scene
     world = hdri_world("city")
@@ -412,17 +425,25 @@ def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_
     old, new, why = rows["bounce volume"]
     assert old == "none" and new == "7 x 7 x 6 probes over 3 x 3 x 2.5"
     assert re.fullmatch(r"2 object\(s\) lit by other objects \(share of their view: Plane 50%, Sphere 4\d%\), whose "
-                        r"light from them EEVEE has only through a baked probe volume; baked at 4 samples in \d+ s", why)
+                        r"light from them EEVEE has only through a baked probe volume; baked at 4 samples in \d+ s, "
+                        r"the extracted sun lighting the bake as a lamp \(EEVEE's bake leaves it out\)", why)
     probes = [o for o in scene.objects if o.type == "LIGHT_PROBE"]
     assert [o.name for o in probes] == [volume.NAME] and probes[0].data.capture_world
     assert scene.view_layers[0].objects.active == active  # the user's active object back after the bake
+    assert not bpy.data.lights  # the bake's sun lamp gone with the bake
+    sun_bounced = eevee_render(scene)
+    volume.bake(scene, probes[0])  # as EEVEE bakes by itself: city's extracted sun bounces off nothing
+    under_sphere = (slice(30, 36), slice(21, 34))  # its lower half, which sees the floor
+    gain = luminance(sun_bounced[under_sphere]).sum() / luminance(eevee_render(scene)[under_sphere]).sum()
+    assert gain > 1.08  # measured 1.15 (5.3.0)
     again = lighting.match(scene)[-1]
     assert again[1] == again[2] == new and len(bpy.data.lightprobes) == 1  # a second match leaves it
     assert np.array_equal(cycles_render(scene), cycles)
     scene.objects["Sphere"].location.x = 3.0  # the sphere moved: the same volume refitted, baked again
     cycles = cycles_render(scene)
     moved = lighting.match(scene)[-1]
-    assert moved[1] == new and moved[2] != new and moved[3].endswith(" s") and len(bpy.data.lightprobes) == 1
+    assert moved[1] == new and moved[2] != new and len(bpy.data.lightprobes) == 1
+    assert re.search(r"; baked at 4 samples in \d+ s", moved[3])
     assert scene.objects[volume.NAME].location.x == pytest.approx(3.0)
     restored = lighting.restore(scene)
     assert ("bounce volume", moved[2], "none") in restored

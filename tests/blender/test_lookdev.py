@@ -290,6 +290,16 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
     assert [line[0] for line in table[1:]] == ["Cycles", "as set", "matched", "matched, bounce volume",
                                                "matched, bounce volume, 4 samples"]
     assert not bpy.data.lightprobes  # the copy's volume went with the copy
+    plot = importlib.import_module(ADDON + ".scenes.plot")
+    drawn = bpy.data.images.load(str(tmp_path / "ladder.png"))
+    assert tuple(drawn.size) == (plot.SIZE[1], plot.SIZE[0])
+    drawn_rgb = np.round(255 * np.array(drawn.pixels[:]).reshape(plot.SIZE[0], plot.SIZE[1], 4)[::-1, :, :3])
+    axes = plot.axes_for(ladder)
+    for row in ladder["rungs"]:  # each set-up's square where its time and error put it
+        assert tuple(drawn_rgb[axes.pixel(row["seconds"], row["block_mean"])]) == plot.SETUP
+    assert tuple(drawn_rgb[axes.pixel(ladder["cycles_seconds"], 0.0)]) == plot.CYCLES
+    assert axes.pixel(0.0, 0.0) == (plot.SIZE[0] - plot.MARGIN["bottom"], plot.MARGIN["left"])
+    assert [plot.nice_step(span) for span in (0.31, 38.5, 120.0)] == pytest.approx([0.1, 10.0, 50.0])
     panel = json.loads(bpy.context.window_manager["cpbr_lookdev"])
     assert len(panel["ladder"]) == 4 and panel["ladder"][1].startswith("matched: ")
     assert panel["ladder"][1].endswith("Cycles' time") and "% at " in panel["ladder"][1]
@@ -430,3 +440,33 @@ def test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee(addon, empty
     assert light > (-0.3 if old_eevee else -0.15) and light > diffuse["light"] + (0.1 if old_eevee else 0.2)
     assert matched["eevee"]["overall"]["block_mean"] < stats["eevee"]["overall"]["block_mean"] - (0.01 if old_eevee else 0.05)
     assert not bpy.data.lightprobes
+
+
+def test_three_scenes_built_as_artists_build_them_convert_and_the_match_reads_what_they_hold(addon, empty_file,
+                                                                                             tmp_path):
+    """tools/lookdev_scenes.py's product shot (a glTF asset among its objects), interior and
+    exterior: every Principled BSDF converts, the glTF importer's and the mixed layers' too, and
+    Match Cycles Lighting reads each scene for what it holds. No render here: `./dev measure
+    scenes` compares them with Cycles (docs/accuracy.md)."""
+    import lookdev_scenes
+    library = importlib.import_module(ADDON + ".nodes.library")
+    settings = importlib.import_module(ADDON + ".lighting.settings")
+    volume = importlib.import_module(ADDON + ".lighting.volume")
+    expected = {"product": (6, False, 4), "interior": (8, True, 8), "exterior": (8, True, 8)}
+    for name, (shaders, sun, lit) in expected.items():
+        scene = lookdev_scenes.build(name, str(tmp_path))
+        materials = [m for m in bpy.data.materials if m.users]
+
+        def principled():
+            return sum(n.bl_idname == "ShaderNodeBsdfPrincipled" for m in materials for n in m.node_tree.nodes)
+        assert principled() == shaders
+        thermos = bpy.data.materials.get("Powder-coated teal")
+        assert (thermos is not None and {"ShaderNodeNormalMap", "ShaderNodeTexImage"} <= {
+            n.bl_idname for n in thermos.node_tree.nodes}) == (name == "product")  # the importer's graph
+        assert bpy.ops.compensated_pbr.convert_materials(scope="ALL") == {"FINISHED"}
+        assert principled() == 0 and sum(len(library.group_nodes(m)) for m in materials) == shaders
+        found = {c.label: c.value for c in settings.choices(scene)}
+        assert (found["world.sun_threshold"] > 0.0) == sun, name
+        assert found["eevee.use_shadows"] and found["eevee.use_raytracing"]
+        fit, why = volume.plan(scene, settings._renderable(scene))
+        assert fit is not None and why.startswith(f"{lit} object(s) lit by other objects"), why
