@@ -15,6 +15,10 @@ the comparison, each converted and compared on the ladder of EEVEE set-ups:
   mixed in by a noise mask, a bench of wooden slats on black painted legs, a bronze bust with
   patina mixed in, a red coated bollard, all casting shadows.
 
+On Blender 4.2 the process ends in a segmentation fault once the product shot is built (its
+glTF exporter crashes at exit: 4.2.23, a cube exported alone does the same; 4.5 on exit
+cleanly), after everything it writes is written.
+
 Textures are drawn here with numpy (value noise, planks, pavers, weave) and packed into the
 file, as an artist's baked textures would be.
 """
