@@ -22,24 +22,32 @@ def addon_module(name):
 SKY_SUN_ROTATION = {"sky": 0.0, "sky-side": 90.0, "sky-behind": 180.0}
 
 
+def sky_world(name, elevation_deg, rotation_deg, strength=1.0):
+    """A world named ``name`` of a Sky Texture (multiple scattering where Blender has it, else
+    Nishita), its sun at ``elevation_deg`` and ``rotation_deg``, at ``strength``."""
+    world = addon_module("nodes.compat").new_world(name)
+    tree = world.node_tree
+    texture = tree.nodes.new("ShaderNodeTexSky")
+    kinds = [i.identifier for i in texture.bl_rna.properties["sky_type"].enum_items]
+    texture.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
+    texture.sun_elevation, texture.sun_rotation = np.radians(elevation_deg), np.radians(rotation_deg)
+    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    background.inputs["Strength"].default_value = strength
+    tree.links.new(texture.outputs["Color"], background.inputs["Color"])
+    return world
+
+
 def studio_world(name):
     """A world of one of Blender's studio-light HDRIs ("city", "forest", ...) or, for a name of
-    ``SKY_SUN_ROTATION``, a Sky Texture with its sun there."""
-    world = bpy.data.worlds.new(f"{name} world")
-    compat = addon_module("nodes.compat")
-    compat.enable_node_tree(world)
-    tree = world.node_tree
-    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    ``SKY_SUN_ROTATION``, a Sky Texture with its sun 20 deg up there."""
     if name in SKY_SUN_ROTATION:
-        texture = tree.nodes.new("ShaderNodeTexSky")
-        kinds = [i.identifier for i in texture.bl_rna.properties["sky_type"].enum_items]
-        texture.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
-        texture.sun_elevation = np.radians(20.0)
-        texture.sun_rotation = np.radians(SKY_SUN_ROTATION[name])
-    else:
-        texture = tree.nodes.new("ShaderNodeTexEnvironment")
-        folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
-        texture.image = bpy.data.images.load(os.path.join(folder, f"{name}.exr"), check_existing=True)
+        return sky_world(f"{name} world", 20.0, SKY_SUN_ROTATION[name])
+    world = addon_module("nodes.compat").new_world(f"{name} world")
+    tree = world.node_tree
+    texture = tree.nodes.new("ShaderNodeTexEnvironment")
+    folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
+    texture.image = bpy.data.images.load(os.path.join(folder, f"{name}.exr"), check_existing=True)
+    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
     tree.links.new(texture.outputs["Color"], background.inputs["Color"])
     return world
 

@@ -234,19 +234,6 @@ def new_scene(name):
     return scene
 
 
-def sky_world(name, elevation_deg, rotation_deg, strength=1.0):
-    world = common.addon_module("nodes.compat").new_world(name)
-    tree = world.node_tree
-    sky = tree.nodes.new("ShaderNodeTexSky")
-    kinds = [i.identifier for i in sky.bl_rna.properties["sky_type"].enum_items]
-    sky.sky_type = "MULTIPLE_SCATTERING" if "MULTIPLE_SCATTERING" in kinds else "NISHITA"
-    sky.sun_elevation, sky.sun_rotation = np.radians(elevation_deg), np.radians(rotation_deg)
-    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
-    background.inputs["Strength"].default_value = strength
-    tree.links.new(sky.outputs["Color"], background.inputs["Color"])
-    return world
-
-
 # --- the product shot --------------------------------------------------------------------
 
 def thermos_asset(rng, path):
@@ -422,7 +409,7 @@ def interior(rng, folder):
         "rug", np.broadcast_to(stripes * np.array([0.6, 0.5, 0.35]) + (1 - stripes) * np.array([0.15, 0.2, 0.18]),
                                (TEXTURE_SIZE, TEXTURE_SIZE, 3))))
     box("Rug", rug, (2.0, 1.4, 0.01), (0.2, 0.2, 0.005))
-    scene.world = sky_world("Afternoon sky", 30.0, SUN_THROUGH_WINDOW_DEG, strength=0.3)
+    scene.world = common.sky_world("Afternoon sky", 30.0, SUN_THROUGH_WINDOW_DEG, strength=0.3)
     camera(scene, (-2.2, -1.8, 1.5), (0.8, 1.2, 0.8), 20.0)
     return scene
 
@@ -496,7 +483,7 @@ def exterior(rng, folder):
     for x in (-3.2, 3.4):
         mesh_object("Bollard", paint, bpy.ops.mesh.primitive_cylinder_add, bevel=0.03, vertices=48,
                     radius=0.12, depth=0.9, location=(x, -1.2, 0.45))
-    scene.world = sky_world("Clear day", 35.0, SUN_BESIDE_CAMERA_DEG, strength=0.05)
+    scene.world = common.sky_world("Clear day", 35.0, SUN_BESIDE_CAMERA_DEG, strength=0.05)
     camera(scene, (0.5, -8.0, 1.7), (0.0, 0.5, 0.6), 35.0)
     return scene
 
