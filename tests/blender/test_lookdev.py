@@ -453,8 +453,6 @@ def test_three_scenes_built_as_artists_build_them_convert_and_the_match_reads_wh
     settings = importlib.import_module(ADDON + ".lighting.settings")
     volume = importlib.import_module(ADDON + ".lighting.volume")
     expected = {"product": (6, False, 4), "interior": (8, True, 8), "exterior": (8, True, 8)}
-    if bpy.app.version < (4, 5, 0):  # 4.2.23's glTF exporter makes the process crash at exit (exit 139,
-        del expected["product"]      # every test passed): the product shot exports its asset
     for name, (shaders, sun, lit) in expected.items():
         scene = lookdev_scenes.build(name, str(tmp_path))
         materials = [m for m in bpy.data.materials if m.users]
