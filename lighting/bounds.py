@@ -81,6 +81,11 @@ class Fit:
     def __init__(self, centre, half, resolution):
         self.centre, self.half, self.resolution = centre, half, resolution
 
+    @property
+    def spacing(self):
+        """The smallest distance between neighbouring probes."""
+        return min(2.0 * h / (r - 1) for h, r in zip(self.half, self.resolution))
+
     def __eq__(self, other):
         return (isinstance(other, Fit) and np.allclose(self.centre, other.centre, atol=1e-5)
                 and np.allclose(self.half, other.half, atol=1e-5) and tuple(self.resolution) == tuple(other.resolution))

@@ -157,18 +157,20 @@ def _match_volume(scene, record, sun):
     """The bounce volume's row; the volume added, refitted or left as it is, after the world's
     settings (the bake sees the world as EEVEE will light with it, its extracted ``sun`` as a
     lamp)."""
-    fit, why = volume.plan(scene, _renderable(scene))
+    objects = _renderable(scene)
+    fit, why = volume.plan(scene, objects)
     probe = volume.find(record["volume"])
     old = volume.described(probe)
     if fit is None or (probe is not None and volume.fit_of(probe) == fit):
         return (BOUNCE, old, old, why)
     if probe is None:
-        probe, seconds = volume.add(scene, fit, sun)
+        probe, seconds = volume.add(scene, fit, objects, sun)
         record["volume"] = probe.name
     else:
-        seconds = volume.refit(scene, probe, fit, sun)
+        seconds = volume.refit(scene, probe, fit, objects, sun)
     lit = "" if sun is None else ", the extracted sun lighting the bake as a lamp (EEVEE's bake leaves it out)"
-    return (BOUNCE, old, volume.describe(fit), f"{why}; baked at {volume.BAKE_SAMPLES} samples in {seconds:.0f} s{lit}")
+    return (BOUNCE, old, volume.describe(fit), f"{why}; baked at {volume.BAKE_SAMPLES} samples, surfel resolution "
+                                               f"{probe.data.surfel_density}, in {seconds:.0f} s{lit}")
 
 
 def is_matched(scene):

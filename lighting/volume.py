@@ -3,9 +3,11 @@ other objects light (``bounds``), capturing the world through it, and baked. EEV
 surface from other surfaces off screen only through such a volume; Cycles traces that light.
 Match Cycles Lighting adds it, Restore Lighting removes it."""
 
+import math
 import time
 
 import bpy
+import numpy as np
 from mathutils import Vector
 
 from . import bounds
@@ -18,6 +20,24 @@ BAKE_SAMPLES = 128
 # The world's light is captured through the volume, occluded by the objects in it: without it
 # EEVEE adds the world probe's unoccluded light and the sphere on the floor read -43%.
 CAPTURE_WORLD = True
+# The bake sees the scene as surfels, surfel_density of them per unit of the volume's own space
+# (EEVEE divides it by the volume's largest scale), and casts its rays along lists of surfels
+# 1 / (0.707 density) wide, which inflates every occluder by that width (EEVEE's own comment
+# in its bake). At EEVEE's default of 20, a volume 4.7 m across a room has 8.5 surfels per metre,
+# under two per probe spacing, and the room's window shrinks by a list's width on every side.
+# `./dev measure room` (a white room lit through a window by a white world, 5.3.0; its walls
+# against Cycles): 1.7 surfels per spacing -38% (bake 43 s), 6 -20% (57 s). The interior of
+# `./dev measure scenes`: 51.6% -> 39.5% per block (bake 25 -> 40 s).
+SURFELS_PER_SPACING = 6
+DEFAULT_SURFEL_DENSITY = 20
+# Surfels cost bake time and memory by their count, about density^2 per m^2 of surface in the
+# bake's reach, and a ground or a backdrop holds most of them: 6 per spacing took the product
+# shot's bake from 21 to 87 s and the exterior's from 32 to 93 s (a first try over the 128 MB
+# EEVEE could allocate here) for 0.2 and 0 points. So the surfels stay within this budget:
+# the interior (217 m^2) keeps its 6 per spacing (96 000 surfels), the product shot (271 m^2)
+# gets 21, about EEVEE's default, and the exterior (6420 m^2, its ground) EEVEE's default.
+SURFEL_BUDGET = 100_000
+SURFACE_TYPES = {"MESH", "CURVE", "SURFACE", "META", "FONT"}  # what Object.to_mesh turns into faces
 
 
 # EEVEE's bake leaves out the sun it extracts from the world (world.sun_threshold): surfaces
@@ -81,21 +101,57 @@ def fit_of(probe):
                                                                  probe.data.resolution_z))
 
 
-def add(scene, fit, sun=None):
-    """A new volume probe object in ``scene`` fitted to ``fit``, baked (``bake``); returns
+def add(scene, fit, objects, sun=None):
+    """A new volume probe object in ``scene`` fitted to ``fit``, baked (``refit``); returns
     (object, seconds)."""
     data = bpy.data.lightprobes.new(NAME, "VOLUME")
     data.bake_samples, data.capture_world = BAKE_SAMPLES, CAPTURE_WORLD
     probe = bpy.data.objects.new(NAME, data)
     scene.collection.objects.link(probe)
-    return probe, refit(scene, probe, fit, sun)
+    return probe, refit(scene, probe, fit, objects, sun)
 
 
-def refit(scene, probe, fit, sun=None):
-    """Fit ``probe`` to ``fit`` and bake it (``bake``); returns the seconds."""
+def refit(scene, probe, fit, objects, sun=None):
+    """Fit ``probe`` to ``fit``, its surfels as dense as ``surfel_density`` allows over the
+    surfaces of ``objects`` in its reach, and bake it (``bake``); returns the seconds."""
     probe.location, probe.scale = fit.centre, fit.half
     probe.data.resolution_x, probe.data.resolution_y, probe.data.resolution_z = fit.resolution
-    return bake(scene, probe, sun)
+    density = surfel_density(fit, surface_area(objects, fit, probe.data.capture_distance))
+    while True:
+        probe.data.surfel_density = density
+        try:
+            return bake(scene, probe, sun)
+        except RuntimeError as error:  # the surfels over what the GPU can allocate: fewer of them
+            if "Cannot allocate" not in str(error) or density <= DEFAULT_SURFEL_DENSITY:
+                raise
+            density = max(DEFAULT_SURFEL_DENSITY, density // 2)
+
+
+def surfel_density(fit, area):
+    """The volume's surfel_density: SURFELS_PER_SPACING surfels per probe spacing, or as many as
+    SURFEL_BUDGET spreads over ``area`` (m^2) where that is fewer, never under EEVEE's default."""
+    per_metre = SURFELS_PER_SPACING / fit.spacing
+    if area > 0.0:
+        per_metre = min(per_metre, math.sqrt(SURFEL_BUDGET / area))
+    return max(DEFAULT_SURFEL_DENSITY, math.ceil(per_metre * max(fit.half)))
+
+
+def surface_area(objects, fit, reach):
+    """The area (m^2) of the meshes of ``objects`` whose bounds come within ``reach`` of
+    ``fit``'s box: the surfaces the bake turns into surfels."""
+    lo, hi = np.subtract(fit.centre, fit.half), np.add(fit.centre, fit.half)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    area = 0.0
+    surfaces = [o for o in objects if o.type in SURFACE_TYPES]
+    for box, obj in zip(boxes(surfaces), surfaces):
+        gap = np.maximum(0.0, np.maximum(box.world_lo - hi, lo - box.world_hi))
+        if np.linalg.norm(gap) > reach:
+            continue
+        evaluated = obj.evaluated_get(depsgraph)
+        scale = abs(np.linalg.det(np.array(obj.matrix_world.to_3x3()))) ** (2.0 / 3.0)  # exact for uniform scale
+        area += scale * sum(polygon.area for polygon in evaluated.to_mesh().polygons)
+        evaluated.to_mesh_clear()
+    return area
 
 
 def bake(scene, probe, sun=None):

@@ -406,6 +406,45 @@ def test_objects_lit_by_others_and_the_volume_that_holds_them(bounds):
     assert turned.hit(np.array([1.5, -5.0, 0.0]), rays[:1]).tolist() == [False]
 
 
+def test_the_bake_s_surfels_follow_the_probe_spacing_within_a_budget_and_thin_out_where_eevee_cannot_allocate_them(
+        lighting, monkeypatch):
+    """SURFELS_PER_SPACING surfels per probe spacing (EEVEE counts them per unit of the volume's
+    own space), fewer where SURFEL_BUDGET spread over the surfaces in the bake's reach is fewer,
+    never under EEVEE's default; halved until the bake fits in what the GPU can allocate, any
+    other error raised. The light this buys is measured by `./dev measure room`."""
+    volume = importlib.import_module(ADDON + ".lighting.volume")
+    bounds = importlib.import_module(ADDON + ".lighting.bounds")
+    room = bounds.Fit((0.0, 0.0, 1.4), (2.95, 2.45, 1.8), (21, 18, 13))  # the interior's: probes 0.288 apart
+    assert room.spacing == pytest.approx(4.9 / 17) and volume.surfel_density(room, 0.0) == 62  # 6 / 0.288 * 2.95
+    assert volume.surfel_density(room, 400.0) == 47  # sqrt(100 000 / 400 m^2) = 15.8 per metre
+    assert volume.surfel_density(room, 1e6) == 20  # EEVEE's default
+    assert volume.surfel_density(bounds.Fit((0, 0, 1), (1.5, 1.5, 1.25), (7, 7, 6)), 0.0) == 20  # 18: the default
+    bpy.ops.mesh.primitive_plane_add(size=2.0, location=(0.0, 0.0, 0.0))
+    near = bpy.context.active_object
+    near.scale = (2.0, 2.0, 2.0)  # 16 m^2
+    bpy.ops.mesh.primitive_plane_add(size=2.0, location=(30.0, 0.0, 0.0))  # 27 m past the box: out of reach
+    far = bpy.context.active_object
+    assert volume.surface_area([near, far], room, 20.0) == pytest.approx(16.0)
+    assert volume.surface_area([near, far], room, 30.0) == pytest.approx(20.0)
+    tried = []
+
+    def bake(scene, probe, sun=None):  # the GPU's limit, as EEVEE reports it, above 25
+        tried.append(probe.data.surfel_density)
+        if probe.data.surfel_density > 25:
+            raise RuntimeError('Error: Cannot allocate enough video memory to bake "OBProbe" (246 / 128 MBytes).')
+        return 1.0
+    monkeypatch.setattr(volume, "bake", bake)
+    probe = bpy.data.objects.new("Probe", bpy.data.lightprobes.new("Probe", "VOLUME"))
+    assert volume.refit(bpy.context.scene, probe, room, []) == 1.0 and tried == [62, 31, 20]
+    assert probe.data.surfel_density == 20 and tuple(probe.scale) == pytest.approx(room.half)
+
+    def failing(scene, probe, sun=None):
+        raise RuntimeError("Error: something else")
+    monkeypatch.setattr(volume, "bake", failing)
+    with pytest.raises(RuntimeError, match="something else"):
+        volume.refit(bpy.context.scene, probe, room, [])
+
+
 def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_it(lighting, monkeypatch):
     """The volume only when asked and where objects light one another, fitted, baked, listed with
     its reason; a second match leaves it; restore removes it and its data; Cycles never moves."""
@@ -425,7 +464,8 @@ def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_
     old, new, why = rows["bounce volume"]
     assert old == "none" and new == "7 x 7 x 6 probes over 3 x 3 x 2.5"
     assert re.fullmatch(r"2 object\(s\) lit by other objects \(share of their view: Plane 50%, Sphere 4\d%\), whose "
-                        r"light from them EEVEE has only through a baked probe volume; baked at 4 samples in \d+ s, "
+                        r"light from them EEVEE has only through a baked probe volume; baked at 4 samples, surfel "
+                        r"resolution 20, in \d+ s, "
                         r"the extracted sun lighting the bake as a lamp \(EEVEE's bake leaves it out\)", why)
     probes = [o for o in scene.objects if o.type == "LIGHT_PROBE"]
     assert [o.name for o in probes] == [volume.NAME] and probes[0].data.capture_world
@@ -443,7 +483,7 @@ def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_
     cycles = cycles_render(scene)
     moved = lighting.match(scene)[-1]
     assert moved[1] == new and moved[2] != new and len(bpy.data.lightprobes) == 1
-    assert re.search(r"; baked at 4 samples in \d+ s", moved[3])
+    assert re.search(r"; baked at 4 samples, surfel resolution 20, in \d+ s", moved[3])
     assert scene.objects[volume.NAME].location.x == pytest.approx(3.0)
     restored = lighting.restore(scene)
     assert ("bounce volume", moved[2], "none") in restored
