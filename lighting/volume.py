@@ -26,7 +26,7 @@ CAPTURE_WORLD = True
 # in its bake). At EEVEE's default of 20, a volume 4.7 m across a room has 8.5 surfels per metre,
 # under two per probe spacing, and the room's window shrinks by a list's width on every side.
 # `./dev measure room` (a white room lit through a window by a white world, 5.3.0; its walls
-# against Cycles): 1.7 surfels per spacing -38% (bake 43 s), 6 -20% (57 s). The interior of
+# against Cycles): 1.7 surfels per spacing -42% (bake 56 s), 4.7 -20% (67 s). The interior of
 # `./dev measure scenes`: 51.6% -> 39.5% per block (bake 25 -> 40 s).
 SURFELS_PER_SPACING = 6
 DEFAULT_SURFEL_DENSITY = 20

@@ -339,10 +339,11 @@ def joined(name, parts):
     return parts[0]
 
 
-def room(plaster, ceiling_paint, frame_paint):
-    """Walls with a window in the one at +x, a ceiling, a window frame; the floor apart."""
-    width, depth, height = ROOM
-    window_width, window_height, sill = WINDOW
+def room(plaster, ceiling_paint, frame_paint=None, size=ROOM, window=WINDOW):
+    """Walls ``size`` inside (width, depth, height) with a window (width, height, sill) in the one
+    at +x, a ceiling, a window frame where ``frame_paint`` is given; the floor apart."""
+    width, depth, height = size
+    window_width, window_height, sill = window
     x, y = width / 2 + WALL / 2, depth / 2 + WALL / 2
     pieces = [box("Wall", plaster, (width + 2 * WALL, WALL, height), (0.0, y, height / 2)),
               box("Wall", plaster, (width + 2 * WALL, WALL, height), (0.0, -y, height / 2)),
@@ -355,6 +356,8 @@ def room(plaster, ceiling_paint, frame_paint):
                box("Wall", plaster, (WALL, window_width, top), (x, 0.0, height - top / 2))]
     walls = joined("Walls", pieces)
     box("Ceiling", ceiling_paint, (width, depth, WALL), (0.0, 0.0, height + WALL / 2))
+    if frame_paint is None:
+        return walls
     bar = 0.06
     frame = [box("Frame", frame_paint, (WALL + 0.02, bar, window_height), (x, sign * (window_width - bar) / 2,
                                                                           sill + window_height / 2))

@@ -4,10 +4,10 @@ diffuse bounces.
 
     ./dev measure room [--cycles-samples N] [--eevee-samples N]
 
-The room (4 x 4 x 2.8 m inside, 15 cm walls, a 1.2 x 1.2 m window at +x, a sphere on the
-floor) is lit by nothing but the world seen through the window, so every surface's light has
-bounced off the others at least once past its first: the case where a room lives on its
-bounces. Cycles renders it at 0, 1, 2, 4 (its default) and 16 diffuse bounces; EEVEE with Match
+The room (4 x 4 x 2.8 m inside, built as the interior scene's walls and ceiling, a 1.2 x 1.2 m
+window at +x, a sphere on the floor) is lit by nothing but the world seen through the window,
+so every surface's light has bounced off the others at least once past its first: the case
+where a room lives on its bounces. Cycles renders it at 0, 1, 2, 4 (its default) and 16 diffuse bounces; EEVEE with Match
 Cycles Lighting's volume, baked at EEVEE's default surfel density and at the one the match
 sets, and at four times the bake samples. Mean luminance per material, render and bake
 seconds.
@@ -19,27 +19,18 @@ import time
 import bpy
 
 import common
-from lookdev_scenes import box, camera, new_scene, principled
+import lookdev_scenes
+from lookdev_scenes import WALL, box, camera, new_scene, principled
 
 INSIDE = (4.0, 4.0, 2.8)
-WALL = 0.15
 WINDOW = (1.2, 1.2, 0.8)  # width (along y), height, sill height
 
 
 def room():
-    width, depth, height = INSIDE
-    window_width, window_height, sill = WINDOW
     plaster, _ = principled("White walls", **{"Base Color": (0.8, 0.8, 0.8), "Roughness": 1.0})
     floor, _ = principled("Grey floor", **{"Base Color": (0.5, 0.5, 0.5), "Roughness": 1.0})
-    x, y = width / 2 + WALL / 2, depth / 2 + WALL / 2
-    side, top = (depth - window_width) / 2, height - sill - window_height
-    for size, location in [((width + 2 * WALL, WALL, height), (0.0, sign * y, height / 2)) for sign in (-1, 1)] + [
-            ((WALL, depth, height), (-x, 0.0, height / 2)),
-            ((WALL, window_width, sill), (x, 0.0, sill / 2)),
-            ((WALL, window_width, top), (x, 0.0, height - top / 2))] + [
-            ((WALL, side, height), (x, sign * (window_width + side) / 2, height / 2)) for sign in (-1, 1)]:
-        box("Wall", plaster, size, location)
-    box("Ceiling", plaster, (width + 2 * WALL, depth + 2 * WALL, WALL), (0.0, 0.0, height + WALL / 2))
+    lookdev_scenes.room(plaster, plaster, size=INSIDE, window=WINDOW)
+    width, depth, _ = INSIDE
     box("Floor", floor, (width + 2 * WALL, depth + 2 * WALL, WALL), (0.0, 0.0, -WALL / 2))
     bpy.ops.mesh.primitive_uv_sphere_add(radius=0.4, location=(0.0, 0.0, 0.4))
     bpy.ops.object.shade_smooth()
