@@ -16,6 +16,9 @@ ADDON = "bl_ext.user_default.compensated_pbr"
 def pytest_configure(config):
     config.addinivalue_line("markers", "newest: a measurement of EEVEE itself, run on the newest release "
                                        "only (.ci/run leaves it out on the older ones, which it measured once)")
+    config.addinivalue_line("markers", "endpoints: renders and bakes of about a minute or more in CI's lanes, run "
+                                       "on the oldest and the newest release (.ci/run leaves it out on those between, "
+                                       "which nodes/compat.py does not tell apart from them)")
 
 
 @pytest.fixture(scope="session")
@@ -23,6 +26,16 @@ def addon():
     import bpy
     assert ADDON in bpy.context.preferences.addons, "./dev test installs and enables the extension"
     return importlib.import_module(ADDON)
+
+
+@pytest.fixture
+def coarse_match(addon, monkeypatch):
+    """Match Cycles Lighting's bake at 4 samples and its world probe at 512, where a test checks
+    what the match and the comparison write, not the light they give (the floor-bounce comparison
+    and the city grid measure that): every EEVEE render after a match re-captures the world
+    probe, and at 2048 the ladder's test took 79 s here, at 512 40 s (5.3.0)."""
+    monkeypatch.setattr(importlib.import_module(ADDON + ".lighting.volume"), "BAKE_SAMPLES", 4)
+    monkeypatch.setattr(importlib.import_module(ADDON + ".lighting.settings"), "PROBE_RESOLUTION", "512")
 
 
 @pytest.fixture

@@ -445,11 +445,10 @@ def test_the_bake_s_surfels_follow_the_probe_spacing_within_a_budget_and_thin_ou
         volume.refit(bpy.context.scene, probe, room, [])
 
 
-def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_it(lighting, monkeypatch):
+def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_it(lighting, coarse_match):
     """The volume only when asked and where objects light one another, fitted, baked, listed with
     its reason; a second match leaves it; restore removes it and its data; Cycles never moves."""
     volume = importlib.import_module(ADDON + ".lighting.volume")
-    monkeypatch.setattr(volume, "BAKE_SAMPLES", 4)  # the bake's quality is measured in test_lookdev
     scene = bpy.context.scene
     hdri_world("city")
     bpy.ops.mesh.primitive_uv_sphere_add(location=(0, 0, 1))

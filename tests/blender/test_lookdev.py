@@ -248,16 +248,10 @@ def test_each_surface_alone_does_not_reflect_the_floor_in_eevee_s_screen_space_r
     assert scene.eevee.use_raytracing  # put back
 
 
-def few_bake_samples(monkeypatch):
-    """The bounce volume baked coarsely, where a test checks what is written, not the bake's light
-    (test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee measures that)."""
-    monkeypatch.setattr(importlib.import_module(ADDON + ".lighting.volume"), "BAKE_SAMPLES", 4)
-
-
-def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo, tmp_path, monkeypatch):
+@pytest.mark.endpoints
+def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo, tmp_path, coarse_match):
     import csv
     import os
-    few_bake_samples(monkeypatch)
     folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
     zoo.world.use_nodes = True
     tree = zoo.world.node_tree
@@ -308,9 +302,8 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
         "1/25 of Cycles' time", "0.64 of Cycles' time", "2.7 times Cycles' time"]
 
 
-def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo, tmp_path, monkeypatch):
+def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo, tmp_path, coarse_match):
     import os
-    few_bake_samples(monkeypatch)
     folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
     tree = zoo.world.node_tree if zoo.world.node_tree else None
     if tree is None:
@@ -396,12 +389,16 @@ def test_the_light_paths_say_which_light_differs_and_add_up_to_the_difference(ad
         " light alone); specular light within 1%; colours within 1%")
 
 
-def test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee(addon, empty_file, tmp_path):
+@pytest.mark.endpoints
+def test_the_comparison_finds_the_floor_s_bounce_missing_from_eevee(addon, empty_file, tmp_path, monkeypatch):
     """A grey sphere on a grey floor under a sky that is white above the horizon and black below:
     in Cycles a good part of the light on the sphere comes up from the lit floor; EEVEE, with no
     light probe volume, sees the black lower sky there instead and has about Cycles' direct light
     only. The comparison says so in words."""
     compat = importlib.import_module(ADDON + ".nodes.compat")
+    # the bake at Match Cycles Lighting's samples, its world probe at 512: the figures the same to
+    # 5 digits as at 2048, in 62 s against 90 s (5.3.0)
+    monkeypatch.setattr(importlib.import_module(ADDON + ".lighting.settings"), "PROBE_RESOLUTION", "512")
     scene = bpy.context.scene
     scene.world = compat.new_world("Sky above the horizon")
     tree = scene.world.node_tree
