@@ -32,8 +32,9 @@ def addon():
 def coarse_match(addon, monkeypatch):
     """Match Cycles Lighting's bake at 4 samples and its world probe at 512, where a test checks
     what the match and the comparison write, not the light they give (the floor-bounce comparison
-    and the city grid measure that): every EEVEE render after a match re-captures the world
-    probe, and at 2048 the ladder's test took 79 s here, at 512 40 s (5.3.0)."""
+    measures the bake's light at its full samples, the city grid the probe's): every EEVEE render
+    after a match captures the world probe again, and at 2048 the ladder's test took 79 s here,
+    at 512 about 40 s (5.3.0)."""
     monkeypatch.setattr(importlib.import_module(ADDON + ".lighting.volume"), "BAKE_SAMPLES", 4)
     monkeypatch.setattr(importlib.import_module(ADDON + ".lighting.settings"), "PROBE_RESOLUTION", "512")
 
