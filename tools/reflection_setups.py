@@ -17,25 +17,21 @@ import time
 
 import bpy
 import numpy as np
-from mathutils import Vector
 
 import common
 import lookdev_scenes
 
 lookdev = importlib.import_module(common.ADDON + ".scenes.lookdev")
 settings = importlib.import_module(common.ADDON + ".lighting.settings")
+volume = importlib.import_module(common.ADDON + ".lighting.volume")
 
 GLOSSY = {"product": ("Thermos cap", "Mug"), "interior": ("Floor lamp",)}  # the metal and coated objects
 PROBE_REACH = 1.5  # a probe's influence radius in half-diagonals of its object's bounds
 
 
-def bounds(objects):
-    corners = [o.matrix_world @ Vector(c) for o in objects for c in o.bound_box]
-    return np.min(corners, axis=0), np.max(corners, axis=0)
-
-
 def sphere_probe(scene, objects, name):
-    lo, hi = bounds(objects)
+    boxes = volume.boxes(objects)  # each object's bounds in world space
+    lo, hi = np.min([b.world_lo for b in boxes], axis=0), np.max([b.world_hi for b in boxes], axis=0)
     data = bpy.data.lightprobes.new(name, "SPHERE")
     data.influence_distance = float(PROBE_REACH * np.linalg.norm(hi - lo) / 2)
     data.clip_start = 0.01
@@ -88,9 +84,7 @@ def measure(name, cycles_samples, eevee_samples):
         image, _ = lookdev.render_engine(scene, "EEVEE", eevee_samples)
         seconds = time.perf_counter() - start
         for probe in probes:
-            data = probe.data
-            bpy.data.objects.remove(probe)
-            bpy.data.lightprobes.remove(data)
+            volume.remove(probe.name)  # any light probe object and its data
         for obj in glossy:
             obj.hide_probe_sphere = False
         options.resolution_scale, options.trace_max_roughness = saved
