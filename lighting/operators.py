@@ -9,8 +9,8 @@ from . import settings, world
 class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
     """Set EEVEE's world and scene lighting up from this scene's own world and objects, so that
     EEVEE lights the scene as Cycles does (sun extraction, world probe, clamp, shadows, ray
-    tracing, a baked probe volume for the light between objects); Cycles' settings are not
-    touched"""
+    tracing, jittered shadows for lamps with a size, a baked probe volume for the light between
+    objects); Cycles' settings are not touched"""
 
     bl_idname = "compensated_pbr.match_cycles_lighting"
     bl_label = "Match Cycles Lighting"
@@ -36,8 +36,8 @@ class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
 
 
 class COMPENSATED_PBR_OT_restore_lighting(bpy.types.Operator):
-    """Put back every EEVEE lighting setting Match Cycles Lighting changed in this scene and its
-    world, to the values from before the first match, and remove the probe volume it added"""
+    """Put back every EEVEE lighting setting Match Cycles Lighting changed in this scene, its
+    world and its lamps, to the values from before the first match, and remove the probe volume it added"""
 
     bl_idname = "compensated_pbr.restore_lighting"
     bl_label = "Restore Lighting"

@@ -1,7 +1,7 @@
 """Set EEVEE's lighting up from the scene's own world and objects, so that it represents what
 Cycles integrates; every choice comes with its reason. Only what EEVEE reads is written
-(the world's EEVEE light settings, ``scene.eevee``, a baked Light Probe Volume for the light
-between objects), never what Cycles reads, and what was changed or added is recorded on the
+(the world's EEVEE light settings, ``scene.eevee``, the lamps' jittered shadows, a baked Light
+Probe Volume for the light between objects), never what Cycles reads, and what was changed or added is recorded on the
 scene so that ``restore`` puts it back or removes it. The world is read by
 ``world.world_radiance``; ``analysis.analyse`` decides the sun extraction.
 """
@@ -32,20 +32,48 @@ SKY_AHEAD = ("the active camera looks towards the Sky Texture's sun, where EEVEE
              "are left as they are")
 
 
+# Without jitter, EEVEE draws the shadow of a lamp with a size too light: the product shot lit by
+# its two area lamps alone (2 m and 1 m, direct light only in both engines) reads 22.8% per 8 x 8
+# block from Cycles, 10.3% jittered; as point lamps of radius 0.1 m 27.2% -> 8.1% (./dev measure
+# shadows, 5.3.0; more shadow rays and steps, no filtering or finer shadow maps move it under a
+# point). Jitter renders the shadow maps again every sample (there 7-25% more render time). A
+# sun's penumbra counts from about 2 deg (sun lamps on the same shot: 0.5 deg 2.1% -> 2.0%, 1 deg
+# 2.6% -> 2.1%, 2 deg 7.6% -> 2.2%, 5 deg 5.8% -> 2.2%); a Sky Texture's 0.55 deg sun jittered
+# left the exterior of ./dev measure scenes as it was and took its render from 28 s to 40 s.
+SOFT_SUN_DEG = 2.0
+
+
 class Choice:
     def __init__(self, owner, name, value, reason):
         self.owner, self.name, self.value, self.reason = owner, name, value, reason
 
     @property
     def label(self):
-        where = "world" if isinstance(self.owner, bpy.types.World) else "eevee"
-        return f"{where}.{self.name}"
+        return f"{_where(self.owner)}.{self.name}"
 
     def changes(self):
         current = getattr(self.owner, self.name)
         if isinstance(self.value, float):
             return abs(current - self.value) > 1e-6 * max(1.0, abs(self.value))
         return current != self.value
+
+
+def _where(owner):
+    """How a record names ``owner``: "world", "eevee" or a lamp's light as lights["Key"]."""
+    if isinstance(owner, bpy.types.World):
+        return "world"
+    if isinstance(owner, bpy.types.Light):
+        return f"lights[{json.dumps(owner.name)}]"
+    return "eevee"
+
+
+def _owner(scene, world, where):
+    """The owner a record's ``where`` names; None for a light no longer in the file."""
+    if where == "world":
+        return world
+    if where == "eevee":
+        return scene.eevee
+    return bpy.data.lights.get(json.loads(where[len("lights["):-1]))
 
 
 def _renderable(scene):
@@ -59,6 +87,29 @@ def _sky_sun_size(world):
         if node.bl_idname == "ShaderNodeTexSky" and node.sky_type not in {"PREETHAM", "HOSEK_WILKIE"} and node.sun_disc:
             return node.sun_size
     return None
+
+
+def _penumbra(light):
+    """What gives the lamp ``light`` a penumbra worth jittering its shadow for, or None."""
+    if light.type == "SUN":
+        degrees = float(np.degrees(light.angle))
+        return f"a sun lamp {degrees:.1f} deg wide" if degrees >= SOFT_SUN_DEG else None
+    if light.type == "AREA":
+        return f"an area lamp {light.size:g} m wide" if light.size > 0.0 else None
+    return f"a {light.type.lower()} lamp of radius {light.shadow_soft_size:g} m" if light.shadow_soft_size > 0.0 else None
+
+
+def _soft_shadows(lamps, occluders):
+    """A Choice of jittered shadows for each editable lamp whose size casts a penumbra."""
+    if not occluders:
+        return []
+    found = {}
+    for lamp in lamps:
+        penumbra = None if lamp.data.library else _penumbra(lamp.data)
+        if penumbra is not None:
+            found[lamp.data.name] = Choice(lamp.data, "use_shadow_jitter", True,
+                                           f"{penumbra}: unjittered, EEVEE draws its shadow too light")
+    return list(found.values())
 
 
 def _degrees_from_view(scene, direction):
@@ -106,6 +157,10 @@ def choices(scene, read=None):
         found.append(Choice(world, "use_sun_shadow", bool(occluders),
                             f"{len(occluders)} object(s) cast shadows" if occluders else
                             "no object casts shadows"))
+        if occluders and np.degrees(angle) >= SOFT_SUN_DEG:
+            found.append(Choice(world, "use_sun_shadow_jitter", True,
+                                f"the extracted sun is {np.degrees(angle):.1f} deg wide: unjittered, EEVEE "
+                                "draws its shadow too light"))
     if not ahead and not light.uniform:
         found.append(Choice(world, "probe_resolution", PROBE_RESOLUTION,
                             "the world probe at its finest, as Cycles samples the world itself"))
@@ -118,6 +173,7 @@ def choices(scene, read=None):
     found.append(Choice(scene.eevee, "use_raytracing", len(seen_by_glossy) > 0 and len(objects) > 1,
                         f"{len(seen_by_glossy)} object(s) seen in reflections" if seen_by_glossy else
                         "no object is seen in reflections"))
+    found += _soft_shadows(lamps, occluders)
     return [c for c in found if hasattr(c.owner, c.name)]
 
 
@@ -178,9 +234,10 @@ def is_matched(scene):
 
 
 def restore(scene):
-    """Put back every setting ``match`` changed on ``scene`` (and its world then) to its value
-    from before the first match; returns [(label, matched value, restored value)]. Raises
-    LightingError, changing nothing, where nothing was matched or the world is gone."""
+    """Put back every setting ``match`` changed on ``scene`` (and its world and lamps then) to
+    its value from before the first match; returns [(label, matched value, restored value)]; a
+    lamp deleted since has nothing to put back. Raises LightingError, changing nothing, where
+    nothing was matched or the world is gone."""
     if not is_matched(scene):
         raise LightingError(f"scene '{scene.name}' has no matched lighting to restore")
     record = _record(scene)
@@ -192,8 +249,10 @@ def restore(scene):
         rows.append((BOUNCE, volume.described(volume.find(record["volume"])), "none"))
         volume.remove(record["volume"])
     for label, value in record["settings"].items():
-        where, name = label.split(".", 1)
-        owner = world if where == "world" else scene.eevee
+        where, name = label.rsplit(".", 1)
+        owner = _owner(scene, world, where)
+        if owner is None:
+            continue
         rows.append((label, getattr(owner, name), value))
         setattr(owner, name, value)
     del scene[identity.MATCHED_LIGHTING]

@@ -214,8 +214,10 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
         if split:
             for key, rendered in _isolated_renders(temp, eevee_samples, cycles_samples).items():
                 keep(key, rendered)
-        rungs = _ladder(scene, eevee_samples) if ladder else None
         ids, names = material_index(temp)
+    # after the copy's lighting is restored: the copy shares the scene's lamps, whose jitter its
+    # match turned on, and the ladder's first rung is the scene as set
+    rungs = _ladder(scene, eevee_samples) if ladder else None
     return _write(directory, images, ids, names, matched, passes,
                   None if rungs is None else dict(rungs, cycles_seconds=cycles_seconds, cycles_samples=cycles_samples))
 

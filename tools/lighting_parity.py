@@ -1,12 +1,14 @@
 """EEVEE against Cycles under real worlds, with EEVEE's defaults and with matched lighting.
 
-    ./dev measure lighting [--worlds city forest courtyard sky sky-side sky-behind] [--out DIR]
+    ./dev measure lighting [--worlds city forest courtyard sky sky-side sky-behind ...] [--out DIR]
         [--cycles-samples 256] [--eevee-samples 16] [--cell 64]
 
 Six materials x six roughness values, built-in Multiscatter GGX and Compensated PBR rows,
-spheres that see only the world; each sphere's light averaged over its disc. Prints one
-table per world and writes lighting.json into --out. A mirror sphere reflects a sun into a
-spot of a few pixels: the roughness-0 column needs large cells (--cell 128) to be measured
+spheres that see only the world; each sphere's light averaged over its disc. Any of Blender's
+studio-light HDRIs by name (city, courtyard, forest, interior, night, studio, sunrise, sunset)
+or a Sky Texture. Prints one table per world (mean and max, also without the mirror column)
+and writes lighting.json into --out. A mirror sphere reflects a sun into a spot of a few
+pixels: the roughness-0 column needs large cells (--cell 128) to be measured
 rather than aliased (at 64 px and 128 Cycles samples it read up to 23% off, at 128 px and 512
 samples under 2.5%).
 """
@@ -72,7 +74,9 @@ def study(name, cycles_samples, eevee_samples, cell_px=64, presets=PRESETS, roug
         for mode in ("NODE", "MULTI_GGX"):
             e = np.abs(errors(px, mode))
             worst = np.unravel_index(np.argmax(e), e.shape)
+            rough = e[:, [i for i, r in enumerate(roughness) if r > 0.0]]  # the mirror column aliases a sun
             result[f"{label} {mode}"] = {"mean": float(e.mean()), "max": float(e.max()),
+                                         "rough_mean": float(rough.mean()), "rough_max": float(rough.max()),
                                          "worst": [presets[worst[0]], roughness[worst[1]], "RGB"[worst[2]]],
                                          "signed": errors(px, mode).mean(axis=2).round(4).tolist()}
     furnace.remove_scene(scene)
@@ -97,7 +101,8 @@ def main(argv):
         for label, old, new, why in r["changes"]:
             print(f"  {label}: {old} -> {new}  ({why})")
         for key in ("default MULTI_GGX", "default NODE", "matched MULTI_GGX", "matched NODE"):
-            print(f"  {key:18s} mean {100 * r[key]['mean']:5.2f}%  max {100 * r[key]['max']:6.2f}%  worst {r[key]['worst']}")
+            print(f"  {key:18s} mean {100 * r[key]['mean']:5.2f}%  max {100 * r[key]['max']:6.2f}%  worst {r[key]['worst']}"
+                  f"; roughness > 0: mean {100 * r[key]['rough_mean']:5.2f}%  max {100 * r[key]['rough_max']:6.2f}%")
         s = r["seconds"]
         print(f"  EEVEE render s: defaults {s['default']:.2f} (first {s['default_first']:.2f}), matched "
               f"{s['matched']:.2f} (first {s['matched_first']:.2f}), ratio {s['matched'] / s['default']:.2f}; "

@@ -49,17 +49,18 @@ def image_world(name, pixels):
 
 
 def eevee_state(scene):
-    """Every setting EEVEE and Cycles read that the operator might touch, and Cycles' own."""
-    world = scene.world
-    keep = ("sun_threshold", "sun_angle", "use_sun_shadow", "probe_resolution")
-    return ({key: getattr(world, key) for key in keep if world is not None and hasattr(world, key)},
-            settings_of(scene.eevee), cycles_state(scene))
+    """Every setting EEVEE and Cycles read that the operator might touch (the world's, the
+    scene's, the lamps'), and Cycles' own."""
+    world = {} if scene.world is None else settings_of(scene.world)
+    lamps = {light.name: settings_of(light) for light in bpy.data.lights}
+    return world, settings_of(scene.eevee), lamps, cycles_state(scene)
 
 
 def settings_of(struct):
-    """Every writable single-valued setting of ``struct``."""
+    """Every writable single-valued setting of ``struct`` (but use_nodes, deprecated in 5.x)."""
     return {p.identifier: getattr(struct, p.identifier) for p in struct.bl_rna.properties
-            if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM"} and not getattr(p, "is_array", False)}
+            if not p.is_readonly and p.type in {"BOOLEAN", "INT", "FLOAT", "ENUM"} and not getattr(p, "is_array", False)
+            and p.identifier != "use_nodes"}
 
 
 def cycles_state(scene):
@@ -328,6 +329,7 @@ def test_restore_puts_every_matched_setting_back_and_cycles_never_moves(lighting
     scene = bpy.context.scene
     world = hdri_world("city")
     bpy.ops.mesh.primitive_uv_sphere_add()
+    bpy.ops.object.light_add(type="AREA", location=(2, -2, 3))  # its shadow jittered by the match
     bpy.ops.object.camera_add(location=(0, -4, 0), rotation=(math.pi / 2, 0, 0))
     scene.camera = bpy.context.active_object
     world.sun_angle, scene.eevee.clamp_surface_indirect = 0.2, 3.0  # the user's own, not the defaults
@@ -356,6 +358,81 @@ def test_restore_puts_every_matched_setting_back_and_cycles_never_moves(lighting
 
 def identity():
     return importlib.import_module(ADDON + ".nodes.identity")
+
+
+def lamp(kind, name, **settings):
+    bpy.ops.object.light_add(type=kind, location=(1, -2, 3))
+    light = bpy.context.active_object.data
+    light.name = name
+    for key, value in settings.items():
+        setattr(light, key, value)
+    return light
+
+
+def test_lamps_with_a_size_get_jittered_shadows_where_objects_cast_them_and_restore_puts_them_back(lighting):
+    scene = bpy.context.scene
+    world = hdri_world("city")  # its sun extracted 4.4 deg wide
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    caster = bpy.context.active_object
+    soft = [lamp("AREA", "Key.001", size=1.0), lamp("SPOT", 'Spot "rim"', shadow_soft_size=0.2),
+            lamp("SUN", "Wide sun", angle=math.radians(5.0))]
+    hard = [lamp("POINT", "Hard point", shadow_soft_size=0.0), lamp("SUN", "Narrow sun", angle=math.radians(1.0)),
+            lamp("AREA", "No shadow", size=2.0, use_shadow=False)]
+    bpy.ops.object.light_add(type="AREA")
+    bpy.context.active_object.data = soft[0]  # a second lamp of the same light: one setting
+    rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene, bounce=False)}
+    jittered = {label: row for label, row in rows.items() if label.endswith("jitter")}
+    assert jittered == {
+        'lights["Key.001"].use_shadow_jitter': (False, True, "an area lamp 1 m wide: unjittered, EEVEE draws "
+                                                             "its shadow too light"),
+        'lights["Spot \\"rim\\""].use_shadow_jitter': (False, True, "a spot lamp of radius 0.2 m: unjittered, "
+                                                                      "EEVEE draws its shadow too light"),
+        'lights["Wide sun"].use_shadow_jitter': (False, True, "a sun lamp 5.0 deg wide: unjittered, EEVEE draws "
+                                                              "its shadow too light"),
+        "world.use_sun_shadow_jitter": (False, True, jittered["world.use_sun_shadow_jitter"][2])}
+    assert re.fullmatch(r"the extracted sun is 4\.[2-4] deg wide: unjittered, EEVEE draws its shadow too light",
+                        jittered["world.use_sun_shadow_jitter"][2])  # city.exr's pixels differ in 4.2
+    assert all(light.use_shadow_jitter for light in soft) and not any(light.use_shadow_jitter for light in hard)
+    assert world.use_sun_shadow_jitter
+    bpy.data.lights.remove(soft[2])  # deleted after the match: nothing of it to put back
+    restored = {label for label, _, _ in lighting.restore(scene)}
+    assert {'lights["Key.001"].use_shadow_jitter', "world.use_sun_shadow_jitter"} <= restored
+    assert not any("Wide sun" in label for label in restored)
+    assert not soft[0].use_shadow_jitter and not soft[1].use_shadow_jitter and not world.use_sun_shadow_jitter
+    caster.visible_shadow = False  # nothing casts a shadow: nothing to jitter
+    assert not any(label.endswith("jitter") for label, *_ in lighting.match(scene, bounce=False))
+
+
+@pytest.mark.endpoints
+def test_the_jittered_shadow_of_an_area_lamp_lands_on_cycles_where_eevee_s_default_is_too_light(lighting):
+    """A sphere on a floor under a 2 m area lamp, in a world too dim to count, direct light only
+    in both engines (Cycles at 0 bounces, EEVEE without ray tracing): EEVEE's shadow before and
+    after Match Cycles Lighting against Cycles, per 8 x 8 block."""
+    lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
+    scene = bpy.context.scene
+    image_world("Dim", np.full((32, 64, 4), 1e-4))
+    bpy.ops.mesh.primitive_plane_add(size=8.0)
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=0.5, location=(0.0, 0.0, 0.5))
+    bpy.ops.object.shade_smooth()
+    lamp("AREA", "Key", size=2.0, energy=300.0)
+    key = bpy.context.active_object
+    key.location, key.rotation_euler = (-2.0, -2.0, 3.0), (math.radians(40.0), 0.0, math.radians(-45.0))
+    bpy.ops.object.camera_add(location=(0.0, -6.0, 3.0), rotation=(math.radians(62.0), 0.0, 0.0))
+    scene.camera = bpy.context.active_object
+    scene.render.resolution_x, scene.render.resolution_y = 160, 96
+    scene.cycles.max_bounces = 0
+    reference, _ = lookdev.render_engine(scene, "CYCLES", 64)
+    drawn = np.ones(reference.shape[:2], dtype=bool)
+    scene.eevee.use_raytracing = False
+    before = lookdev.block_statistics(lookdev.render_engine(scene, "EEVEE", 16)[0], reference, drawn)
+    lighting.match(scene, bounce=False)
+    assert bpy.data.lights["Key"].use_shadow_jitter
+    scene.eevee.use_raytracing = False  # matched on for the floor's reflections: direct light only here
+    after = lookdev.block_statistics(lookdev.render_engine(scene, "EEVEE", 16)[0], reference, drawn)
+    print(f"unjittered {before}, jittered {after}")
+    # measured: unjittered 101% (+99.7%: the umbra, near black in Cycles, lit), jittered 2.1% on 5.3.0;
+    # 4.2.23 92% (+78%) and 8.1% (-7.7%)
+    assert before["block_signed"] > 0.3 and after["block_mean"] < (0.05 if bpy.app.version >= (5, 3, 0) else 0.1)
 
 
 def test_restore_and_a_new_match_refuse_when_the_world_changed_and_change_nothing(lighting):

@@ -258,19 +258,25 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
     texture = tree.nodes.new("ShaderNodeTexEnvironment")
     texture.image = bpy.data.images.load(os.path.join(folder, "forest.exr"))
     tree.links.new(texture.outputs["Color"], tree.nodes["Background"].inputs["Color"])
+    bpy.ops.object.light_add(type="AREA", location=(0, -3, 3))  # jittered where matched: not "as set"
+    bpy.context.active_object.data.energy = 50.0
+    assert bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=1, cycles_samples=4,
+                                                   directory=str(tmp_path / "as set")) == {"FINISHED"}
+    plain = json.loads((tmp_path / "as set" / "lookdev.json").read_text())["renders"]["eevee"]["overall"]
     before, worlds, scenes = user_state(), len(bpy.data.worlds), len(bpy.data.scenes)
     settings = (zoo.world.sun_angle, zoo.world.probe_resolution, zoo.eevee.use_raytracing)
-    assert bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=1, cycles_samples=4, ladder=True,
+    assert bpy.ops.compensated_pbr.lookdev_compare(eevee_samples=1, cycles_samples=4, ladder=True, match_lighting=True,
                                                    directory=str(tmp_path)) == {"FINISHED"}
     assert user_state() == before and (len(bpy.data.worlds), len(bpy.data.scenes)) == (worlds, scenes)
     assert (zoo.world.sun_angle, zoo.world.probe_resolution, zoo.eevee.use_raytracing) == settings
+    assert not bpy.data.lights[0].use_shadow_jitter
     renders = json.loads((tmp_path / "lookdev.json").read_text())["renders"]
     ladder = renders["ladder"]
     assert [row["setup"] for row in ladder["rungs"]] == ["as set", "matched", "matched, bounce volume",
                                                          "matched, bounce volume, 4 samples"]  # the spheres light each other
     assert [row["bake_seconds"] is not None for row in ladder["rungs"]] == [False, False, True, False]
     as_set, matched = ladder["rungs"][0]["block_mean"], ladder["rungs"][1]["block_mean"]
-    assert as_set == pytest.approx(renders["eevee"]["overall"]["block_mean"], rel=1e-6)  # the same render
+    assert as_set == pytest.approx(plain["block_mean"], rel=1e-6)  # the same render, the same Cycles reference
     assert abs(matched - as_set) > 1e-3  # matched lighting moves forest's sun and probe
     assert ladder["note"] is None and ladder["cycles_seconds"] > 0.0
     assert re.match(r"12 x 7 x 7 probes over 5.2 x 3 x 3: 2 object\(s\) lit by other objects", ladder["bounce_volume"])
