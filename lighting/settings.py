@@ -1,9 +1,9 @@
 """Set EEVEE's lighting up from the scene's own world and objects, so that it represents what
 Cycles integrates; every choice comes with its reason. Only what EEVEE reads is written
 (the world's EEVEE light settings, ``scene.eevee``, the lamps' jittered shadows, a baked Light
-Probe Volume for the light between objects), never what Cycles reads, and what was changed or added is recorded on the
-scene so that ``restore`` puts it back or removes it. The world is read by
-``world.world_radiance``; ``analysis.analyse`` decides the sun extraction.
+Probe Volume for the light between objects), never what Cycles reads, and what was changed or
+added is recorded on the scene so that ``restore`` puts it back or removes it. The world is
+read by ``world.world_radiance``; ``analysis.analyse`` decides the sun extraction.
 """
 
 import json
@@ -41,6 +41,7 @@ SKY_AHEAD = ("the active camera looks towards the Sky Texture's sun, where EEVEE
 # 2.6% -> 2.1%, 2 deg 7.6% -> 2.2%, 5 deg 5.8% -> 2.2%); a Sky Texture's 0.55 deg sun jittered
 # left the exterior of ./dev measure scenes as it was and took its render from 28 s to 40 s.
 SOFT_SUN_DEG = 2.0
+UNJITTERED = "unjittered, EEVEE draws its shadow too light"
 
 
 class Choice:
@@ -108,7 +109,7 @@ def _soft_shadows(lamps, occluders):
         penumbra = None if lamp.data.library else _penumbra(lamp.data)
         if penumbra is not None:
             found[lamp.data.name] = Choice(lamp.data, "use_shadow_jitter", True,
-                                           f"{penumbra}: unjittered, EEVEE draws its shadow too light")
+                                           f"{penumbra}: {UNJITTERED}")
     return list(found.values())
 
 
@@ -159,8 +160,7 @@ def choices(scene, read=None):
                             "no object casts shadows"))
         if occluders and np.degrees(angle) >= SOFT_SUN_DEG:
             found.append(Choice(world, "use_sun_shadow_jitter", True,
-                                f"the extracted sun is {np.degrees(angle):.1f} deg wide: unjittered, EEVEE "
-                                "draws its shadow too light"))
+                                f"the extracted sun is {np.degrees(angle):.1f} deg wide: {UNJITTERED}"))
     if not ahead and not light.uniform:
         found.append(Choice(world, "probe_resolution", PROBE_RESOLUTION,
                             "the world probe at its finest, as Cycles samples the world itself"))

@@ -78,7 +78,6 @@ def furnace_rows(title, rows, columns, after_engines=("EEVEE",), column_input="R
 @pytest.fixture(scope="module")
 def coverage(addon):
     """The coverage scene with a white Lambert row, rendered before and after converting it."""
-    import bpy
     bpy.ops.wm.read_homefile(use_empty=True)
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
     features = dict(coverage_scene.available(), **EXTRA)
@@ -297,7 +296,6 @@ def test_a_rough_diffuse_reflects_cycles_oren_nayar_albedo(addon):
 def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
     """The node draws what it draws without thin film or diffuse roughness, as EEVEE's built-in
     does; Cycles gets them through its own Principled."""
-    import bpy
     features, grid, _, after, _, scene = coverage
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     nodes = importlib.import_module(ADDON + ".nodes")

@@ -273,11 +273,11 @@ class UserEdits:
             (nodes, _), _, _ = before
             (_, links), items, paths = renamed(before, {old: node.name for old, node in now.items()})
             expected = {}
-            for old, (kind, _, _, settings, values) in nodes.items():
+            for old, (kind, _, _, node_settings, values) in nodes.items():
                 node = now[old]
                 expected[node.name] = (kind, tuple(round(v, 3) for v in node.location),
                                        node.parent.name if node.parent else None,
-                                       dict(settings, label=node.label), values)
+                                       dict(node_settings, label=node.label), values)
             current = snapshot(tree)[0]
             expected.update({frame.name: current[frame.name] for frame in made})
             found.append(((expected, links), items, paths))

@@ -46,7 +46,6 @@ def nodes(addon, empty_file):
 
 
 def material(name, inputs, on_object=False):
-    import bpy
     compat = importlib.import_module(ADDON + ".nodes.compat")
     m = compat.new_material(name)
     principled = next(n for n in m.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
@@ -90,7 +89,6 @@ def test_each_material_gets_the_group_holding_its_lobes(nodes, name):
 
 
 def test_materials_with_the_same_lobes_share_one_group(nodes):
-    import bpy
     ms = [material(f"m{i}", {"Metallic": 1.0, "Roughness": 0.1 * i}) for i in range(3)]
     nodes.convert.convert(ms + [material("w", {})])
     assert len({nodes.library.group_nodes(m)[0].node_tree for m in ms}) == 1
@@ -115,7 +113,6 @@ def test_linked_animated_and_driven_inputs_count_as_used(nodes):
 
 
 def test_a_node_moves_to_the_group_its_inputs_call_for_keeping_links_and_values(nodes):
-    import bpy
     m = material("Edited", {"Roughness": 0.35}, on_object=True)
     nodes.convert.convert([m])
     node = nodes.library.group_nodes(m)[0]
@@ -143,7 +140,6 @@ def test_a_node_moves_to_the_group_its_inputs_call_for_keeping_links_and_values(
 
 
 def test_a_group_edited_by_hand_is_not_switched(nodes):
-    import bpy
     m = material("Hand tuned", {}, on_object=True)
     nodes.convert.convert([m])
     node = nodes.library.group_nodes(m)[0]
@@ -156,7 +152,6 @@ def test_a_group_edited_by_hand_is_not_switched(nodes):
 
 
 def test_groups_of_an_older_add_on_are_left_for_the_variants_when_converting(nodes):
-    import bpy
     old = nodes.library.ensure_group()
     old["cpbr_version"] = 2
     del old["cpbr_lobes"]
@@ -180,7 +175,6 @@ def test_groups_of_an_older_add_on_are_left_for_the_variants_when_converting(nod
 @contextlib.contextmanager
 def variants_held(nodes):
     """Keep each node on the group a test gives it: the switching handler off meanwhile."""
-    import bpy
     bpy.app.handlers.depsgraph_update_post.remove(nodes.handlers.specialise_edited)
     try:
         yield
@@ -218,7 +212,6 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
 
 
 def test_the_subsurface_method_is_part_of_the_variant(nodes):
-    import bpy
     m = material("Burley", {"Subsurface Weight": 1.0}, on_object=True)
     m.node_tree.nodes["Principled BSDF"].subsurface_method = "BURLEY"
     nodes.convert.convert([m])
@@ -241,7 +234,6 @@ def test_the_subsurface_method_is_part_of_the_variant(nodes):
 
 def old_interface_group(nodes):
     """A dielectric group as version 3 built it: its 15 inputs in that version's order."""
-    import bpy
     current = nodes.library.ensure_group(wanted=frozenset({"dielectric"}))
     old = current.copy()
     old.interface.clear()
@@ -264,7 +256,6 @@ def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(node
     """A file from an older add-on: its groups address the older table's layout, so the first
     group this add-on makes there (the Add menu's, a switched variant's) repacks the table and
     rebuilds them; a group edited by hand is left as it is."""
-    import bpy
     m = material("Old glass", {"Transmission Weight": 1.0}, on_object=True)
     nodes.convert.convert([m])
     old = nodes.library.group_nodes(m)[0].node_tree
@@ -284,7 +275,6 @@ def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(node
 
 
 def test_a_node_leaving_an_older_group_keeps_links_values_and_keyframes_by_name(nodes):
-    import bpy
     old = old_interface_group(nodes)
     m = material("Old file", {}, on_object=True)
     tree = m.node_tree
