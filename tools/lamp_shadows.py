@@ -65,11 +65,9 @@ def main():
         order, drawn = sorted(names), ids > 0
 
         def cycles():
-            halves = []
-            for seed in (0, 1):
-                scene.cycles.seed = seed
-                halves.append(lookdev.render_engine(scene, "CYCLES", args.cycles_samples // 2)[0])
-            return (halves[0] + halves[1]) / 2, lookdev.noise_floor(*halves, drawn)["block_noise"]
+            rendered = lookdev._cycles_halves(scene, args.cycles_samples, "cycles")
+            noise = lookdev.noise_floor(rendered["cycles_a"][0], rendered["cycles_b"][0], drawn)["block_noise"]
+            return rendered["cycles"][0], noise
 
         def row(label, reference):
             start = time.perf_counter()
