@@ -17,7 +17,16 @@ the sky (a bright overcast, a row of windows) is better left in the probe. So:
 The lowest threshold, from EEVEE's default up, whose region is compact, no wider than
 ``MAX_ANGLE`` (a wider region is a bright sky around a sun, as a Sky Texture's at strength 1:
 55 deg above 10, 4.2 deg above 50) and carries at least ``MIN_SHARE`` of the world's energy is
-used; none: nothing is extracted.
+used.
+
+EEVEE extracts one sun, so a world lit by several separate bright regions (a studio's
+softboxes, a night street's lamps) has none by that rule. Such a world gets ``lamps``: the
+lowest threshold at which the region above it falls apart (8-connected, across the image's
+left and right edges) into at most ``MAX_LAMPS`` regions each holding ``MIN_SHARE`` or more and
+no wider than ``MAX_ANGLE``, with under ``MIN_SHARE`` of the world's energy left over in smaller
+ones; each region then stands in as one sun lamp. Their shape is not asked: a small region
+lights a diffuse surface by its direction and energy (studio.exr's fourth softbox, a strip
+twice as spread as a disc, is a sun's 6 deg).
 """
 
 import numpy as np
@@ -27,19 +36,26 @@ THRESHOLDS = (10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0)  # 10 is EEVEE's de
 COMPACT = 1.5
 MIN_SHARE = 0.01
 MAX_ANGLE = np.radians(20.0)
+MAX_LAMPS = 4
 
 
 class Sun:
-    def __init__(self, threshold, angle, share, direction):
+    """A bright region above ``threshold``: its angular diameter, share of the world's energy,
+    unit direction and irradiance RGB (of its excess)."""
+
+    def __init__(self, threshold, angle, share, direction, irradiance=None):
         self.threshold, self.angle, self.share, self.direction = threshold, angle, share, direction
+        self.irradiance = irradiance
 
 
 class WorldLight:
     """``energy``: the integral of luminance over the sphere; ``peak``, ``floor``: the
-    brightest and darkest luminance; ``sun``: the Sun to extract, or None; ``reason``: why (not)."""
+    brightest and darkest luminance; ``sun``: the Sun to extract, or None; ``lamps``: where no
+    sun, the Suns of several separate regions, or []; ``reason``: why (not)."""
 
-    def __init__(self, energy, peak, floor, sun, reason):
+    def __init__(self, energy, peak, floor, sun, reason, lamps=()):
         self.energy, self.peak, self.floor, self.sun, self.reason = energy, peak, floor, sun, reason
+        self.lamps = list(lamps)
 
     @property
     def uniform(self):
@@ -82,22 +98,80 @@ def analyse(radiance):
         share = float(excess.sum()) / energy
         if share < MIN_SHARE:
             break
-        mean = (excess[..., None] * directions).sum(axis=(0, 1))
-        mean /= np.linalg.norm(mean)
-        alpha = 2.0 * np.arccos(1.0 - dw[above].sum() / (2.0 * np.pi))
-        if alpha > MAX_ANGLE:
-            continue
-        angles = np.arccos(np.clip(directions[above] @ mean, -1.0, 1.0))
-        rms = np.sqrt((excess[above] * angles ** 2).sum() / excess[above].sum())
-        if rms <= COMPACT * alpha / (2.0 * np.sqrt(2.0)):
-            return WorldLight(energy, peak, floor, Sun(threshold, alpha, share, mean),
-                              f"{np.degrees(alpha):.1f} deg above {threshold:g}, "
-                              f"{100 * share:.0f}% of the world's energy")
+        sun = _compact(above, excess, directions, dw, energy, threshold)
+        if sun is not None:
+            return WorldLight(energy, peak, floor, sun, f"{np.degrees(sun.angle):.1f} deg above {threshold:g}, "
+                                                        f"{100 * share:.0f}% of the world's energy")
     if peak <= THRESHOLDS[0]:
-        reason = f"no pixel above {THRESHOLDS[0]:g} (brightest {peak:.3g})"
-    else:
-        reason = "no compact bright region holds 1% or more of the world's energy"
-    return WorldLight(energy, peak, floor, None, reason)
+        return WorldLight(energy, peak, floor, None, f"no pixel above {THRESHOLDS[0]:g} (brightest {peak:.3g})")
+    lamps = _separate_regions(rgb, Y, directions, dw, energy)
+    if lamps:
+        widths = ", ".join(f"{np.degrees(lamp.angle):.1f}" for lamp in lamps)
+        return WorldLight(energy, peak, floor, None,
+                          f"{len(lamps)} separate bright regions above {lamps[0].threshold:g} ({widths} deg), "
+                          f"{100 * sum(lamp.share for lamp in lamps):.0f}% of the world's energy", lamps)
+    return WorldLight(energy, peak, floor, None, "no compact bright region holds 1% or more of the world's energy")
+
+
+def _compact(region, excess, directions, dw, energy, threshold, compact=COMPACT):
+    """The Sun of ``region`` (a mask) where it is ``compact`` and no wider than MAX_ANGLE, else None."""
+    weight = excess * region
+    mean = (weight[..., None] * directions).sum(axis=(0, 1))
+    mean /= np.linalg.norm(mean)
+    alpha = 2.0 * np.arccos(1.0 - dw[region].sum() / (2.0 * np.pi))
+    if alpha > MAX_ANGLE:
+        return None
+    angles = np.arccos(np.clip(directions[region] @ mean, -1.0, 1.0))
+    rms = np.sqrt((weight[region] * angles ** 2).sum() / weight[region].sum())
+    if rms > compact * alpha / (2.0 * np.sqrt(2.0)):
+        return None
+    return Sun(threshold, alpha, float(weight.sum()) / energy, mean)
+
+
+def _separate_regions(rgb, Y, directions, dw, energy):
+    """The Suns, largest first, of the lowest threshold whose bright pixels part into at most
+    MAX_LAMPS regions of MIN_SHARE or more, under MIN_SHARE left in others; or []."""
+    for threshold in THRESHOLDS:
+        above = Y > threshold
+        excess = (Y - threshold) * dw * above
+        if excess.sum() < MIN_SHARE * energy:
+            return []
+        labels = regions(above)
+        ids, inverse = np.unique(labels[above], return_inverse=True)
+        shares = np.bincount(inverse, weights=excess[above]) / energy
+        large = ids[shares >= MIN_SHARE]
+        if len(large) > MAX_LAMPS or shares[shares < MIN_SHARE].sum() >= MIN_SHARE:
+            continue
+        suns = [_compact(labels == i, excess, directions, dw, energy, threshold, np.inf) for i in large]
+        if any(sun is None for sun in suns):
+            continue
+        _, sun_rgb = probe_and_sun(rgb, threshold)
+        for i, sun in zip(large, suns):
+            sun.irradiance = (sun_rgb * (dw * (labels == i))[..., None]).sum(axis=(0, 1))
+        return sorted(suns, key=lambda sun: -sun.share)
+    return []
+
+
+def regions(mask):
+    """A label per pixel of ``mask`` (H, W): pixels 8-connected within it share one, the
+    image's first and last columns neighbours (the same directions); -1 outside it."""
+    height, width = mask.shape
+    outside = height * width
+    labels = np.where(mask, np.arange(outside).reshape(height, width), outside)
+    flat_mask = mask.ravel()
+    while True:
+        padded = np.pad(labels, ((1, 1), (0, 0)), constant_values=outside)
+        lowest = labels
+        for dy in (0, 1, 2):
+            rows = padded[dy:dy + height]
+            for dx in (-1, 0, 1):
+                lowest = np.minimum(lowest, np.roll(rows, dx, axis=1))
+        lowest = np.where(mask, lowest, outside)
+        flat = lowest.ravel()
+        flat[flat_mask] = flat[flat[flat_mask]]  # pointer jumping: a label's own label
+        if np.array_equal(lowest, labels):
+            return np.where(mask, labels, -1)
+        labels = lowest
 
 
 def block_mean(radiance, factor):

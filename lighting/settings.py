@@ -12,7 +12,7 @@ import bpy
 import numpy as np
 
 from ..nodes import identity
-from . import analysis, volume
+from . import analysis, lamps as world_lamps, volume
 from .world import LightingError, world_radiance
 
 PROBE_RESOLUTION = "2048"
@@ -113,6 +113,21 @@ def _soft_shadows(lamps, occluders):
     return list(found.values())
 
 
+def stand_in_lamps(light, world):
+    """The world's bright regions (analysis.Sun) that stand in as lamps; [] where none can."""
+    return light.lamps if light.sun is None and light.lamps and world_lamps.can_stand_in(world) is None else []
+
+
+def _no_sun(light, world):
+    """Why no sun is extracted, in words: several regions go to lamps (or why they cannot)."""
+    if not light.lamps:
+        return light.reason
+    why_not = world_lamps.can_stand_in(world)
+    if why_not is None:
+        return f"{light.reason}, each a sun lamp that EEVEE alone sees, EEVEE's world less their light"
+    return f"{light.reason}, which cannot stand in as lamps: {why_not}"
+
+
 def _degrees_from_view(scene, direction):
     """The angle between the active camera's view and ``direction``; None without a camera."""
     if scene.camera is None:
@@ -122,16 +137,23 @@ def _degrees_from_view(scene, direction):
     return float(np.degrees(np.arccos(np.clip(view @ direction / np.linalg.norm(view), -1.0, 1.0))))
 
 
-def choices(scene, read=None):
-    """What EEVEE should use for ``scene``, each Choice with its reason. Raises LightingError
-    (before anything is changed) when the world cannot be read. ``read``: the world's
-    ``world_radiance`` where already read."""
-    world = scene.world
-    radiance, source = read or world_radiance(world)
+def analysed(world, read):
+    """``analysis.analyse`` of ``read`` (``world_radiance(world)``), its errors as LightingError."""
+    radiance, source = read
     try:
-        light = analysis.analyse(radiance)
+        return analysis.analyse(radiance)
     except ValueError as error:
         raise LightingError(f"world '{world.name}' ({source}): {error}") from None
+
+
+def choices(scene, read=None, light=None):
+    """What EEVEE should use for ``scene``, each Choice with its reason. Raises LightingError
+    (before anything is changed) when the world cannot be read. ``read``: the world's
+    ``world_radiance``, ``light`` its ``analysed``, where already done."""
+    world = scene.world
+    read = read or world_radiance(world)
+    source = read[1]
+    light = light or analysed(world, read)
     objects = _renderable(scene)
     occluders = [o for o in objects if o.visible_shadow]
     seen_by_glossy = [o for o in objects if o.visible_glossy]
@@ -144,7 +166,7 @@ def choices(scene, read=None):
         found.append(Choice(world, "sun_threshold", world.sun_threshold,
                             f"{SKY_AHEAD} (the sun {facing:.0f} deg off the camera's view; {light.reason}, {source})"))
     elif light.sun is None:
-        found.append(Choice(world, "sun_threshold", 0.0, f"sun not extracted: {light.reason} ({source})"))
+        found.append(Choice(world, "sun_threshold", 0.0, f"sun not extracted: {_no_sun(light, world)} ({source})"))
     else:
         if sky_sun_size is not None:
             threshold, angle = SKY_SUN_THRESHOLD, sky_sun_size
@@ -167,9 +189,11 @@ def choices(scene, read=None):
         found.append(Choice(scene.eevee, "clamp_surface_indirect", float(scene.cycles.sample_clamp_direct),
                             "as Cycles clamps the world's light on surfaces (Cycles' direct clamp)"))
     sun = world.sun_threshold > 0.0 if ahead else light.sun is not None
-    found.append(Choice(scene.eevee, "use_shadows", bool(occluders) and (bool(lamps) or sun),
+    stand_ins = len(stand_in_lamps(light, world))
+    found.append(Choice(scene.eevee, "use_shadows", bool(occluders) and (bool(lamps) or sun or stand_ins > 0),
                         f"{len(occluders)} shadow caster(s), {len(lamps)} lamp(s) with shadows"
-                        + (", an extracted sun" if sun else "")))
+                        + (", an extracted sun" if sun else "")
+                        + (f", {stand_ins} lamp(s) for the world's bright regions" if stand_ins else "")))
     found.append(Choice(scene.eevee, "use_raytracing", len(seen_by_glossy) > 0 and len(objects) > 1,
                         f"{len(seen_by_glossy)} object(s) seen in reflections" if seen_by_glossy else
                         "no object is seen in reflections"))
@@ -181,26 +205,53 @@ BOUNCE = "bounce volume"
 
 
 def match(scene, bounce=True):
-    """Apply ``choices(scene)`` and, where ``bounce`` and objects light one another, add and bake
-    a Light Probe Volume for that light (``volume``); returns [(label, old, new, reason)] for
-    every choice, old == new where it was already so. What it changes or adds is recorded on the
-    scene, each setting's value from before the first match kept, for ``restore``."""
-    read = world_radiance(scene.world)
-    found, record, rows = choices(scene, read), _record(scene), []
+    """Apply ``choices(scene)``, stand lamps in for a world's several bright regions
+    (``lamps``) and, where ``bounce`` and objects light one another, add and bake a Light Probe
+    Volume for that light (``volume``); returns [(label, old, new, reason)] for every choice,
+    old == new where it was already so. What it changes or adds is recorded on the scene, each
+    setting's value from before the first match kept, for ``restore``."""
+    read = world_radiance(scene.world)  # Cycles' output: the same with or without the stand-ins
+    light = analysed(scene.world, read)
+    record = _record(scene)
     if record["world"] not in (None, scene.world.name):
         raise LightingError(f"the scene's lighting was matched with world '{record['world']}': "
                             "restore it first (Restore Lighting), then match again")
+    if record["lamps"]:  # the world as it was, for the stand-ins to be made again
+        world_lamps.remove(record["lamps"], scene.world)
+        record["lamps"] = None
+    found, rows = choices(scene, read, light), []
     for choice in found:
         old = getattr(choice.owner, choice.name)
         if choice.changes():
             record["settings"].setdefault(choice.label, old)
             setattr(choice.owner, choice.name, choice.value)
         rows.append((choice.label, old, getattr(choice.owner, choice.name), choice.reason))
+    rows.append(_match_lamps(scene, record, light))
     if bounce:
         rows.append(_match_volume(scene, record, _bake_sun(scene.world, read[0])))
-    if record["settings"] or record["volume"]:
+    if record["settings"] or record["volume"] or record["lamps"]:
         scene[identity.MATCHED_LIGHTING] = json.dumps(dict(record, world=scene.world.name))
     return rows
+
+
+STAND_INS = "world lamps"
+
+
+def _match_lamps(scene, record, light):
+    """The stand-in lamps' row; added where the world ``light`` has regions to stand in for, recorded."""
+    old, suns = "none", stand_in_lamps(light, scene.world)
+    if not suns:
+        why_not = world_lamps.can_stand_in(scene.world) if light.sun is None and light.lamps else None
+        return (STAND_INS, old, old, f"{light.reason}, but {why_not}" if why_not else
+                "the world is not lit by several separate bright regions")
+    occluders = any(o.visible_shadow for o in _renderable(scene))
+    record["lamps"] = world_lamps.add(scene, scene.world, suns, occluders, np.radians(SOFT_SUN_DEG))
+    widths = ", ".join(f"{np.degrees(sun.angle):.1f}" for sun in suns)
+    return (STAND_INS, old, f"{len(suns)} sun lamps ({widths} deg)",
+            f"the world's {len(suns)} bright regions above {suns[0].threshold:g}, each as a sun lamp "
+            f"that EEVEE alone sees (its nodes emit nothing for Cycles), and a World Output for EEVEE "
+            f"alone keeping the world up to {suns[0].threshold:g}"
+            + ("; their shadows on" if occluders else ""))
 
 
 def _bake_sun(world, radiance):
@@ -245,6 +296,9 @@ def restore(scene):
     if world is None and any(label.startswith("world.") for label in record["settings"]):
         raise LightingError(f"world '{record['world']}', whose settings were matched, is no longer in the file")
     rows = []
+    if record["lamps"]:
+        rows.append((STAND_INS, f"{len(record['lamps']['lamps'])} sun lamps", "none"))
+        world_lamps.remove(record["lamps"], world)
     if record["volume"]:
         rows.append((BOUNCE, volume.described(volume.find(record["volume"])), "none"))
         volume.remove(record["volume"])
@@ -261,9 +315,11 @@ def restore(scene):
 
 def _record(scene):
     """{"world": the matched world's name or None, "settings": {label: value before matching},
-    "volume": the name of the bounce volume match added, or None}."""
+    "volume": the name of the bounce volume match added, or None, "lamps": what standing lamps
+    in for the world's regions added (``lamps.add``), or None}."""
     if not is_matched(scene):
-        return {"world": None, "settings": {}, "volume": None}
+        return {"world": None, "settings": {}, "volume": None, "lamps": None}
     record = json.loads(scene[identity.MATCHED_LIGHTING])
     record.setdefault("volume", None)  # a record from before the volume
+    record.setdefault("lamps", None)
     return record

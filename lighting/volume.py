@@ -8,9 +8,8 @@ import time
 
 import bpy
 import numpy as np
-from mathutils import Vector
 
-from . import bounds
+from . import bounds, lamps
 
 NAME = "Compensated PBR Bounce Light"
 # A sphere resting on a lit floor (5.3.0): its diffuse light against Cycles' -38% without a
@@ -159,7 +158,7 @@ def bake(scene, probe, sun=None):
     the world's extracted sun) as a lamp where given; returns the seconds."""
     view_layer = scene.view_layers[0]
     active = view_layer.objects.active
-    lamp = None if sun is None else _bake_sun(scene, sun)
+    lamp = None if sun is None else lamps.sun_lamp(scene, BAKE_SUN, sun)
     start = time.perf_counter()
     try:
         view_layer.objects.active = probe
@@ -168,20 +167,8 @@ def bake(scene, probe, sun=None):
     finally:
         view_layer.objects.active = active
         if lamp is not None:
-            data = lamp.data
-            bpy.data.objects.remove(lamp)
-            bpy.data.lights.remove(data)
+            lamps.remove_lamp(lamp)
     return time.perf_counter() - start
-
-
-def _bake_sun(scene, sun):
-    data = bpy.data.lights.new(BAKE_SUN, "SUN")
-    strength = float(max(sun.irradiance))  # a lamp's colour stays within 0-1
-    data.energy, data.color, data.angle = strength, tuple(float(c) for c in sun.irradiance / strength), sun.angle
-    lamp = bpy.data.objects.new(BAKE_SUN, data)
-    lamp.rotation_euler = Vector(tuple(sun.direction)).to_track_quat("Z", "Y").to_euler()  # its -Z from the sun
-    scene.collection.objects.link(lamp)
-    return lamp
 
 
 def remove(name):

@@ -26,7 +26,7 @@ def world_radiance(world):
     if tree is None:
         raise LightingError(f"world '{world.name}' uses no nodes: it is one colour, a uniform "
                             "light with nothing to extract")
-    output = next((n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputWorld" and n.is_active_output), None)
+    output = cycles_output(tree)
     if output is None or not output.inputs["Surface"].is_linked:
         raise LightingError(f"world '{world.name}' has no World Output with a surface")
     environment = _plain_environment(output)
@@ -34,6 +34,21 @@ def world_radiance(world):
         texture, strength = environment
         return _image_radiance(texture.image, world) * strength, f"image '{texture.image.name}'"
     return _rendered_radiance(world), "rendered by Cycles"
+
+
+def cycles_output(tree):
+    """The World Output Cycles renders, chosen as Blender chooses it: one for Cycles alone over
+    one for all engines, the active one among several alike; None where there is none."""
+    outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputWorld" and n.target != "EEVEE"]
+    return max(outputs, key=lambda n: (n.target == "CYCLES", n.is_active_output), default=None)
+
+
+def plain_environment(world):
+    """(Cycles' World Output, Environment Texture node, strength) where ``world`` is an image
+    through a Background, else None."""
+    output = cycles_output(world.node_tree)
+    found = None if output is None or not output.inputs["Surface"].is_linked else _plain_environment(output)
+    return None if found is None else (output, *found)
 
 
 def _plain_environment(output):

@@ -47,6 +47,11 @@ class TreeBuilder:
         finally:
             self._frame = current
 
+    @property
+    def made(self):
+        """The nodes made so far, in order (frames apart)."""
+        return [node for node, _ in self._order]
+
     def node(self, bl_idname, label="", inputs=(), **props):
         node = self.nodes.new(bl_idname)
         if label:

@@ -92,9 +92,65 @@ def test_a_compact_sun_is_found_with_its_size_and_share(world_light, name, angle
 
 
 def test_a_spread_bright_region_is_not_extracted(world_light):
-    light = world_light.analyse(exr_pixels("courtyard"))
-    assert light.sun is None  # 10% of the energy above 10, spread over 150 degrees
+    directions, _ = world_light.pixel_geometry(256, 512)
+    band = np.where((np.abs(directions[..., 2] - 0.5) < 0.05)[..., None], 40.0, 0.5)  # a bright ring round the sky
+    light = world_light.analyse(np.repeat(band, 3, axis=-1))
+    assert light.sun is None and light.lamps == []
     assert light.reason == "no compact bright region holds 1% or more of the world's energy"
+
+
+def unit(*vector):
+    return np.array(vector) / np.linalg.norm(vector)
+
+
+def discs_world(world_light, discs, shape=(256, 512), floor=0.5):
+    """An equirectangular world of ``floor`` with bright discs [(direction, radius deg, radiance)]."""
+    directions, _ = world_light.pixel_geometry(*shape)
+    radiance = np.full(shape, floor)
+    for direction, radius, value in discs:
+        radiance = np.where(directions @ direction > np.cos(np.radians(radius)), value, radiance)
+    return np.repeat(radiance[..., None], 3, axis=-1)
+
+
+def test_several_separate_bright_regions_stand_in_as_lamps_each_its_own_excess(world_light):
+    """Three discs, the third across the image's left and right edges (-X): one lamp each, at
+    EEVEE's threshold, with the light above it; five alike are more lamps than EEVEE is given."""
+    discs = [(unit(0.3, 0.4, 0.866), 4.0, 2000.0), (unit(-0.5, 0.2, 0.3), 6.0, 800.0), (unit(-1.0, 0.0, 0.2), 3.0, 3000.0)]
+    radiance = discs_world(world_light, discs)
+    light = world_light.analyse(radiance)
+    assert light.sun is None and len(light.lamps) == 3
+    assert [lamp.threshold for lamp in light.lamps] == [10.0] * 3
+    assert [lamp.share for lamp in light.lamps] == sorted((lamp.share for lamp in light.lamps), reverse=True)
+    directions, dw = world_light.pixel_geometry(*radiance.shape[:2])
+    for direction, radius, value in discs:
+        lamp = max(light.lamps, key=lambda lamp: lamp.direction @ direction)
+        inside = directions @ direction > np.cos(np.radians(radius))
+        assert lamp.direction @ direction == pytest.approx(1.0, abs=1e-5)
+        assert math.degrees(lamp.angle) == pytest.approx(2.0 * radius, rel=0.03)
+        assert lamp.irradiance == pytest.approx([((value - 10.0) * dw[inside]).sum()] * 3, rel=1e-9)
+    widths = ", ".join(f"{math.degrees(lamp.angle):.1f}" for lamp in light.lamps)
+    share = sum(lamp.share for lamp in light.lamps)
+    assert light.reason == f"3 separate bright regions above 10 ({widths} deg), {100 * share:.0f}% of the world's energy"
+    five = [(unit(np.cos(a), np.sin(a), 0.2), 4.0, 2000.0) for a in np.linspace(0.0, 2.0 * np.pi, 5, endpoint=False)]
+    crowded = world_light.analyse(discs_world(world_light, five))
+    assert crowded.sun is None and crowded.lamps == []
+
+
+def test_regions_are_connected_across_the_image_s_left_and_right_edges(world_light):
+    mask = np.zeros((5, 8), dtype=bool)
+    mask[1, [0, 7]] = True  # one region across the seam
+    mask[2, 6] = True  # diagonal to (1, 7): the same region
+    mask[4, 3:5] = True  # another
+    labels = world_light.regions(mask)
+    assert labels[1, 0] == labels[1, 7] == labels[2, 6] != labels[4, 3] == labels[4, 4]
+    assert (labels[~mask] == -1).all() and len(np.unique(labels[mask])) == 2
+
+
+def test_a_studio_s_softboxes_are_four_lamps(world_light):
+    light = world_light.analyse(exr_pixels("studio"))
+    assert light.sun is None and len(light.lamps) == 4
+    # 5.3.0: above 10, 11.9 / 9.9 / 4.7 / 5.9 deg, 85% of the world's energy (31.5, 29.4, 16.9, 7.5%)
+    assert sum(lamp.share for lamp in light.lamps) > 0.8
 
 
 def test_uniform_black_and_nan_worlds(world_light):
@@ -222,7 +278,8 @@ def test_a_procedural_sky_is_rendered_then_its_sun_disc_extracted_unless_the_cam
     assert (len(bpy.data.scenes), len(bpy.data.objects)) == (scenes, objects)  # the bake scene is gone
     if camera == "sun ahead":
         assert (world.sun_threshold, world.sun_angle, world.probe_resolution, scene.eevee.clamp_surface_indirect) == before
-        assert set(rows) == {"world.sun_threshold", "eevee.use_shadows", "eevee.use_raytracing", "bounce volume"}
+        assert set(rows) == {"world.sun_threshold", "eevee.use_shadows", "eevee.use_raytracing", "world lamps",
+                             "bounce volume"}
         assert re.fullmatch(re.escape(lighting.SKY_AHEAD) + r" \(the sun 2\d deg off the camera's view; "
                             r"\d\.\d deg above \d+, \d+% of the world's energy, rendered by Cycles\)",
                             rows["world.sun_threshold"][2]), rows["world.sun_threshold"][2]
@@ -303,6 +360,27 @@ def test_matched_lighting_moves_eevee_towards_cycles_under_city(addon, capsys):
     # 4.2.23, whose city.exr holds other pixels, 2.14% / 4.44% -> 1.41% / 3.85% (3.00%); 4.5.15
     # 2.01% / 4.07% -> 1.85% / 3.90% (3.32%); 5.0.1 1.99% / 4.05% -> 1.83% / 3.88% (3.30%)
     assert matched["mean"] <= (0.008 if bpy.app.version >= (5, 3, 0) else 0.02) and matched["max"] <= 0.04
+
+
+@pytest.mark.newest
+def test_a_studio_s_softboxes_as_lamps_bring_eevee_to_cycles(addon, capsys):
+    """The same small grid under studio.exr, whose four softboxes EEVEE's one sun cannot hold:
+    with a lamp standing in for each, the node lands within a few percent of Cycles, where
+    lighting them through the probe alone left it about 9% off."""
+    import lighting_parity
+    result = lighting_parity.study("studio", 128, 16, presets=["Gold", "White dielectric", "Red dielectric"],
+                                   roughness=[0.2, 0.6, 1.0])
+    default, matched = result["default NODE"], result["matched NODE"]
+    with capsys.disabled():
+        print(f"\nstudio, small grid: defaults mean {default['mean']:.4f} max {default['max']:.4f}; "
+              f"matched mean {matched['mean']:.4f} max {matched['max']:.4f}; "
+              f"built-in matched mean {result['matched MULTI_GGX']['mean']:.4f}")
+    assert result["cycles_unchanged"] == 0.0
+    assert any(label == "world lamps" and new.startswith("4 sun lamps") for label, _, new, _ in result["changes"])
+    assert matched["mean"] < result["matched MULTI_GGX"]["mean"]
+    # measured, defaults -> matched (built-in matched): 5.3.0 25.4% / 35.0% -> 2.23% / 6.57% (3.41%);
+    # without the lamps (the probe alone) about 9% (docs/accuracy.md, 128-pixel spheres: 9.15%)
+    assert matched["mean"] <= 0.04 and matched["max"] <= 0.1
 
 
 def cycles_render(scene):
@@ -433,6 +511,43 @@ def test_the_jittered_shadow_of_an_area_lamp_lands_on_cycles_where_eevee_s_defau
     # measured: unjittered 101% (+99.7%: the umbra, near black in Cycles, lit), jittered 2.1% on 5.3.0;
     # 4.2.23 92% (+78%) and 8.1% (-7.7%)
     assert before["block_signed"] > 0.3 and after["block_mean"] < (0.05 if bpy.app.version >= (5, 3, 0) else 0.1)
+
+
+def test_a_world_of_separate_bright_regions_gets_a_lamp_for_each_that_cycles_never_sees(lighting, world_light):
+    """studio.exr over a sphere on a floor: its softboxes as sun lamps with shadows, EEVEE's own
+    World Output keeping the world up to the threshold; Cycles pixel for pixel as before, after a
+    second match and after Restore Lighting, which takes every lamp and node away."""
+    lamps = importlib.import_module(ADDON + ".lighting.lamps")
+    scene = bpy.context.scene
+    world = hdri_world("studio")
+    bpy.ops.mesh.primitive_plane_add(size=6.0)
+    bpy.ops.mesh.primitive_uv_sphere_add(location=(0.0, 0.0, 1.0))
+    bpy.ops.object.camera_add(location=(0, -5, 1.5), rotation=(math.radians(80.0), 0, 0))
+    scene.camera = bpy.context.active_object
+    cycles, before = cycles_render(scene), eevee_state(scene)
+    regions = world_light.analyse(lighting.world_radiance(world)[0]).lamps
+    rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene, bounce=False)}
+    added = sorted((o for o in scene.objects if o.type == "LIGHT"), key=lambda o: o.name)
+    assert [o.name for o in added] == [f"{lamps.NAME} {k}" for k in range(1, len(regions) + 1)] and len(added) == 4
+    for lamp, region in zip(added, regions):
+        light = lamp.data
+        assert light.type == "SUN" and light.use_shadow and light.angle == pytest.approx(region.angle)
+        assert light.use_shadow_jitter == (math.degrees(region.angle) >= lighting.SOFT_SUN_DEG)
+        assert np.multiply(light.color, light.energy) == pytest.approx(region.irradiance, rel=1e-5)
+        assert -np.array(lamp.rotation_euler.to_matrix().col[2]) @ region.direction == pytest.approx(-1.0, abs=1e-5)
+    assert world.sun_threshold == 0.0 and rows["world lamps"][1] == "4 sun lamps (" + ", ".join(
+        f"{math.degrees(r.angle):.1f}" for r in regions) + " deg)"
+    outputs = [n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeOutputWorld"]
+    assert sorted(n.target for n in outputs) == ["CYCLES", "EEVEE"]  # each engine its own
+    assert scene.eevee.use_shadows
+    assert np.array_equal(cycles_render(scene), cycles)
+    matched = eevee_state(scene)
+    lighting.match(scene, bounce=False)  # again: the same lamps, not more
+    assert eevee_state(scene) == matched and len([o for o in scene.objects if o.type == "LIGHT"]) == 4
+    restored = {label for label, _, _ in lighting.restore(scene)}
+    assert "world lamps" in restored and not any(o.type == "LIGHT" for o in scene.objects)
+    assert eevee_state(scene) == before and len(bpy.data.lights) == 0  # the world's nodes too (cycles_state)
+    assert np.array_equal(cycles_render(scene), cycles)
 
 
 def test_restore_and_a_new_match_refuse_when_the_world_changed_and_change_nothing(lighting):
