@@ -341,18 +341,26 @@ def test_a_uniform_world_extracts_nothing_and_keeps_the_probe(lighting):
     assert "world.probe_resolution" not in rows and world.probe_resolution == probe  # nothing to resolve: no dearer
 
 
+def small_grid(world, capsys):
+    """lighting_parity's grid, small: gold, white and red dielectric at roughness 0.2 / 0.6 / 1,
+    Cycles 128 samples, EEVEE 16; prints its figures."""
+    import lighting_parity
+    result = lighting_parity.study(world, 128, 16, presets=["Gold", "White dielectric", "Red dielectric"],
+                                   roughness=[0.2, 0.6, 1.0])
+    default, matched = result["default NODE"], result["matched NODE"]
+    with capsys.disabled():
+        print(f"\n{world}, small grid: defaults mean {default['mean']:.4f} max {default['max']:.4f}; "
+              f"matched mean {matched['mean']:.4f} max {matched['max']:.4f}; "
+              f"built-in matched mean {result['matched MULTI_GGX']['mean']:.4f}")
+    return result
+
+
 @pytest.mark.newest
 def test_matched_lighting_moves_eevee_towards_cycles_under_city(addon, capsys):
     """A small grid under Blender's city.exr (roughness 0 left out: at this size a mirror's
     sun spot is aliased, docs/accuracy.md): the node with matched lighting against Cycles."""
-    import lighting_parity
-    result = lighting_parity.study("city", 128, 16, presets=["Gold", "White dielectric", "Red dielectric"],
-                                   roughness=[0.2, 0.6, 1.0])
+    result = small_grid("city", capsys)
     default, matched = result["default NODE"], result["matched NODE"]
-    with capsys.disabled():
-        print(f"\ncity, small grid: defaults mean {default['mean']:.4f} max {default['max']:.4f}; "
-              f"matched mean {matched['mean']:.4f} max {matched['max']:.4f}; "
-              f"built-in matched mean {result['matched MULTI_GGX']['mean']:.4f}")
     assert result["cycles_unchanged"] == 0.0  # Cycles pixel for pixel the same
     assert matched["mean"] < default["mean"] and matched["max"] < default["max"]
     assert matched["mean"] < result["matched MULTI_GGX"]["mean"]
@@ -367,14 +375,8 @@ def test_a_studio_s_softboxes_as_lamps_bring_eevee_to_cycles(addon, capsys):
     """The same small grid under studio.exr, whose four softboxes EEVEE's one sun cannot hold:
     with a lamp standing in for each, the node lands within a few percent of Cycles, where
     lighting them through the probe alone left it about 9% off."""
-    import lighting_parity
-    result = lighting_parity.study("studio", 128, 16, presets=["Gold", "White dielectric", "Red dielectric"],
-                                   roughness=[0.2, 0.6, 1.0])
-    default, matched = result["default NODE"], result["matched NODE"]
-    with capsys.disabled():
-        print(f"\nstudio, small grid: defaults mean {default['mean']:.4f} max {default['max']:.4f}; "
-              f"matched mean {matched['mean']:.4f} max {matched['max']:.4f}; "
-              f"built-in matched mean {result['matched MULTI_GGX']['mean']:.4f}")
+    result = small_grid("studio", capsys)
+    matched = result["matched NODE"]
     assert result["cycles_unchanged"] == 0.0
     assert any(label == "world lamps" and new.startswith("4 sun lamps") for label, _, new, _ in result["changes"])
     assert matched["mean"] < result["matched MULTI_GGX"]["mean"]
