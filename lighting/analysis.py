@@ -98,7 +98,7 @@ def analyse(radiance):
         share = float(excess.sum()) / energy
         if share < MIN_SHARE:
             break
-        sun = _compact(above, excess, directions, dw, energy, threshold)
+        sun = _region_sun(above, excess, directions, dw, energy, threshold)
         if sun is not None:
             return WorldLight(energy, peak, floor, sun, f"{np.degrees(sun.angle):.1f} deg above {threshold:g}, "
                                                         f"{100 * share:.0f}% of the world's energy")
@@ -113,7 +113,7 @@ def analyse(radiance):
     return WorldLight(energy, peak, floor, None, "no compact bright region holds 1% or more of the world's energy")
 
 
-def _compact(region, excess, directions, dw, energy, threshold, compact=COMPACT):
+def _region_sun(region, excess, directions, dw, energy, threshold, compact=COMPACT):
     """The Sun of ``region`` (a mask) where it is ``compact`` and no wider than MAX_ANGLE, else None."""
     weight = excess * region
     mean = (weight[..., None] * directions).sum(axis=(0, 1))
@@ -142,7 +142,7 @@ def _separate_regions(rgb, Y, directions, dw, energy):
         large = ids[shares >= MIN_SHARE]
         if len(large) > MAX_LAMPS or shares[shares < MIN_SHARE].sum() >= MIN_SHARE:
             continue
-        suns = [_compact(labels == i, excess, directions, dw, energy, threshold, np.inf) for i in large]
+        suns = [_region_sun(labels == i, excess, directions, dw, energy, threshold, np.inf) for i in large]
         if any(sun is None for sun in suns):
             continue
         _, sun_rgb = probe_and_sun(rgb, threshold)

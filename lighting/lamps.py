@@ -57,10 +57,10 @@ def can_stand_in(world):
     return None
 
 
-def add(scene, world, suns, shadows, soft_angle):
+def add(scene, world, suns, shadows, jittered):
     """Stand ``suns`` (analysis.Sun, one threshold) in for their regions of ``world`` (which
-    ``can_stand_in``); lamps cast shadows where ``shadows``, jittered from ``soft_angle``
-    (radians) wide. Returns the record: {"lamps": [object names], "nodes": [marks of the added
+    ``can_stand_in``); lamps cast shadows where ``shadows``, jittered where ``jittered(light)``
+    too. Returns the record: {"lamps": [object names], "nodes": [marks of the added
     nodes], "output": Cycles' output's mark, "target": its target before}."""
     output, texture, strength = world_reading.plain_environment(world)
     record = {"lamps": [], "nodes": [], "output": marks.mark(output), "target": output.target}
@@ -70,7 +70,7 @@ def add(scene, world, suns, shadows, soft_angle):
         emission.inputs["Strength"].default_value = 0.0
         emission.label = CYCLES_SILENT
         lamp.data.use_shadow = shadows
-        lamp.data.use_shadow_jitter = bool(shadows and sun.angle >= soft_angle)
+        lamp.data.use_shadow_jitter = shadows and jittered(lamp.data)
         record["lamps"].append(lamp.name)
     tree = world.node_tree
     build = TreeBuilder(tree)

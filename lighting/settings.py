@@ -113,19 +113,21 @@ def _soft_shadows(lamps, occluders):
     return list(found.values())
 
 
-def stand_in_lamps(light, world):
-    """The world's bright regions (analysis.Sun) that stand in as lamps; [] where none can."""
-    return light.lamps if light.sun is None and light.lamps and world_lamps.can_stand_in(world) is None else []
+def _stand_ins(light, world):
+    """(the world's bright regions, analysis.Sun, that stand in as lamps, or []; why they cannot,
+    where the world has such regions, else None)."""
+    if light.sun is not None or not light.lamps:
+        return [], None
+    why_not = world_lamps.can_stand_in(world)
+    return ([], why_not) if why_not else (light.lamps, None)
 
 
 def _no_sun(light, world):
     """Why no sun is extracted, in words: several regions go to lamps (or why they cannot)."""
-    if not light.lamps:
-        return light.reason
-    why_not = world_lamps.can_stand_in(world)
-    if why_not is None:
+    suns, why_not = _stand_ins(light, world)
+    if suns:
         return f"{light.reason}, each a sun lamp that EEVEE alone sees, EEVEE's world less their light"
-    return f"{light.reason}, which cannot stand in as lamps: {why_not}"
+    return f"{light.reason}, which cannot stand in as lamps: {why_not}" if why_not else light.reason
 
 
 def _degrees_from_view(scene, direction):
@@ -189,7 +191,7 @@ def choices(scene, read=None, light=None):
         found.append(Choice(scene.eevee, "clamp_surface_indirect", float(scene.cycles.sample_clamp_direct),
                             "as Cycles clamps the world's light on surfaces (Cycles' direct clamp)"))
     sun = world.sun_threshold > 0.0 if ahead else light.sun is not None
-    stand_ins = len(stand_in_lamps(light, world))
+    stand_ins = len(_stand_ins(light, world)[0])
     found.append(Choice(scene.eevee, "use_shadows", bool(occluders) and (bool(lamps) or sun or stand_ins > 0),
                         f"{len(occluders)} shadow caster(s), {len(lamps)} lamp(s) with shadows"
                         + (", an extracted sun" if sun else "")
@@ -239,13 +241,14 @@ STAND_INS = "world lamps"
 
 def _match_lamps(scene, record, light):
     """The stand-in lamps' row; added where the world ``light`` has regions to stand in for, recorded."""
-    old, suns = "none", stand_in_lamps(light, scene.world)
+    old = "none"
+    suns, why_not = _stand_ins(light, scene.world)
     if not suns:
-        why_not = world_lamps.can_stand_in(scene.world) if light.sun is None and light.lamps else None
         return (STAND_INS, old, old, f"{light.reason}, but {why_not}" if why_not else
                 "the world is not lit by several separate bright regions")
     occluders = any(o.visible_shadow for o in _renderable(scene))
-    record["lamps"] = world_lamps.add(scene, scene.world, suns, occluders, np.radians(SOFT_SUN_DEG))
+    record["lamps"] = world_lamps.add(scene, scene.world, suns, occluders,
+                                      lambda light: _penumbra(light) is not None)
     widths = ", ".join(f"{np.degrees(sun.angle):.1f}" for sun in suns)
     return (STAND_INS, old, f"{len(suns)} sun lamps ({widths} deg)",
             f"the world's {len(suns)} bright regions above {suns[0].threshold:g}, each as a sun lamp "
