@@ -36,9 +36,10 @@ EEVEE_ENGINE = next(item.identifier for item in
 
 
 def enable_node_tree(idblock):
-    """Give a material or world its node tree. ``use_nodes`` is deprecated from 5.0, where
-    every material has a tree; before 5.0 it must be switched on."""
-    if VERSION < (5, 0, 0):
+    """Give a material, world or light its node tree. ``use_nodes`` is deprecated from 5.0,
+    where every material and world has a tree; before 5.0 it must be switched on, and so must a
+    light's in 5.0 (5.0.1: a new light's tree is None; 5.3.0: it has one)."""
+    if VERSION < (5, 0, 0) or idblock.node_tree is None:
         idblock.use_nodes = True
     return idblock.node_tree
 

@@ -149,8 +149,10 @@ def test_regions_are_connected_across_the_image_s_left_and_right_edges(world_lig
 def test_a_studio_s_softboxes_are_four_lamps(world_light):
     light = world_light.analyse(exr_pixels("studio"))
     assert light.sun is None and len(light.lamps) == 4
-    # 5.3.0: above 10, 11.9 / 9.9 / 4.7 / 5.9 deg, 85% of the world's energy (31.5, 29.4, 16.9, 7.5%)
-    assert sum(lamp.share for lamp in light.lamps) > 0.8
+    # 5.3.0: above 10, 11.9 / 9.9 / 4.7 / 5.9 deg, 85% of the world's energy (31.5, 29.4, 16.9, 7.5%);
+    # Blender 4.2 ships other pixels (12.0 / 9.9 / 5.9 / 4.7 deg, 66%)
+    share = sum(lamp.share for lamp in light.lamps)
+    assert share > (0.8 if bpy.app.version >= (5, 3, 0) else 0.6)
 
 
 def test_uniform_black_and_nan_worlds(world_light):
