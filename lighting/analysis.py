@@ -20,23 +20,34 @@ The lowest threshold, from EEVEE's default up, whose region is compact, no wider
 used.
 
 EEVEE extracts one sun, so a world lit by several separate bright regions (a studio's
-softboxes, a night street's lamps) has none by that rule. Such a world gets ``lamps``: the
-lowest threshold at which the region above it falls apart (8-connected, across the image's
-left and right edges) into at most ``MAX_LAMPS`` regions each holding ``MIN_SHARE`` or more and
-no wider than ``MAX_ANGLE``, with under ``MIN_SHARE`` of the world's energy left over in smaller
-ones; each region then stands in as one sun lamp. Their shape is not asked: a small region
-lights a diffuse surface by its direction and energy (studio.exr's fourth softbox, a strip
-twice as spread as a disc, is a sun's 6 deg).
+softboxes, a night street's lamps) has none by that rule. Such a world gets ``lamps``: at each
+of ``LAMP_THRESHOLDS`` the region above it falls apart (8-connected, across the image's left
+and right edges) into regions; where at most ``MAX_LAMPS`` of them hold ``MIN_SHARE`` or more,
+each no wider than ``MAX_ANGLE``, each of those can stand in as a sun lamp, the smaller ones
+staying in EEVEE's world as they are. Of those thresholds the one whose lamps leave EEVEE's
+diffuse light closest to the world's (``diffuse_error``: each lamp a sun at its region's
+direction, the world below the threshold through its de-ringed L1 bands, the way EEVEE lights a
+diffuse surface) is used, the lowest of those within ``SAME_ERROR`` of the closest, and only
+where that beats the world left whole by more than ``SAME_ERROR``. Shape is not asked: a small
+region lights a diffuse surface by its direction and energy (studio.exr's fourth softbox, a
+strip twice as spread as a disc, is a sun's 6 deg). The lamps are the add-on's, not EEVEE's
+sun, so their thresholds start below EEVEE's default: what a lamp takes reaches a diffuse
+surface as a sun's light, not through the bands.
 """
 
 import numpy as np
+
+from .bounds import fibonacci_directions
 
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])  # Rec. 709 weights, Blender's scene-linear default
 THRESHOLDS = (10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0)  # 10 is EEVEE's default
 COMPACT = 1.5
 MIN_SHARE = 0.01
 MAX_ANGLE = np.radians(20.0)
-MAX_LAMPS = 4
+MAX_LAMPS = 8
+LAMP_THRESHOLDS = (1.0, 2.0, 5.0) + THRESHOLDS
+NORMALS = 64  # the directions, all round, over which diffuse_error compares a split
+SAME_ERROR = 0.005  # splits whose diffuse_error differs by less are alike to the eye
 
 
 class Sun:
@@ -51,11 +62,12 @@ class Sun:
 class WorldLight:
     """``energy``: the integral of luminance over the sphere; ``peak``, ``floor``: the
     brightest and darkest luminance; ``sun``: the Sun to extract, or None; ``lamps``: where no
-    sun, the Suns of several separate regions, or []; ``reason``: why (not)."""
+    sun, the Suns of several separate regions, or []; ``lamp_regions``: their pixels, an (H, W)
+    mask, or None; ``reason``: why (not)."""
 
-    def __init__(self, energy, peak, floor, sun, reason, lamps=()):
+    def __init__(self, energy, peak, floor, sun, reason, lamps=(), lamp_regions=None):
         self.energy, self.peak, self.floor, self.sun, self.reason = energy, peak, floor, sun, reason
-        self.lamps = list(lamps)
+        self.lamps, self.lamp_regions = list(lamps), lamp_regions
 
     @property
     def uniform(self):
@@ -104,12 +116,16 @@ def analyse(radiance):
                                                         f"{100 * share:.0f}% of the world's energy")
     if peak <= THRESHOLDS[0]:
         return WorldLight(energy, peak, floor, None, f"no pixel above {THRESHOLDS[0]:g} (brightest {peak:.3g})")
-    lamps = _separate_regions(rgb, Y, directions, dw, energy)
+    lamps, lamp_regions, closest, whole = _separate_regions(rgb, Y, directions, dw, energy)
     if lamps:
         widths = ", ".join(f"{np.degrees(lamp.angle):.1f}" for lamp in lamps)
         return WorldLight(energy, peak, floor, None,
                           f"{len(lamps)} separate bright regions above {lamps[0].threshold:g} ({widths} deg), "
-                          f"{100 * sum(lamp.share for lamp in lamps):.0f}% of the world's energy", lamps)
+                          f"{100 * sum(lamp.share for lamp in lamps):.0f}% of the world's energy", lamps, lamp_regions)
+    if closest is not None:
+        return WorldLight(energy, peak, floor, None,
+                          f"its separate bright regions as lamps would light a diffuse surface no closer to the world "
+                          f"({100 * closest:.1f}% off all round, {100 * whole:.1f}% with the world whole)")
     return WorldLight(energy, peak, floor, None, "no compact bright region holds 1% or more of the world's energy")
 
 
@@ -129,27 +145,58 @@ def _region_sun(region, excess, directions, dw, energy, threshold, compact=COMPA
 
 
 def _separate_regions(rgb, Y, directions, dw, energy):
-    """The Suns, largest first, of the lowest threshold whose bright pixels part into at most
-    MAX_LAMPS regions of MIN_SHARE or more, under MIN_SHARE left in others; or []."""
-    for threshold in THRESHOLDS:
+    """(Suns, regions, closest, whole): the Suns, largest first, of the lamp threshold whose
+    separate regions as lamps leave EEVEE's diffuse light closest to the world's (the lowest of
+    those within SAME_ERROR of the closest), [] where the world left whole is within SAME_ERROR
+    of it; their pixels (a mask, or None); the closest split's diffuse_error (None where no
+    threshold parts into lamps) and the world whole's. EEVEE's world keeps the world outside the
+    lamps' regions whole (``world_less_lamps``), so no light is lost in regions too small to be
+    lamps."""
+    normals = fibonacci_directions(NORMALS)
+    exact = lambert_radiance(rgb, normals)
+    splits = [([], None, diffuse_error(lambert_radiance_l1(rgb, normals, dering=True), exact))]
+    for threshold in LAMP_THRESHOLDS:
         above = Y > threshold
         excess = (Y - threshold) * dw * above
         if excess.sum() < MIN_SHARE * energy:
-            return []
+            break
         labels = regions(above)
         ids, inverse = np.unique(labels[above], return_inverse=True)
         shares = np.bincount(inverse, weights=excess[above]) / energy
-        large = ids[shares >= MIN_SHARE]
-        if len(large) > MAX_LAMPS or shares[shares < MIN_SHARE].sum() >= MIN_SHARE:
+        masks = [labels == i for i in ids[shares >= MIN_SHARE]]
+        if not masks or len(masks) > MAX_LAMPS:
             continue
-        suns = [_region_sun(labels == i, excess, directions, dw, energy, threshold, np.inf) for i in large]
+        suns = [_region_sun(mask, excess, directions, dw, energy, threshold, np.inf) for mask in masks]
         if any(sun is None for sun in suns):
             continue
+        lamp_regions = np.any(masks, axis=0)
         _, sun_rgb = probe_and_sun(rgb, threshold)
-        for i, sun in zip(large, suns):
-            sun.irradiance = (sun_rgb * (dw * (labels == i))[..., None]).sum(axis=(0, 1))
-        return sorted(suns, key=lambda sun: -sun.share)
-    return []
+        light = lambert_radiance_l1(world_less_lamps(rgb, threshold, lamp_regions), normals, dering=True)
+        for sun, mask in zip(suns, masks):
+            sun.irradiance = (sun_rgb * (dw * mask)[..., None]).sum(axis=(0, 1))
+            light = light + np.maximum(normals @ sun.direction, 0.0)[:, None] * sun.irradiance / np.pi
+        splits.append((sorted(suns, key=lambda sun: -sun.share), lamp_regions, diffuse_error(light, exact)))
+    whole = splits[0][2]
+    if len(splits) == 1:
+        return [], None, None, whole
+    least = min(error for _, _, error in splits[1:])
+    # no lamps where they are not clearly closer; else the lowest threshold (the most light as lamps)
+    suns, lamp_regions, _ = next(split for split in splits if split[2] <= min(least, whole) + SAME_ERROR)
+    return suns, lamp_regions, least, whole
+
+
+# L_eevee = L min(1, t / Y) in the lamps' regions, L elsewhere: the world EEVEE keeps beside its
+# lamps, each region's light above t given by its lamp, the rest (smaller regions' too) its own.
+def world_less_lamps(radiance, threshold, lamp_regions):
+    probe, _ = probe_and_sun(radiance, threshold)
+    return np.where(lamp_regions[..., None], probe, np.asarray(radiance, dtype=np.float64)[..., :3])
+
+
+# e = mean over normals n and channels of |L_d'(n) - L_d(n)| / mean L_d: how far a white
+# Lambertian surface, facing every way in turn, is lit by a split (L_d') from the world's own
+# light (L_d, ``lambert_radiance``), against the light it receives on average.
+def diffuse_error(light, exact):
+    return float(np.abs(light - exact).mean() / exact.mean())
 
 
 def regions(mask):
@@ -195,16 +242,18 @@ def probe_and_sun(radiance, threshold):
 # E_sun = integral over the sun's part of the world of L_sun(w) dw: the irradiance a surface
 # facing the sun receives from it (the sun small: its cosine about 1 over the region), which is
 # what a Sun lamp's Strength is (W/m^2); its direction the light-weighted mean of the region's.
-def sun_irradiance(radiance, threshold):
-    """(irradiance RGB, unit direction) of the part of ``radiance`` a Sun Threshold of
-    ``threshold`` extracts (``probe_and_sun``); None where it extracts nothing."""
+def extracted_sun(radiance, threshold, angle):
+    """The Sun, of angular diameter ``angle``, that a Sun Threshold of ``threshold`` extracts
+    from ``radiance`` (``probe_and_sun``); None where it extracts nothing."""
     _, sun = probe_and_sun(radiance, threshold)
     directions, dw = pixel_geometry(*sun.shape[:2])
     weight = (sun @ LUMINANCE) * dw
     if weight.sum() <= 0.0:
         return None
     direction = (weight[..., None] * directions).sum(axis=(0, 1))
-    return (sun * dw[..., None]).sum(axis=(0, 1)), direction / np.linalg.norm(direction)
+    share = weight.sum() / ((np.asarray(radiance)[..., :3] @ LUMINANCE) * dw).sum()
+    return Sun(threshold, angle, float(share), direction / np.linalg.norm(direction),
+               (sun * dw[..., None]).sum(axis=(0, 1)))
 
 
 # L_d(n) = (1 / pi) integral L(w) max(0, n.w) dw: what a white Lambertian surface of normal n

@@ -9,15 +9,19 @@ regions above a threshold ``t`` (``WorldLight.lamps``):
 - each region becomes a Sun lamp of its excess irradiance, direction and angle; its node tree
   emits nothing, so Cycles (which reads a lamp's nodes, where EEVEE does not) renders as before;
 - the world gets a World Output for EEVEE alone, the same Environment Texture through a
-  Background whose colour is scaled by ``min(1, t / (S Y))`` (``S`` the Background's strength,
-  ``Y`` the luminance), as EEVEE's own Sun Threshold keeps the world up to ``t``; Cycles' output
-  is retargeted to Cycles alone and renders as before.
+  Background whose colour is scaled, inside the lamps' regions, by ``min(1, t / (S Y))`` (``S``
+  the Background's strength, ``Y`` the luminance), as EEVEE's own Sun Threshold keeps the world
+  up to ``t``; outside them (smaller bright regions too) the world stays whole. The regions are
+  a mask image, *Compensated PBR World Light regions*, packed into the file and read through an
+  Environment Texture on the same vector; Cycles' output is retargeted to Cycles alone and
+  renders as before.
 
 Match Cycles Lighting adds them, Restore Lighting removes them (``remove``), found again by
 their marks and names.
 """
 
 import bpy
+import numpy as np
 from mathutils import Vector
 
 from ..nodes import compat, identity, marks
@@ -25,6 +29,7 @@ from ..nodes.layout import TreeBuilder
 from . import world as world_reading
 
 NAME = "Compensated PBR World Light"
+REGIONS = f"{NAME} regions"
 OUTPUT_LABEL = "EEVEE: the world less its lamps (Compensated PBR)"
 CYCLES_SILENT = "Cycles: no light (EEVEE alone draws this lamp, Compensated PBR)"
 
@@ -57,13 +62,15 @@ def can_stand_in(world):
     return None
 
 
-def add(scene, world, suns, shadows, jittered):
+def add(scene, world, suns, lamp_regions, shadows, jittered):
     """Stand ``suns`` (analysis.Sun, one threshold) in for their regions of ``world`` (which
-    ``can_stand_in``); lamps cast shadows where ``shadows``, jittered where ``jittered(light)``
-    too. Returns the record: {"lamps": [object names], "nodes": [marks of the added
-    nodes], "output": Cycles' output's mark, "target": its target before}."""
+    ``can_stand_in``), ``lamp_regions`` their pixels (an (H, W) mask, top row first, of the
+    world's image); lamps cast shadows where ``shadows``, jittered where ``jittered(light)`` too.
+    Returns the record: {"lamps": [object names], "nodes": [marks of the added nodes], "image":
+    the regions' image, "output": Cycles' output's mark, "target": its target before}."""
     output, texture, strength = world_reading.plain_environment(world)
-    record = {"lamps": [], "nodes": [], "output": marks.mark(output), "target": output.target}
+    image = _regions_image(lamp_regions)
+    record = {"lamps": [], "nodes": [], "image": image.name, "output": marks.mark(output), "target": output.target}
     for index, sun in enumerate(suns, 1):
         lamp = sun_lamp(scene, f"{NAME} {index}", sun)
         emission = next(n for n in compat.enable_node_tree(lamp.data).nodes if n.bl_idname == "ShaderNodeEmission")
@@ -74,12 +81,17 @@ def add(scene, world, suns, shadows, jittered):
         record["lamps"].append(lamp.name)
     tree = world.node_tree
     build = TreeBuilder(tree)
+    vector = texture.inputs["Vector"].links[0].from_socket if texture.inputs["Vector"].is_linked else None
+    regions = build.node("ShaderNodeTexEnvironment", "Lamps' regions", [vector] if vector else (),
+                         image=image, interpolation="Closest")
     luminance = build.node("ShaderNodeRGBToBW", "Luminance", [texture.outputs["Color"]]).outputs[0]
     keep = build.math("DIVIDE", suns[0].threshold / strength, build.math("MAXIMUM", luminance, 1e-6),
                       label="Threshold / luminance")
-    scaled = build.mix("RGBA", build.math("MINIMUM", keep, 1.0, label="Kept (at most all)"),
-                       (0.0, 0.0, 0.0, 1.0), texture.outputs["Color"], label="World up to the threshold",
-                       blend="MIX")
+    kept = build.mix("FLOAT", regions.outputs["Color"], 1.0,
+                     build.math("MINIMUM", keep, 1.0, label="Kept (at most all)"),
+                     label="Kept in the lamps' regions, all elsewhere")
+    scaled = build.mix("RGBA", kept, (0.0, 0.0, 0.0, 1.0), texture.outputs["Color"],
+                       label="World less the lamps' light", blend="MIX")
     background = build.node("ShaderNodeBackground", "Background (EEVEE)", {"Color": scaled, "Strength": strength})
     build.node("ShaderNodeOutputWorld", OUTPUT_LABEL, {"Surface": background.outputs[0]}, target="EEVEE")
     build.arrange()
@@ -87,6 +99,19 @@ def add(scene, world, suns, shadows, jittered):
     output.target = "CYCLES"
     record["nodes"] = [marks.mark(node) for node in build.made]
     return record
+
+
+def _regions_image(lamp_regions):
+    """The lamps' regions as a packed black-and-white image (white inside), bottom row first
+    as Blender stores an image."""
+    height, width = lamp_regions.shape
+    image = bpy.data.images.new(REGIONS, width, height, alpha=False)
+    image.colorspace_settings.name = "Non-Color"
+    values = np.repeat(lamp_regions[::-1].astype(np.float32)[..., None], 4, axis=-1)
+    values[..., 3] = 1.0
+    image.pixels.foreach_set(values.ravel())
+    image.pack()
+    return image
 
 
 def _place_below(tree, added):
@@ -100,21 +125,24 @@ def _place_below(tree, added):
 
 
 def remove(record, world):
-    """Take away what ``add`` recorded (the lamps, and the world's added nodes where ``world``
-    is still there) and give Cycles' output its target back."""
+    """Take away what ``add`` recorded (the lamps, the world's added nodes where ``world`` is
+    still there, the regions' image where nothing else uses it) and give Cycles' output its
+    target back."""
     for name in record["lamps"]:
         lamp = bpy.data.objects.get(name)
         if lamp is not None and lamp.type == "LIGHT":
             remove_lamp(lamp)
-    if world is None:
-        return
-    tree = world.node_tree
-    index = marks.Index(tree)
-    for reference in record["nodes"]:
-        node = index.find(reference)
-        if node is not None:
-            tree.nodes.remove(node)
-    output = index.find(record["output"])
-    if output is not None:
-        output.target = record["target"]
-        del output[identity.MARK]
+    if world is not None:
+        tree = world.node_tree
+        index = marks.Index(tree)
+        for reference in record["nodes"]:
+            node = index.find(reference)
+            if node is not None:
+                tree.nodes.remove(node)
+        output = index.find(record["output"])
+        if output is not None:
+            output.target = record["target"]
+            del output[identity.MARK]
+    image = bpy.data.images.get(record["image"])
+    if image is not None and image.users == 0:
+        bpy.data.images.remove(image)

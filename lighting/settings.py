@@ -247,20 +247,19 @@ def _match_lamps(scene, record, light):
         return (STAND_INS, old, old, f"{light.reason}, but {why_not}" if why_not else
                 "the world is not lit by several separate bright regions")
     occluders = any(o.visible_shadow for o in _renderable(scene))
-    record["lamps"] = world_lamps.add(scene, scene.world, suns, occluders,
+    record["lamps"] = world_lamps.add(scene, scene.world, suns, light.lamp_regions, occluders,
                                       lambda light: _penumbra(light) is not None)
     widths = ", ".join(f"{np.degrees(sun.angle):.1f}" for sun in suns)
     return (STAND_INS, old, f"{len(suns)} sun lamps ({widths} deg)",
             f"the world's {len(suns)} bright regions above {suns[0].threshold:g}, each as a sun lamp "
             f"that EEVEE alone sees (its nodes emit nothing for Cycles), and a World Output for EEVEE "
-            f"alone keeping the world up to {suns[0].threshold:g}"
+            f"alone keeping those regions up to {suns[0].threshold:g}"
             + ("; their shadows on" if occluders else ""))
 
 
 def _bake_sun(world, radiance):
-    """The sun ``world``'s Sun Threshold extracts, as a volume.Sun for the bake; None where none."""
-    extracted = analysis.sun_irradiance(radiance, world.sun_threshold) if world.sun_threshold > 0.0 else None
-    return None if extracted is None else volume.Sun(*extracted, world.sun_angle)
+    """The sun ``world``'s Sun Threshold extracts (an analysis.Sun) for the bake; None where none."""
+    return analysis.extracted_sun(radiance, world.sun_threshold, world.sun_angle) if world.sun_threshold > 0.0 else None
 
 
 def _match_volume(scene, record, sun):

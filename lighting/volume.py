@@ -49,14 +49,6 @@ SURFACE_TYPES = {"MESH", "CURVE", "SURFACE", "META", "FONT"}  # what Object.to_m
 BAKE_SUN = "Compensated PBR Bake Sun"
 
 
-class Sun:
-    """The world's extracted sun as a lamp sees it: irradiance RGB (W/m^2), unit direction
-    towards it, angle (radians)."""
-
-    def __init__(self, irradiance, direction, angle):
-        self.irradiance, self.direction, self.angle = irradiance, direction, angle
-
-
 def boxes(objects):
     return [bounds.Box(o.name, [list(row) for row in o.matrix_world], o.bound_box[0], o.bound_box[6])
             for o in objects]
@@ -154,8 +146,8 @@ def surface_area(objects, fit, reach):
 
 
 def bake(scene, probe, sun=None):
-    """Bake ``probe`` alone (the user's own volumes keep their bakes), lit by ``sun`` (a Sun,
-    the world's extracted sun) as a lamp where given; returns the seconds."""
+    """Bake ``probe`` alone (the user's own volumes keep their bakes), lit by ``sun`` (an
+    analysis.Sun, the world's extracted sun) as a lamp where given; returns the seconds."""
     view_layer = scene.view_layers[0]
     active = view_layer.objects.active
     lamp = None if sun is None else lamps.sun_lamp(scene, BAKE_SUN, sun)

@@ -114,12 +114,13 @@ def discs_world(world_light, discs, shape=(256, 512), floor=0.5):
 
 def test_several_separate_bright_regions_stand_in_as_lamps_each_its_own_excess(world_light):
     """Three discs, the third across the image's left and right edges (-X): one lamp each, at
-    EEVEE's threshold, with the light above it; five alike are more lamps than EEVEE is given."""
+    the lowest lamp threshold, with the light above it; nine alike are more lamps than EEVEE is
+    given."""
     discs = [(unit(0.3, 0.4, 0.866), 4.0, 2000.0), (unit(-0.5, 0.2, 0.3), 6.0, 800.0), (unit(-1.0, 0.0, 0.2), 3.0, 3000.0)]
     radiance = discs_world(world_light, discs)
     light = world_light.analyse(radiance)
     assert light.sun is None and len(light.lamps) == 3
-    assert [lamp.threshold for lamp in light.lamps] == [10.0] * 3
+    assert [lamp.threshold for lamp in light.lamps] == [1.0] * 3
     assert [lamp.share for lamp in light.lamps] == sorted((lamp.share for lamp in light.lamps), reverse=True)
     directions, dw = world_light.pixel_geometry(*radiance.shape[:2])
     for direction, radius, value in discs:
@@ -127,13 +128,37 @@ def test_several_separate_bright_regions_stand_in_as_lamps_each_its_own_excess(w
         inside = directions @ direction > np.cos(np.radians(radius))
         assert lamp.direction @ direction == pytest.approx(1.0, abs=1e-5)
         assert math.degrees(lamp.angle) == pytest.approx(2.0 * radius, rel=0.03)
-        assert lamp.irradiance == pytest.approx([((value - 10.0) * dw[inside]).sum()] * 3, rel=1e-9)
+        assert lamp.irradiance == pytest.approx([((value - 1.0) * dw[inside]).sum()] * 3, rel=1e-9)
     widths = ", ".join(f"{math.degrees(lamp.angle):.1f}" for lamp in light.lamps)
     share = sum(lamp.share for lamp in light.lamps)
-    assert light.reason == f"3 separate bright regions above 10 ({widths} deg), {100 * share:.0f}% of the world's energy"
-    five = [(unit(np.cos(a), np.sin(a), 0.2), 4.0, 2000.0) for a in np.linspace(0.0, 2.0 * np.pi, 5, endpoint=False)]
-    crowded = world_light.analyse(discs_world(world_light, five))
+    assert light.reason == f"3 separate bright regions above 1 ({widths} deg), {100 * share:.0f}% of the world's energy"
+    nine = [(unit(np.cos(a), np.sin(a), 0.2), 4.0, 2000.0) for a in np.linspace(0.0, 2.0 * np.pi, 9, endpoint=False)]
+    crowded = world_light.analyse(discs_world(world_light, nine))
     assert crowded.sun is None and crowded.lamps == []
+
+
+def test_regions_too_small_for_a_lamp_stay_in_eevee_s_world(world_light):
+    """Fifty single bright pixels (each under 1% of the world's energy, 32% together) beside two
+    discs: the discs stand in as lamps, and the lamps' regions (where EEVEE's world is cut down
+    to the threshold) hold the discs and none of the pixels, whose light EEVEE's world keeps."""
+    radiance = discs_world(world_light, [(unit(0.3, 0.4, 0.866), 4.0, 2000.0), (unit(-0.5, 0.2, 0.3), 6.0, 800.0)])
+    rows, columns = np.arange(50) * 7 % 170 + 45, np.arange(50) * 37 % 512
+    radiance[rows, columns] = 5000.0
+    light = world_light.analyse(radiance)
+    assert len(light.lamps) == 2 and light.reason.startswith("2 separate bright regions above 1 (8.0, 12.1 deg)")
+    discs = radiance[..., 0] > 1.0
+    discs[rows, columns] = False
+    assert light.lamp_regions.shape == discs.shape and np.array_equal(light.lamp_regions, discs)
+
+
+def test_a_night_street_s_lit_windows_are_more_lamps_than_four(world_light):
+    """night.exr: more than four regions above any threshold with real light, and some of its
+    light in smaller ones; the lamps hold what the model finds closest."""
+    light = world_light.analyse(exr_pixels("night"))
+    assert light.sun is None and 4 < len(light.lamps) <= world_light.MAX_LAMPS
+    if bpy.app.version >= (5, 3, 0):  # 5.3.0: 6 above 1 (5.9, 7.0, 2.3, 1.9, 1.6, 1.5 deg), 40%
+        assert light.lamps[0].threshold == 1.0 and len(light.lamps) == 6
+        assert sum(lamp.share for lamp in light.lamps) == pytest.approx(0.40, abs=0.01)
 
 
 def test_regions_are_connected_across_the_image_s_left_and_right_edges(world_light):
@@ -149,10 +174,10 @@ def test_regions_are_connected_across_the_image_s_left_and_right_edges(world_lig
 def test_a_studio_s_softboxes_are_four_lamps(world_light):
     light = world_light.analyse(exr_pixels("studio"))
     assert light.sun is None and len(light.lamps) == 4
-    # 5.3.0: above 10, 11.9 / 9.9 / 4.7 / 5.9 deg, 85% of the world's energy (31.5, 29.4, 16.9, 7.5%);
-    # Blender 4.2 ships other pixels (12.0 / 9.9 / 5.9 / 4.7 deg, 66%)
+    # 5.3.0: above 1, 14.1 / 11.9 / 5.3 / 6.4 deg, 93% of the world's energy (35.4, 32.2, 17.5, 8.3%);
+    # Blender 4.2 ships other pixels (4.2.23: 14.1 / 11.9 / 6.4 / 5.3 deg, 85%)
     share = sum(lamp.share for lamp in light.lamps)
-    assert share > (0.8 if bpy.app.version >= (5, 3, 0) else 0.6)
+    assert share > (0.9 if bpy.app.version >= (5, 3, 0) else 0.8)
 
 
 def test_uniform_black_and_nan_worlds(world_light):
@@ -519,8 +544,9 @@ def test_the_jittered_shadow_of_an_area_lamp_lands_on_cycles_where_eevee_s_defau
 
 def test_a_world_of_separate_bright_regions_gets_a_lamp_for_each_that_cycles_never_sees(lighting, world_light):
     """studio.exr over a sphere on a floor: its softboxes as sun lamps with shadows, EEVEE's own
-    World Output keeping the world up to the threshold; Cycles pixel for pixel as before, after a
-    second match and after Restore Lighting, which takes every lamp and node away."""
+    World Output keeping their regions (a packed mask image) up to the threshold; Cycles pixel for
+    pixel as before, after a second match and after Restore Lighting, which takes every lamp, node
+    and the image away."""
     lamps = importlib.import_module(ADDON + ".lighting.lamps")
     scene = bpy.context.scene
     world = hdri_world("studio")
@@ -529,7 +555,8 @@ def test_a_world_of_separate_bright_regions_gets_a_lamp_for_each_that_cycles_nev
     bpy.ops.object.camera_add(location=(0, -5, 1.5), rotation=(math.radians(80.0), 0, 0))
     scene.camera = bpy.context.active_object
     cycles, before = cycles_render(scene), eevee_state(scene)
-    regions = world_light.analyse(lighting.world_radiance(world)[0]).lamps
+    found = world_light.analyse(lighting.world_radiance(world)[0])
+    regions = found.lamps
     rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene, bounce=False)}
     added = sorted((o for o in scene.objects if o.type == "LIGHT"), key=lambda o: o.name)
     assert [o.name for o in added] == [f"{lamps.NAME} {k}" for k in range(1, len(regions) + 1)] and len(added) == 4
@@ -543,15 +570,65 @@ def test_a_world_of_separate_bright_regions_gets_a_lamp_for_each_that_cycles_nev
         f"{math.degrees(r.angle):.1f}" for r in regions) + " deg)"
     outputs = [n for n in world.node_tree.nodes if n.bl_idname == "ShaderNodeOutputWorld"]
     assert sorted(n.target for n in outputs) == ["CYCLES", "EEVEE"]  # each engine its own
+    image = bpy.data.images[lamps.REGIONS]
+    stored = np.empty(len(image.pixels), dtype=np.float32)
+    image.pixels.foreach_get(stored)
+    assert image.packed_file is not None and tuple(image.size) == (1024, 512)
+    assert np.array_equal(stored.reshape(512, 1024, 4)[::-1, :, 0] > 0.5, found.lamp_regions)
     assert scene.eevee.use_shadows
     assert np.array_equal(cycles_render(scene), cycles)
     matched = eevee_state(scene)
     lighting.match(scene, bounce=False)  # again: the same lamps, not more
     assert eevee_state(scene) == matched and len([o for o in scene.objects if o.type == "LIGHT"]) == 4
+    assert [i.name for i in bpy.data.images if i.name.startswith(lamps.REGIONS)] == [lamps.REGIONS]
     restored = {label for label, _, _ in lighting.restore(scene)}
     assert "world lamps" in restored and not any(o.type == "LIGHT" for o in scene.objects)
+    assert lamps.REGIONS not in bpy.data.images
     assert eevee_state(scene) == before and len(bpy.data.lights) == 0  # the world's nodes too (cycles_state)
     assert np.array_equal(cycles_render(scene), cycles)
+
+
+def test_eevee_s_world_beside_the_lamps_keeps_the_light_they_do_not_hold(lighting, world_light):
+    """Two discs stand in as lamps, fifty bright pixels (32% of the world's energy) do not: with
+    the lamps hidden, a white diffuse sphere in EEVEE is lit by EEVEE's world as the model of it
+    says when the world keeps those pixels (``world_less_lamps``: the regions' mask lined up with
+    the world's image), not as when it loses them."""
+    radiance = discs_world(world_light, [(unit(0.3, -0.6, 0.5), 6.0, 2000.0), (unit(-0.5, -0.4, 0.3), 8.0, 800.0)])
+    radiance[np.arange(50) * 7 % 170 + 45, np.arange(50) * 37 % 512] = 5000.0
+    image_world("Specks", np.concatenate([radiance, np.ones(radiance.shape[:2] + (1,))], axis=-1))
+    scene = bpy.context.scene
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=64, ring_count=32)
+    bpy.ops.object.shade_smooth()
+    white = bpy.data.materials.new("White")
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    tree = compat.enable_node_tree(white)
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    diffuse.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    tree.links.new(diffuse.outputs[0], next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial").inputs[0])
+    bpy.context.active_object.data.materials.append(white)
+    bpy.ops.object.camera_add(location=(0, -4, 0), rotation=(math.pi / 2, 0, 0))
+    scene.camera = bpy.context.active_object
+    scene.camera.data.type, scene.camera.data.ortho_scale = "ORTHO", 2.4
+    light = world_light.analyse(radiance)
+    lighting.match(scene, bounce=False)
+    stand_ins = [o for o in scene.objects if o.type == "LIGHT"]
+    assert len(stand_ins) == len(light.lamps) == 2
+    for lamp in stand_ins:
+        lamp.hide_render = True
+    rendered = eevee_render(scene)
+    # the disc's normals, pixel by pixel (48 pixels over 2.4 m: the unit sphere's radius is 20 pixels)
+    x, z = np.meshgrid((np.arange(48) + 0.5 - 24) / 20, (24 - np.arange(48) - 0.5) / 20)
+    inside = x * x + z * z < 0.8
+    normals = np.stack([x[inside], -np.sqrt(1 - x[inside] ** 2 - z[inside] ** 2), z[inside]], axis=-1)
+    threshold = light.lamps[0].threshold
+    kept = world_light.world_less_lamps(radiance, threshold, light.lamp_regions)
+    lost, _ = world_light.probe_and_sun(radiance, threshold)
+    eevee = rendered[..., :3][inside].mean()
+    expected, without = (world_light.lambert_radiance_l1(w, normals, dering=True).mean() for w in (kept, lost))
+    whole = world_light.lambert_radiance_l1(radiance, normals, dering=True).mean()
+    # 5.3.0: EEVEE 3.33, the model 2.81 with the pixels kept (EEVEE's probe of single 5000 pixels
+    # 19% brighter), 0.51 with them lost, 18.6 with the world whole (the mask not lined up)
+    assert abs(eevee / expected - 1.0) < 0.25 and eevee > 3.0 * without and eevee < 0.5 * whole
 
 
 def test_restore_and_a_new_match_refuse_when_the_world_changed_and_change_nothing(lighting):
