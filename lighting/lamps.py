@@ -55,8 +55,12 @@ def remove_lamp(lamp):
 
 def can_stand_in(world):
     """Why the world's regions cannot stand in as lamps, or None where they can."""
-    if world_reading.plain_environment(world) is None:
+    environment = world_reading.plain_environment(world)
+    if environment is None:
         return "the world is not an image through a Background, so EEVEE's share of it cannot be cut"
+    if environment[1].inputs["Vector"].is_linked:
+        return ("the world's image is mapped (its Environment Texture's Vector is linked), so where its "
+                "regions lie cannot be read from the image alone")
     if any(n.bl_idname == "ShaderNodeOutputWorld" and n.target == "EEVEE" for n in world.node_tree.nodes):
         return "the world has a World Output of its own for EEVEE"
     return None

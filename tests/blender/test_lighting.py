@@ -631,6 +631,27 @@ def test_eevee_s_world_beside_the_lamps_keeps_the_light_they_do_not_hold(lightin
     assert abs(eevee / expected - 1.0) < 0.25 and eevee > 3.0 * without and eevee < 0.5 * whole
 
 
+def test_a_mapped_world_image_gets_no_lamps_and_says_why(lighting):
+    """studio.exr turned by a Mapping node: the lamps' directions would be the image's, not the
+    world's, so none stand in; the reason says why and Cycles renders as before."""
+    world = hdri_world("studio")
+    tree = world.node_tree
+    mapping = tree.nodes.new("ShaderNodeMapping")
+    mapping.inputs["Rotation"].default_value[2] = math.radians(90.0)
+    tree.links.new(tree.nodes.new("ShaderNodeTexCoord").outputs["Generated"], mapping.inputs["Vector"])
+    tree.links.new(mapping.outputs["Vector"], tree.nodes["Environment Texture"].inputs["Vector"])
+    scene = bpy.context.scene
+    bpy.ops.mesh.primitive_uv_sphere_add()
+    bpy.ops.object.camera_add(location=(0, -4, 0), rotation=(math.pi / 2, 0, 0))
+    scene.camera = bpy.context.active_object
+    cycles = cycles_render(scene)
+    rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene, bounce=False)}
+    assert rows["world lamps"][:2] == ("none", "none") and not any(o.type == "LIGHT" for o in scene.objects)
+    assert rows["world lamps"][2].endswith("but the world's image is mapped (its Environment Texture's Vector is "
+                                           "linked), so where its regions lie cannot be read from the image alone")
+    assert np.array_equal(cycles_render(scene), cycles)
+
+
 def test_restore_and_a_new_match_refuse_when_the_world_changed_and_change_nothing(lighting):
     scene = bpy.context.scene
     city = hdri_world("city")
