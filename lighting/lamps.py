@@ -13,8 +13,9 @@ regions above a threshold ``t`` (``WorldLight.lamps``):
   the Background's strength, ``Y`` the luminance), as EEVEE's own Sun Threshold keeps the world
   up to ``t``; outside them (smaller bright regions too) the world stays whole. The regions are
   a mask image, *Compensated PBR World Light regions*, packed into the file and read through an
-  Environment Texture on the same vector; Cycles' output is retargeted to Cycles alone and
-  renders as before.
+  Environment Texture along the world's own directions (where the world's image is mapped,
+  ``world_radiance`` reads the world as it shows it); Cycles' output is retargeted to Cycles
+  alone and renders as before.
 
 Match Cycles Lighting adds them, Restore Lighting removes them (``remove``), found again by
 their marks and names.
@@ -55,12 +56,8 @@ def remove_lamp(lamp):
 
 def can_stand_in(world):
     """Why the world's regions cannot stand in as lamps, or None where they can."""
-    environment = world_reading.plain_environment(world)
-    if environment is None:
+    if world_reading.plain_environment(world) is None:
         return "the world is not an image through a Background, so EEVEE's share of it cannot be cut"
-    if environment[1].inputs["Vector"].is_linked:
-        return ("the world's image is mapped (its Environment Texture's Vector is linked), so where its "
-                "regions lie cannot be read from the image alone")
     if any(n.bl_idname == "ShaderNodeOutputWorld" and n.target == "EEVEE" for n in world.node_tree.nodes):
         return "the world has a World Output of its own for EEVEE"
     return None
@@ -85,9 +82,8 @@ def add(scene, world, suns, lamp_regions, shadows, jittered):
         record["lamps"].append(lamp.name)
     tree = world.node_tree
     build = TreeBuilder(tree)
-    vector = texture.inputs["Vector"].links[0].from_socket if texture.inputs["Vector"].is_linked else None
-    regions = build.node("ShaderNodeTexEnvironment", "Lamps' regions", [vector] if vector else (),
-                         image=image, interpolation="Closest")
+    # the regions as the world shows them (``world_radiance`` lays a mapped image out so): no vector
+    regions = build.node("ShaderNodeTexEnvironment", "Lamps' regions", image=image, interpolation="Closest")
     luminance = build.node("ShaderNodeRGBToBW", "Luminance", [texture.outputs["Color"]]).outputs[0]
     keep = build.math("DIVIDE", suns[0].threshold / strength, build.math("MAXIMUM", luminance, 1e-6),
                       label="Threshold / luminance")

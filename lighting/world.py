@@ -1,6 +1,7 @@
 """Reading a world's radiance: straight from an Environment Texture's image when the world is
-just that (through a Background, any mapping on its vector); any other world (a Sky Texture,
-gradients, mixes) is first rendered by Cycles to an equirectangular image in a scene of its own."""
+just that (through a Background, nothing on its vector); any other world (a Sky Texture,
+gradients, mixes, a mapped image) is first rendered by Cycles to an equirectangular image in a
+scene of its own, laid out as an unmapped Environment Texture reads its image."""
 
 import os
 
@@ -30,10 +31,10 @@ def world_radiance(world):
     if output is None or not output.inputs["Surface"].is_linked:
         raise LightingError(f"world '{world.name}' has no World Output with a surface")
     environment = _plain_environment(output)
-    if environment is not None:
+    if environment is not None and not environment[0].inputs["Vector"].is_linked:
         texture, strength = environment
         return _image_radiance(texture.image, world) * strength, f"image '{texture.image.name}'"
-    return _rendered_radiance(world), "rendered by Cycles"
+    return _rendered_radiance(world), "rendered by Cycles"  # a mapped image too: laid out as the world shows it
 
 
 def cycles_output(tree):

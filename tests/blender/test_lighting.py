@@ -631,9 +631,11 @@ def test_eevee_s_world_beside_the_lamps_keeps_the_light_they_do_not_hold(lightin
     assert abs(eevee / expected - 1.0) < 0.25 and eevee > 3.0 * without and eevee < 0.5 * whole
 
 
-def test_a_mapped_world_image_gets_no_lamps_and_says_why(lighting):
-    """studio.exr turned by a Mapping node: the lamps' directions would be the image's, not the
-    world's, so none stand in; the reason says why and Cycles renders as before."""
+def test_a_mapped_world_image_gets_its_lamps_where_the_world_shows_its_regions(lighting, world_light):
+    """studio.exr turned 90 deg about Z by a Mapping node: the world is read as it shows it (Cycles'
+    panorama), so each lamp stands where its softbox is seen, the unmapped image's direction turned
+    by -90 deg; Cycles renders as before."""
+    directions = [lamp.direction for lamp in world_light.analyse(exr_pixels("studio")).lamps]
     world = hdri_world("studio")
     tree = world.node_tree
     mapping = tree.nodes.new("ShaderNodeMapping")
@@ -646,9 +648,11 @@ def test_a_mapped_world_image_gets_no_lamps_and_says_why(lighting):
     scene.camera = bpy.context.active_object
     cycles = cycles_render(scene)
     rows = {label: (old, new, why) for label, old, new, why in lighting.match(scene, bounce=False)}
-    assert rows["world lamps"][:2] == ("none", "none") and not any(o.type == "LIGHT" for o in scene.objects)
-    assert rows["world lamps"][2].endswith("but the world's image is mapped (its Environment Texture's Vector is "
-                                           "linked), so where its regions lie cannot be read from the image alone")
+    assert rows["world lamps"][1].startswith("4 sun lamps") and "rendered by Cycles" in rows["world.sun_threshold"][2]
+    turn = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # -90 deg about Z
+    for lamp in (o for o in scene.objects if o.type == "LIGHT"):
+        towards = np.array(lamp.rotation_euler.to_matrix().col[2])  # a sun lamp shines along its -Z
+        assert max(towards @ (turn @ d) for d in directions) > 0.999  # 5.3.0: each within 0.03 deg
     assert np.array_equal(cycles_render(scene), cycles)
 
 
