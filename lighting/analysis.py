@@ -170,10 +170,10 @@ def _separate_regions(rgb, Y, directions, dw, energy):
         if any(sun is None for sun in suns):
             continue
         lamp_regions = np.any(masks, axis=0)
-        _, sun_rgb = probe_and_sun(rgb, threshold)
-        light = lambert_radiance_l1(world_less_lamps(rgb, threshold, lamp_regions), normals, dering=True)
+        kept = world_less_lamps(rgb, threshold, lamp_regions)
+        light = lambert_radiance_l1(kept, normals, dering=True)
         for sun, mask in zip(suns, masks):
-            sun.irradiance = (sun_rgb * (dw * mask)[..., None]).sum(axis=(0, 1))
+            sun.irradiance = ((rgb - kept) * (dw * mask)[..., None]).sum(axis=(0, 1))  # what EEVEE's world gives up
             light = light + np.maximum(normals @ sun.direction, 0.0)[:, None] * sun.irradiance / np.pi
         splits.append((sorted(suns, key=lambda sun: -sun.share), lamp_regions, diffuse_error(light, exact)))
     whole = splits[0][2]

@@ -599,13 +599,7 @@ def test_eevee_s_world_beside_the_lamps_keeps_the_light_they_do_not_hold(lightin
     scene = bpy.context.scene
     bpy.ops.mesh.primitive_uv_sphere_add(segments=64, ring_count=32)
     bpy.ops.object.shade_smooth()
-    white = bpy.data.materials.new("White")
-    compat = importlib.import_module(ADDON + ".nodes.compat")
-    tree = compat.enable_node_tree(white)
-    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
-    diffuse.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-    tree.links.new(diffuse.outputs[0], next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial").inputs[0])
-    bpy.context.active_object.data.materials.append(white)
+    bpy.context.active_object.data.materials.append(importlib.import_module(ADDON + ".scenes.furnace").white_lambert())
     bpy.ops.object.camera_add(location=(0, -4, 0), rotation=(math.pi / 2, 0, 0))
     scene.camera = bpy.context.active_object
     scene.camera.data.type, scene.camera.data.ortho_scale = "ORTHO", 2.4
