@@ -85,7 +85,7 @@ def build_scene(name, rows, roughness, cell_px=64, world=1.0, lamp=False, labell
         if labelled:
             _label(scene, label, (left + 0.1 * CELL, z), 0.22)
         for c, rough in enumerate(roughness):
-            obj = bpy.data.objects.new(f"{label} r{rough:.2f}", mesh)
+            obj = bpy.data.objects.new(sphere_name(label, rough), mesh)
             scene.collection.objects.link(obj)
             obj.location = (left + grid.left / cell_px * CELL + (c + 0.5) * CELL, 0.0, z)
             obj.material_slots[0].link = "OBJECT"
@@ -100,6 +100,11 @@ def build_scene(name, rows, roughness, cell_px=64, world=1.0, lamp=False, labell
     if lamp:
         _lamp(scene)
     return scene, grid
+
+
+def sphere_name(label, roughness):
+    """The object name of the sphere in row ``label``, column ``roughness``."""
+    return f"{label} r{roughness:.2f}"
 
 
 def _uniform_world(name, value):
@@ -173,7 +178,7 @@ def configure(scene, engine, samples):
     """Only what a furnace measurement needs: no shadows, ray tracing, AO/GI, motion blur,
     depth of field or compositing; Cycles on the CPU with one bounce (each sphere sees only
     the world; transparent bounces cost nothing where nothing is transparent), no denoising,
-    no adaptive sampling; a view transform that leaves values."""
+    no adaptive sampling, no glossy filter; a view transform that leaves values."""
     render = scene.render
     render.engine = compat.EEVEE_ENGINE if engine == "EEVEE" else "CYCLES"
     render.use_motion_blur = False
@@ -198,6 +203,7 @@ def configure(scene, engine, samples):
         cycles.transmission_bounces = cycles.volume_bounces = 0
         cycles.transparent_max_bounces = 8  # an Alpha below 1 lets the world through, as in EEVEE
         cycles.caustics_reflective = cycles.caustics_refractive = False
+        cycles.blur_glossy = 0.0  # Filter Glossy, a bias against noise: it takes 6-9% from a rough solid glass
         cycles.seed = 0
 
 

@@ -2,6 +2,7 @@
 
 import time
 
+from .. import pixels
 from . import furnace, readout
 
 
@@ -62,12 +63,46 @@ def render_all(scene, grid, keys, engines, eevee_samples, cycles_samples,
     return Measurement(keys, list(grid.roughness), grid, pixels, means, seconds)
 
 
-def disc_errors(before, after, grid, lambert=True):
+# The furnace's spheres see only the world, so in Cycles a glass sphere refracts once and shows
+# the world straight through; EEVEE's refraction closure stands for the solid (in and out). So a
+# transmissive sphere's reference is Cycles with that sphere alone visible to its own glossy and
+# transmission rays, as many bounces as a glass needs, only its cell rendered.
+SOLID_BOUNCES = 64
+
+
+def solid_cycles(scene, grid, rows, samples, surface):
+    """``surface`` (Cycles' render of the grid) with every sphere of ``rows`` (indices) rendered
+    by Cycles as the solid it is."""
+    solid = surface.copy()
+    furnace.configure(scene, "CYCLES", samples)
+    cycles, render = scene.cycles, scene.render
+    cycles.max_bounces = cycles.glossy_bounces = cycles.transmission_bounces = SOLID_BOUNCES
+    render.use_border, render.use_crop_to_border = True, False
+    try:
+        for row in rows:
+            for column, rough in enumerate(grid.roughness):
+                obj = scene.objects[furnace.sphere_name(grid.rows[row], rough)]
+                obj.visible_glossy = obj.visible_transmission = True
+                y, x = grid.top + row * grid.cell_px, grid.left + column * grid.cell_px
+                render.border_min_x, render.border_max_x = x / grid.width, (x + grid.cell_px) / grid.width
+                render.border_min_y = 1.0 - (y + grid.cell_px) / grid.height
+                render.border_max_y = 1.0 - y / grid.height
+                try:
+                    grid.cell(solid, row, column)[...] = grid.cell(pixels.render_pixels(scene), row, column)
+                finally:
+                    obj.visible_glossy = obj.visible_transmission = False
+    finally:
+        render.use_border = False
+    return solid
+
+
+def disc_errors(before, after, grid, lambert=True, cycles=None):
     """EEVEE / Cycles - 1 per channel of each sphere's disc mean: (node, built-in), arrays (rows,
-    columns, 3), from ``before`` (built-in EEVEE and Cycles) and ``after`` (converted EEVEE).
+    columns, 3), from ``before`` (built-in EEVEE and Cycles) and ``after`` (converted EEVEE);
+    ``cycles`` a Cycles image to use instead of ``before``'s (``solid_cycles``).
     With ``lambert`` the grid's last row is white Lambertian spheres, whose mean light (EEVEE's
     world-lighting floor) EEVEE is divided by, and it is left out."""
-    cycles = readout.disc_means(before.pixels["CYCLES"], grid)
+    cycles = readout.disc_means(before.pixels["CYCLES"] if cycles is None else cycles, grid)
     builtin = readout.disc_means(before.pixels["EEVEE"], grid)
     node = readout.disc_means(after.pixels["EEVEE"], grid)
     if lambert:

@@ -194,6 +194,12 @@ def material(name, inputs, rougher):
                                        "MULTI_GGX")
 
 
+def transmissive():
+    """The rows of ``build_scene`` whose preset transmits (a glass)."""
+    return [row for row, (model, _, values) in enumerate(PRESETS.values())
+            if principled(model, values).get("Transmission Weight", 0.0) > 0.0]
+
+
 def build_scene(world=1.0, cell_px=64, lambert=True):
     """A furnace scene of every preset (rows) as authored and rougher (columns), under ``world``
     (a uniform value or a World), with ``lambert`` a last row of white Lambertian spheres:

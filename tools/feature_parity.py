@@ -1,14 +1,13 @@
 """The coverage scene (scenes/coverage.py) under one of Blender's studio-light HDRIs: EEVEE
 (built-in Principled, then converted) against Cycles, each sphere's light averaged over its disc:
-./dev measure features [--world forest.exr] [--matched] [--metals] [--solid]
+./dev measure features [--world forest.exr] [--matched] [--metals]
     [--cycles-samples N] [--cell PIXELS]
 
 With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders);
-with --metals the rows are plain gold, the edge-tinted gold and a white metal instead. With
---solid, the rows with transmission are also compared with Cycles rendering each such sphere as
-a solid (visible to its own glossy and transmission rays, so it refracts in and out, as EEVEE's
-refraction closure draws it; its neighbours stay invisible to it), rows "(solid)".
-Prints, per feature, the mean and max per-channel relative error over roughness 0.2 / 0.5 / 0.9
+with --metals the rows are plain gold, the edge-tinted gold and a white metal instead. The rows
+with transmission are compared with Cycles rendering each such sphere as the solid it is
+(``measure.solid_cycles``: in and out, as EEVEE's refraction closure draws it), their signed
+errors printed per roughness. Prints, per feature, the mean and max per-channel relative error over roughness 0.2 / 0.5 / 0.9
 and the worst sphere against the built-in.
 """
 
@@ -23,7 +22,6 @@ coverage = addon_module("scenes.coverage")
 furnace = addon_module("scenes.furnace")
 measure = addon_module("scenes.measure")
 readout = addon_module("scenes.readout")
-pixels = addon_module("pixels")
 compat = addon_module("nodes.compat")
 convert = addon_module("nodes.convert")
 
@@ -42,35 +40,11 @@ def hdri_world(name):
     return world
 
 
-def solid_references(scene, grid, rows, samples):
-    """{(row, column): Cycles' render of the grid with that sphere a solid}: one sphere at a time
-    made visible to glossy and transmission rays, 64 bounces, only its cell rendered."""
-    furnace.configure(scene, "CYCLES", samples)
-    cycles = scene.cycles
-    cycles.max_bounces = cycles.glossy_bounces = cycles.transmission_bounces = 64
-    render = scene.render
-    render.use_border, render.use_crop_to_border = True, False
-    found = {}
-    for row in rows:
-        for column in range(len(grid.roughness)):
-            obj = scene.objects[f"{grid.rows[row]} r{grid.roughness[column]:.2f}"]  # furnace.build_scene's name
-            obj.visible_glossy = obj.visible_transmission = True
-            y, x = grid.top + row * grid.cell_px, grid.left + column * grid.cell_px
-            render.border_min_x, render.border_max_x = x / grid.width, (x + grid.cell_px) / grid.width
-            render.border_min_y = 1.0 - (y + grid.cell_px) / grid.height
-            render.border_max_y = 1.0 - y / grid.height
-            found[row, column] = pixels.render_pixels(scene)
-            obj.visible_glossy = obj.visible_transmission = False
-    render.use_border = False
-    return found
-
-
 def main():
     parser = argparse.ArgumentParser(prog="tools/feature_parity.py")
     parser.add_argument("--world", default="forest.exr")
     parser.add_argument("--matched", action="store_true")
     parser.add_argument("--metals", action="store_true")
-    parser.add_argument("--solid", action="store_true")
     parser.add_argument("--cycles-samples", type=int, default=256)
     parser.add_argument("--cell", type=int, default=64, help="sphere cell size in pixels")
     args = parser.parse_args()
@@ -88,24 +62,19 @@ def main():
                            key=lambda m: m.name))
     after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, args.cycles_samples)
     transmissive = [row for row, spec in enumerate(features.values()) if spec[0].get("Transmission Weight", 0.0) > 0.0]
-    solid = solid_references(scene, grid, transmissive, args.cycles_samples) if args.solid else {}
+    cycles = readout.disc_means(measure.solid_cycles(scene, grid, transmissive, args.cycles_samples,
+                                                     before.pixels["CYCLES"]), grid)
     lighting = "matched lighting" if args.matched else "EEVEE's defaults"
     print(f"| feature ({args.world}, {lighting}, Blender {bpy.app.version_string}) | node mean / max | "
           "built-in mean / max | worst sphere against the built-in |\n|---|---|---|---|")
-    columns = range(len(coverage.ROUGHNESS))
     means = {side: readout.disc_means(image, grid)
              for side, image in (("node", after.pixels["EEVEE"]), ("built-in", before.pixels["EEVEE"]))}
-    surface = readout.disc_means(before.pixels["CYCLES"], grid)
-    references = [(row, name, surface[row]) for row, name in enumerate(features)]
-    references += [(row, f"{list(features)[row]} (solid)",
-                    np.array([readout.disc_means(solid[row, c], grid)[row, c] for c in columns]))
-                   for row in transmissive if args.solid]
-    for row, name, cycles in references:
-        signed = {side: m[row] / cycles - 1 for side, m in means.items()}
+    for row, name in enumerate(features):
+        signed = {side: m[row] / cycles[row] - 1 for side, m in means.items()}
         ours, builtin = np.abs(signed["node"]), np.abs(signed["built-in"])
         print(f"| {name} | {ours.mean():.2%} / {ours.max():.2%} | {builtin.mean():.2%} / {builtin.max():.2%} | "
               f"{(ours - builtin).max():+.2%} |")
-        if args.solid and row in transmissive:
+        if row in transmissive:
             for side, errors in signed.items():
                 print(f"|   {side}, per roughness (R, G, B) | " + " / ".join(
                     " ".join(f"{e:+.1%}" for e in column) for column in errors) + " | | |")

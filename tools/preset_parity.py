@@ -4,10 +4,9 @@ Principled, then converted) against Cycles, each sphere's light averaged over it
     ./dev measure presets [--worlds white forest city] [--cell 100] [--cycles-samples 256]
         [--out FILE]
 
-A glass is compared with the surface, as in the coverage scene: the furnace's Cycles, whose
-spheres only the camera sees, refracts once, where EEVEE's refraction closure stands for the solid
-(a tinted glass, the honey, reads its tint twice in EEVEE, once in Cycles, node and built-in alike).
-In the white world EEVEE's lighting floor (what a white Lambertian sphere receives) is divided
+A glass (a preset with transmission) is compared with Cycles rendering its sphere as the solid
+it is (``measure.solid_cycles``: in and out, as EEVEE's refraction closure draws it), where the
+furnace's Cycles, whose spheres only the camera sees, would refract it once. In the white world EEVEE's lighting floor (what a white Lambertian sphere receives) is divided
 out, as in the coverage scene; under an HDRI nothing is. Error: the largest over the channels
 of |EEVEE / Cycles - 1|. Prints a table per world (node and built-in, as authored / rougher),
 the spheres where the node is further from Cycles than the built-in by more than 0.5%, and
@@ -34,12 +33,13 @@ def measure_world(world_name, cell_px, cycles_samples):
     scene, grid = presets.build_scene(world, cell_px, lambert=world_name == "white")
     keys = [(name, "ANY") for name in grid.rows]
     before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, cycles_samples)
+    solid = measure.solid_cycles(scene, grid, presets.transmissive(), cycles_samples, before.pixels["CYCLES"])
     materials = {slot.material for obj in scene.objects for slot in obj.material_slots
                  if obj.type == "MESH" and not obj.name.startswith("Lambert")}
     report = convert.convert(sorted(materials, key=lambda m: m.name))
     after = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, cycles_samples)
-    node, builtin = measure.disc_errors(before, after, grid, lambert=world_name == "white")
-    cycles = readout.disc_means(before.pixels["CYCLES"], grid)
+    node, builtin = measure.disc_errors(before, after, grid, lambert=world_name == "white", cycles=solid)
+    cycles = readout.disc_means(solid, grid)
     rows = {name: {"cycles": cycles[row].tolist(), "node": node[row].tolist(), "built-in": builtin[row].tolist()}
             for row, name in enumerate(presets.PRESETS)}
     furnace.remove_scene(scene)

@@ -46,25 +46,28 @@ RESIDUE = {"Standard Surface velvet"}
 
 @pytest.mark.newest
 def test_the_node_is_nearer_cycles_than_the_built_in_on_the_presets(presets):
-    """Disc means, EEVEE's floor divided out; a glass against Cycles' surface, as in the coverage
-    scene (the honey, a tinted glass, reads its tint twice in EEVEE's refraction closure and once
-    in this furnace's Cycles: 60% off in blue, node and built-in alike). Measured (5.3.0, 64-pixel spheres, Cycles 64): the node
-    6.3% on average, the built-in 19%, which the subsurface presets (both engines 17-43% off:
+    """Disc means, EEVEE's floor divided out; a glass against Cycles' solid sphere
+    (``measure.solid_cycles``), as EEVEE's refraction closure draws it: there every glass within
+    2.5% (5.3.0: 1.4% at most, the honey, a tinted glass, which read 58% off against this
+    furnace's Cycles refracting once). Measured (5.3.0, 64-pixel spheres, Cycles 64): the node
+    4.2% on average, the built-in 17%, which the subsurface presets (both engines 17-43% off:
     EEVEE's closure) and the thin films (the built-in ignores the film) dominate."""
     measure = importlib.import_module(ADDON + ".scenes.measure")
     scene, grid = presets.build_scene()
     keys = [(name, "ANY") for name in grid.rows]
     before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
+    solid = measure.solid_cycles(scene, grid, presets.transmissive(), 64, before.pixels["CYCLES"])
     convert_scene(scene)
     after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
-    signed_node, signed_builtin = measure.disc_errors(before, after, grid)
+    signed_node, signed_builtin = measure.disc_errors(before, after, grid, cycles=solid)
     node, builtin = np.abs(signed_node).max(axis=-1), np.abs(signed_builtin).max(axis=-1)
     over = {name for name, ours, theirs in zip(presets.PRESETS, node, builtin) if (ours - theirs).max() > 0.005}
     print(f"presets, white world: node mean {np.mean(node):.4f}, built-in {np.mean(builtin):.4f}; further than the "
           f"built-in by more than 0.5%: {sorted(over)}")
     assert np.mean(node) <= 0.5 * np.mean(builtin)
     assert over <= RESIDUE
+    assert node[presets.transmissive()].max() <= 0.025
 
 
 @pytest.mark.newest
