@@ -219,7 +219,9 @@ def test_glass_lands_on_cycles_glass(coverage):
     colour, the Fresnel's transmittance included, and reads 3.6% dark on average (4.9% at most),
     more beside a diffuse. A tinted glass: the furnace's Cycles (spheres seen by the camera only)
     refracts at one interface, EEVEE's refraction stands for the solid's two, so EEVEE should read
-    Cycles' surface with its refraction (luts/shading.glass) tinted c once more."""
+    Cycles' surface with its refraction (luts/shading.glass) tinted c once more. That is Cycles'
+    solid sphere at roughness 0.2 (within 0.3%, 5.3.0); rough tinted solids read darker there
+    (docs/accuracy.md, the coverage scene)."""
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
     luts = importlib.import_module(ADDON + ".luts")
     shading = importlib.import_module(ADDON + ".luts.shading")
