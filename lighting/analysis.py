@@ -114,8 +114,8 @@ def analyse(radiance):
         if sun is not None:
             return WorldLight(energy, peak, floor, sun, f"{np.degrees(sun.angle):.1f} deg above {threshold:g}, "
                                                         f"{100 * share:.0f}% of the world's energy")
-    if peak <= THRESHOLDS[0]:
-        return WorldLight(energy, peak, floor, None, f"no pixel above {THRESHOLDS[0]:g} (brightest {peak:.3g})")
+    if peak <= LAMP_THRESHOLDS[0]:
+        return WorldLight(energy, peak, floor, None, f"no pixel above {LAMP_THRESHOLDS[0]:g} (brightest {peak:.3g})")
     lamps, lamp_regions, closest, whole = _separate_regions(rgb, Y, directions, dw, energy)
     if lamps:
         widths = ", ".join(f"{np.degrees(lamp.angle):.1f}" for lamp in lamps)

@@ -137,6 +137,16 @@ def test_several_separate_bright_regions_stand_in_as_lamps_each_its_own_excess(w
     assert crowded.sun is None and crowded.lamps == []
 
 
+def test_a_low_key_studio_s_softboxes_are_lamps_though_no_pixel_passes_eevee_s_threshold(world_light):
+    """Two softboxes of 8 over a dark studio: no pixel above EEVEE's sun threshold (10), but the
+    lamps' thresholds start at 1, and each softbox stands in as a lamp."""
+    radiance = discs_world(world_light, [(unit(0.3, 0.4, 0.866), 10.0, 8.0), (unit(-0.5, 0.2, 0.3), 10.0, 8.0)],
+                           floor=0.05)
+    light = world_light.analyse(radiance)
+    assert light.sun is None and len(light.lamps) == 2
+    assert light.reason.startswith("2 separate bright regions above "), light.reason
+
+
 def test_regions_too_small_for_a_lamp_stay_in_eevee_s_world(world_light):
     """Fifty single bright pixels (each under 1% of the world's energy, 32% together) beside two
     discs: the discs stand in as lamps, and the lamps' regions (where EEVEE's world is cut down
@@ -182,7 +192,7 @@ def test_a_studio_s_softboxes_are_four_lamps(world_light):
 
 def test_uniform_black_and_nan_worlds(world_light):
     uniform = world_light.analyse(np.full((64, 128, 3), 0.8))
-    assert uniform.sun is None and uniform.reason == "no pixel above 10 (brightest 0.8)"
+    assert uniform.sun is None and uniform.reason == "no pixel above 1 (brightest 0.8)"
     assert uniform.energy == pytest.approx(0.8 * 4 * np.pi, rel=1e-9)  # the solid angles sum to 4 pi
     with pytest.raises(ValueError, match="the world is black"):
         world_light.analyse(np.zeros((64, 128, 3)))
@@ -364,7 +374,7 @@ def test_a_uniform_world_extracts_nothing_and_keeps_the_probe(lighting):
     world = image_world("Grey", np.full((32, 64, 4), 0.5))
     probe = world.probe_resolution
     rows = {label: (new, why) for label, _, new, why in lighting.match(scene)}
-    assert rows["world.sun_threshold"] == (0.0, "sun not extracted: no pixel above 10 (brightest 0.5) (image 'Grey')")
+    assert rows["world.sun_threshold"] == (0.0, "sun not extracted: no pixel above 1 (brightest 0.5) (image 'Grey')")
     assert "world.probe_resolution" not in rows and world.probe_resolution == probe  # nothing to resolve: no dearer
 
 
