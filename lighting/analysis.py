@@ -35,6 +35,8 @@ sun, so their thresholds start below EEVEE's default: what a lamp takes reaches 
 surface as a sun's light, not through the bands.
 """
 
+import functools
+
 import numpy as np
 
 from .bounds import fibonacci_directions
@@ -75,16 +77,18 @@ class WorldLight:
         return self.peak <= 1.01 * self.floor
 
 
+@functools.lru_cache(maxsize=4)  # one analysis asks for one image's geometry a dozen times
 def pixel_geometry(height, width):
     """Unit direction (H, W, 3) and exact solid angle (H, W) of each pixel of an
     equirectangular image, top row towards +Z, mapped as Blender maps an Environment Texture
-    (column u looks along azimuth pi - 2 pi u: the middle column along +X)."""
+    (column u looks along azimuth pi - 2 pi u: the middle column along +X); read-only."""
     top, bottom = np.arange(height) / height * np.pi, (np.arange(height) + 1) / height * np.pi
     solid_angle = (np.cos(top) - np.cos(bottom)) * 2.0 * np.pi / width
     theta = (np.arange(height) + 0.5) / height * np.pi
     phi = np.pi - (np.arange(width) + 0.5) / width * 2.0 * np.pi
     T, P = np.meshgrid(theta, phi, indexing="ij")
     directions = np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1)
+    directions.flags.writeable = False
     return directions, np.broadcast_to(solid_angle[:, None], (height, width))
 
 
@@ -131,14 +135,14 @@ def analyse(radiance):
 
 def _region_sun(region, excess, directions, dw, energy, threshold, compact=COMPACT):
     """The Sun of ``region`` (a mask) where it is ``compact`` and no wider than MAX_ANGLE, else None."""
-    weight = excess * region
-    mean = (weight[..., None] * directions).sum(axis=(0, 1))
+    weight, seen = excess[region], directions[region]  # the region's pixels alone
+    mean = weight @ seen
     mean /= np.linalg.norm(mean)
     alpha = 2.0 * np.arccos(1.0 - dw[region].sum() / (2.0 * np.pi))
     if alpha > MAX_ANGLE:
         return None
-    angles = np.arccos(np.clip(directions[region] @ mean, -1.0, 1.0))
-    rms = np.sqrt((weight[region] * angles ** 2).sum() / weight[region].sum())
+    angles = np.arccos(np.clip(seen @ mean, -1.0, 1.0))
+    rms = np.sqrt((weight * angles ** 2).sum() / weight.sum())
     if rms > compact * alpha / (2.0 * np.sqrt(2.0)):
         return None
     return Sun(threshold, alpha, float(weight.sum()) / energy, mean)
@@ -200,25 +204,34 @@ def diffuse_error(light, exact):
 
 
 def regions(mask):
-    """A label per pixel of ``mask`` (H, W): pixels 8-connected within it share one, the
-    image's first and last columns neighbours (the same directions); -1 outside it."""
+    """A label per pixel of ``mask`` (H, W): pixels 8-connected within it share one (the lowest
+    flat index among them), the image's first and last columns neighbours (the same
+    directions); -1 outside it."""
     height, width = mask.shape
-    outside = height * width
-    labels = np.where(mask, np.arange(outside).reshape(height, width), outside)
-    flat_mask = mask.ravel()
+    pixels = np.flatnonzero(mask)  # only the mask's pixels take part, in flat order
+    y, x = np.divmod(pixels, width)
+    position = np.full(mask.size, -1)
+    position[pixels] = np.arange(len(pixels))
+    first, second = [], []
+    for dy, dx in ((0, 1), (1, -1), (1, 0), (1, 1)):  # each neighbouring pair once
+        below = y + dy < height
+        other = position[(y[below] + dy) * width + (x[below] + dx) % width]
+        first.append(np.flatnonzero(below)[other >= 0])
+        second.append(other[other >= 0])
+    first, second = np.concatenate(first), np.concatenate(second)
+    label = np.arange(len(pixels))
     while True:
-        padded = np.pad(labels, ((1, 1), (0, 0)), constant_values=outside)
-        lowest = labels
-        for dy in (0, 1, 2):
-            rows = padded[dy:dy + height]
-            for dx in (-1, 0, 1):
-                lowest = np.minimum(lowest, np.roll(rows, dx, axis=1))
-        lowest = np.where(mask, lowest, outside)
-        flat = lowest.ravel()
-        flat[flat_mask] = flat[flat[flat_mask]]  # pointer jumping: a label's own label
-        if np.array_equal(lowest, labels):
-            return np.where(mask, labels, -1)
-        labels = lowest
+        lowest = np.minimum(label[first], label[second])
+        hooked = label.copy()
+        np.minimum.at(hooked, first, lowest)
+        np.minimum.at(hooked, second, lowest)
+        hooked = hooked[hooked]  # pointer jumping: a label's own label
+        if np.array_equal(hooked, label):
+            break
+        label = hooked
+    labels = np.full(mask.size, -1)
+    labels[pixels] = pixels[label]
+    return labels.reshape(height, width)
 
 
 def block_mean(radiance, factor):
