@@ -2,7 +2,7 @@
 
 import time
 
-from .. import pixels
+from ..pixels import render_pixels
 from . import furnace, readout
 
 
@@ -88,7 +88,7 @@ def solid_cycles(scene, grid, rows, samples, surface):
                 render.border_min_y = 1.0 - (y + grid.cell_px) / grid.height
                 render.border_max_y = 1.0 - y / grid.height
                 try:
-                    grid.cell(solid, row, column)[...] = grid.cell(pixels.render_pixels(scene), row, column)
+                    grid.cell(solid, row, column)[...] = grid.cell(render_pixels(scene), row, column)
                 finally:
                     obj.visible_glossy = obj.visible_transmission = False
     finally:

@@ -6,8 +6,9 @@ Principled, then converted) against Cycles, each sphere's light averaged over it
 
 A glass (a preset with transmission) is compared with Cycles rendering its sphere as the solid
 it is (``measure.solid_cycles``: in and out, as EEVEE's refraction closure draws it), where the
-furnace's Cycles, whose spheres only the camera sees, would refract it once. In the white world EEVEE's lighting floor (what a white Lambertian sphere receives) is divided
-out, as in the coverage scene; under an HDRI nothing is. Error: the largest over the channels
+furnace's Cycles, whose spheres only the camera sees, would refract it once. In the white world
+EEVEE's lighting floor (what a white Lambertian sphere receives) is divided out, as in the
+coverage scene; under an HDRI nothing is. Error: the largest over the channels
 of |EEVEE / Cycles - 1|. Prints a table per world (node and built-in, as authored / rougher),
 the spheres where the node is further from Cycles than the built-in by more than 0.5%, and
 writes every sphere's figures as JSON to --out.
