@@ -216,8 +216,9 @@ def regions(mask):
     for dy, dx in ((0, 1), (1, -1), (1, 0), (1, 1)):  # each neighbouring pair once
         below = y + dy < height
         other = position[(y[below] + dy) * width + (x[below] + dx) % width]
-        first.append(np.flatnonzero(below)[other >= 0])
-        second.append(other[other >= 0])
+        linked = other >= 0
+        first.append(np.flatnonzero(below)[linked])
+        second.append(other[linked])
     first, second = np.concatenate(first), np.concatenate(second)
     label = np.arange(len(pixels))
     while True:

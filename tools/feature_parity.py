@@ -7,8 +7,8 @@ With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both 
 with --metals the rows are plain gold, the edge-tinted gold and a white metal instead. The rows
 with transmission are compared with Cycles rendering each such sphere as the solid it is
 (``measure.solid_cycles``: in and out, as EEVEE's refraction closure draws it), their signed
-errors printed per roughness. Prints, per feature, the mean and max per-channel relative error over roughness 0.2 / 0.5 / 0.9
-and the worst sphere against the built-in.
+errors printed per roughness. Prints, per feature, the mean and max per-channel relative error
+over roughness 0.2 / 0.5 / 0.9 and the worst sphere against the built-in.
 """
 
 import argparse

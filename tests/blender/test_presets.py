@@ -56,7 +56,8 @@ def test_the_node_is_nearer_cycles_than_the_built_in_on_the_presets(presets):
     scene, grid = presets.build_scene()
     keys = [(name, "ANY") for name in grid.rows]
     before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
-    solid = measure.solid_cycles(scene, grid, presets.transmissive(), 64, before.pixels["CYCLES"])
+    glasses = presets.transmissive()
+    solid = measure.solid_cycles(scene, grid, glasses, 64, before.pixels["CYCLES"])
     convert_scene(scene)
     after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 64)
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
@@ -67,7 +68,7 @@ def test_the_node_is_nearer_cycles_than_the_built_in_on_the_presets(presets):
           f"built-in by more than 0.5%: {sorted(over)}")
     assert np.mean(node) <= 0.5 * np.mean(builtin)
     assert over <= RESIDUE
-    assert node[presets.transmissive()].max() <= 0.025
+    assert node[glasses].max() <= 0.025
 
 
 @pytest.mark.newest
