@@ -22,6 +22,7 @@ the running Blender's Principled BSDF, so Cycles' side renders whatever a materi
 import functools
 
 from .. import luts
+from ..luts.subsurface import ANISOTROPY_MAX as SUBSURFACE_ANISOTROPY_MAX
 from . import compat, identity, lobes
 from .layout import TreeBuilder
 from .lobes import anisotropy, coat, diffuse, emission, ggx, sheen, specular, subsurface, thin_film, transmission
@@ -31,8 +32,8 @@ GROUP_NAME = "Compensated PBR"
 # 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes; 5: thin film;
 # 6: the glass compensated (table format 4); 7: E and E_eevee from the corner blocks, Eavg a
 # polynomial (table format 5: fewer texel fetches); 8: the anisotropic lobe at Cycles' r', following the
-# view's azimuth against the tangent; the rough diffuse lobe
-GROUP_VERSION = 8
+# view's azimuth against the tangent; the rough diffuse lobe; 9: the random walks' albedo on the object
+GROUP_VERSION = 9
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)
@@ -323,6 +324,11 @@ class Inputs:
     def subsurface_radius(self, b, inp):
         radius = b.scale(inp["Subsurface Radius"], inp["Subsurface Scale"], label="radius x scale")
         return b.vmath("MAXIMUM", radius, (0.0, 0.0, 0.0), label="radius >= 0")
+
+    @_sanitized
+    def subsurface_anisotropy(self, b, inp):
+        limited = b.math("MINIMUM", inp["Subsurface Anisotropy"], SUBSURFACE_ANISOTROPY_MAX)
+        return b.math("MAXIMUM", limited, 0.0, label="subsurface anisotropy in [0, 0.9]")
 
     @_sanitized
     def transmission(self, b, inp):

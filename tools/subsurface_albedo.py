@@ -1,5 +1,5 @@
 """Measure Cycles' random-walk subsurface albedo and fit the closed form ``luts/subsurface.py``
-ships: ./dev run tools/subsurface_albedo.py [--spp N] [--out FILE.npy] [--load FILE.npy]
+ships: ./dev run tools/subsurface_albedo.py [--through] [--spp N] [--out FILE.npy] [--load FILE.npy]
 
 A sphere whose subsurface radius is far below its size (0.001 on the furnace's 0.9) scatters as
 a half-space. In a uniform white world EEVEE's subsurface closure reflects its colour; Cycles'
@@ -9,6 +9,10 @@ linear in the base colour: spec + c W). Each channel of a coloured base is one a
 colours give 18. Rows: Random Walk over roughness x IOR x anisotropy, Random Walk (Skin) over
 subsurface IOR x anisotropy; prints the fits' errors and coefficients, writes the measured
 (method, albedo, roughness, IOR, subsurface IOR, anisotropy, k) rows with --out.
+
+With --through: the same furnace sphere at radius x scale 0.001-3.2, where light gets through
+it, k T measured over the radius (rows with the radius before k T) and T fitted over its
+half-space row.
 """
 
 import argparse
@@ -25,23 +29,23 @@ COLOURS = [(0.05, 0.1, 0.2), (0.3, 0.4, 0.5), (0.6, 0.7, 0.8), (0.85, 0.9, 0.95)
 HALF_SPACE_RADIUS = 0.001
 
 
-def grid_rows(method):
+def grid_rows(method, iors=(1.0, 1.3, 1.6, 2.2)):
     """(roughness, IOR, subsurface IOR, anisotropy or None for the diffuse reference) per row."""
     if method == "RANDOM_WALK":
-        return [(r, ior, 1.4, g) for ior in (1.3, 1.6, 2.2) for r in (0.0, 0.25, 0.5, 0.75, 1.0)
+        return [(r, ior, 1.4, g) for ior in iors for r in (0.0, 0.25, 0.5, 0.75, 1.0)
                 for g in (None, 0.0, 0.45, 0.9)]
     return [(0.5, 1.5, 1.4, None)] + [(0.5, 1.5, sior, g) for sior in (1.2, 1.4, 1.6) for g in (0.0, 0.45, 0.9)]
 
 
-def material_for(method, row):
+def material_for(method, row, radius=HALF_SPACE_RADIUS):
     roughness, ior, subsurface_ior, anisotropy = row
 
     def make(column):
         inputs = {"Base Color": (*COLOURS[int(column)], 1.0), "IOR": ior,
                   "Subsurface Weight": 0.0 if anisotropy is None else 1.0,
-                  "Subsurface Radius": (HALF_SPACE_RADIUS,) * 3, "Subsurface Scale": 1.0,
+                  "Subsurface Radius": (radius,) * 3, "Subsurface Scale": 1.0,
                   "Subsurface Anisotropy": anisotropy or 0.0}
-        material = furnace.principled_material(f"Subsurface {row} {column}", inputs, roughness, "MULTI_GGX")
+        material = furnace.principled_material(f"Subsurface {row} {radius} {column}", inputs, roughness, "MULTI_GGX")
         principled = next(n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
         principled.subsurface_method = method
         if method == "RANDOM_WALK_SKIN":  # the only walk that reads it (5.x shows it only then)
@@ -50,8 +54,8 @@ def material_for(method, row):
     return make
 
 
-def measure(method, spp):
-    rows = grid_rows(method)
+def measure(method, spp, iors):
+    rows = grid_rows(method, iors)
     scene, grid = furnace.build_scene(f"Subsurface {method}", [(str(row), material_for(method, row)) for row in rows],
                                       list(range(len(COLOURS))), cell_px=48)
     means = readout.disc_means(furnace.render(scene, "CYCLES", spp), grid).reshape(len(rows), -1)
@@ -66,6 +70,62 @@ def measure(method, spp):
         k = (light - spec) / (W * A)
         samples += [(subsurface.METHODS.index(method), a, roughness, ior, subsurface_ior, anisotropy, kv) for a, kv in zip(A, k)]
     return np.array(samples)
+
+
+THROUGH_RADII = (0.001, 0.003, 0.006, 0.0125, 0.025, 0.05, 0.1, 0.2, 0.4, 0.8, 1.6, 3.2)
+
+
+def measure_through(method, spp, rows=((0.5, 1.5, 1.4, 0.0), (0.5, 1.5, 1.4, 0.45), (0.5, 1.5, 1.4, 0.9),
+                                       (0.0, 2.2, 1.4, 0.0), (1.0, 1.3, 1.4, 0.0))):
+    """k T over the radius on the furnace's sphere: rows (method, albedo, roughness, IOR,
+    subsurface IOR, anisotropy, radius, k T), beside a diffuse reference per specular."""
+    references = sorted({(r, ior, sior, None) for r, ior, sior, _ in rows})
+    grid_rows = [(str(row), material_for(method, row)) for row in references]
+    grid_rows += [(f"{row} {radius}", material_for(method, row, radius)) for row in rows for radius in THROUGH_RADII]
+    scene, grid = furnace.build_scene(f"Subsurface through {method}", grid_rows, list(range(len(COLOURS))), cell_px=48)
+    means = readout.disc_means(furnace.render(scene, "CYCLES", spp), grid).reshape(len(grid_rows), -1)
+    furnace.remove_scene(scene)
+    A = np.array(COLOURS).reshape(-1)
+    diffuse = {row[:3]: np.polyfit(A, light, 1) for row, light in zip(references, means)}
+    samples = []
+    lights = iter(means[len(references):])
+    for row in rows:
+        W, spec = diffuse[row[:3]]
+        for radius in THROUGH_RADII:
+            k = (next(lights) - spec) / (W * A)
+            samples += [(subsurface.METHODS.index(method), a, *row, radius, kv) for a, kv in zip(A, k)]
+    return np.array(samples)
+
+
+def fit_through(rows, method):
+    """T's least-squares coefficients (``subsurface.through``) over measured k T rows (method,
+    albedo, roughness, IOR, subsurface IOR, anisotropy, radius, k T), anisotropy 0 and 0.45,
+    rho up to RHO_MAX, albedos from 0.05 and below 1 after the clamp; each over its own
+    half-space row (the smallest radius)."""
+    A, g, radius, kT = rows[:, 1], rows[:, 5], rows[:, 6], rows[:, 7]
+    keys = [tuple(r) for r in rows[:, 1:6]]
+    half = {key: v for key, v, r in zip(keys, kT, radius) if r == radius.min()}
+    T = kT / np.array([half[key] for key in keys])
+    rho = radius / furnace.RADIUS * subsurface.stretch(g, method)
+    used = (rho <= subsurface.RHO_MAX) & (A >= 0.05) & (g <= 0.45) & (kT * A < 1.0)
+    coefficients = np.linalg.lstsq(subsurface.through_powers(rho[used], A[used]), T[used] - 1.0, rcond=None)[0]
+    return np.round(coefficients.reshape(3, -1), 5)
+
+
+def report_through(rows, method, coefficients):
+    """The model's largest relative error against Cycles' albedo: over radius x scale 0.005-0.1
+    on the 0.9 sphere, albedos from 0.2, per anisotropy."""
+    A, roughness, ior, g, radius, kT = (rows[:, i] for i in (1, 2, 3, 5, 6, 7))
+    rho = radius / furnace.RADIUS * subsurface.stretch(g, method)
+    model = subsurface.ratio(A, roughness, ior, g, method) * subsurface.through(rho, A, method, coefficients)
+    model = np.minimum(model * A, 1.0)
+    error = np.abs(model / (kT * A) - 1.0)
+    eevee = np.abs(1.0 / kT - 1.0)
+    fitted = (A >= 0.2) & (rho <= subsurface.RHO_MAX)
+    for anisotropy in np.unique(g):
+        band = (A >= 0.2) & (radius >= 0.005) & (radius <= 0.1) & (g == anisotropy)
+        print(f"{method} g {anisotropy:.2f}: max |error| {error[band].max():.4f} (EEVEE's A {eevee[band].max():.4f}), "
+              f"stretched rho <= {subsurface.RHO_MAX}: {error[fitted & (g == anisotropy)].max():.4f}")
 
 
 def arguments(rows):
@@ -86,14 +146,34 @@ def main():
     parser.add_argument("--spp", type=int, default=256)
     parser.add_argument("--out", default="", help="write the measured rows here (.npy)")
     parser.add_argument("--load", default="", help="fit rows an earlier run wrote instead of rendering")
+    parser.add_argument("--iors", type=float, nargs="+", default=[1.0, 1.3, 1.6, 2.2], help="the random walk's IORs")
+    parser.add_argument("--methods", nargs="+", default=list(subsurface.METHODS), choices=subsurface.METHODS)
+    parser.add_argument("--through", action="store_true", help="measure (or --load) and fit T, the light through "
+                        "the object, over the radius instead of the half-space's k")
     args = parser.parse_args()
-    samples = np.load(args.load) if args.load else np.concatenate([measure(m, args.spp) for m in subsurface.METHODS])
+    if args.through:
+        samples = np.load(args.load) if args.load else np.concatenate(
+            [measure_through(m, args.spp) for m in args.methods])
+        if args.out:
+            np.save(args.out, samples)
+        for index, method in enumerate(subsurface.METHODS):
+            rows = samples[samples[:, 0] == index]
+            coefficients = fit_through(rows, method)
+            for name, c in (("fit", coefficients), ("shipped", subsurface.THROUGH[method])):
+                print(name, end=": ")
+                report_through(rows, method, c)
+            print(f"{method} =", coefficients.tolist())
+        return
+    samples = np.load(args.load) if args.load else np.concatenate(
+        [measure(m, args.spp, args.iors) for m in args.methods])
     if args.out:
         np.save(args.out, samples)
     for index, method in enumerate(subsurface.METHODS):
         rows = samples[(samples[:, 0] == index) & (samples[:, 1] >= 0.05)]
         coefficients = fit(rows, method)
         for name, c in (("fit", coefficients), ("shipped", subsurface.COEFFICIENTS[method])):
+            if np.size(c) != np.size(coefficients):  # the shipped fit has other monomials
+                continue
             error = subsurface.ratio(*arguments(rows), method, c) - rows[:, 6]
             bright = rows[:, 1] >= 0.2
             print(f"{method} {name}: max |error| {np.abs(error).max():.4f} (albedo >= 0.2: "

@@ -3,18 +3,98 @@ it: of what the specular lets through, the subsurface weight goes to EEVEE's sub
 (base colour clamped to 1, radius x scale, the Principled's method) and the rest to the diffuse.
 Both come from one Principled BSDF holding only them (Specular IOR Level 0, so no reflection),
 its base colour carrying what reaches it: EEVEE 4.2 renders a subsurface closure beside a
-separate diffuse closure 1% off its Principled's (measured), later versions the same. EEVEE's
-screen-space scattering is not Cycles' random walk; the split is the same."""
+separate diffuse closure 1% off its Principled's (measured), later versions the same.
 
+EEVEE's closure reflects its colour A; Cycles' random walks reflect their albedo on the object
+(``luts/subsurface.object_ratio``: k A on a half-space, more where light gets through the
+object), so the walk's share of the colour is scaled by that ratio. The object's size is half
+its smallest dimension (an Attribute node reading the object's ``dimensions``: EEVEE gives a
+shader no thickness). Burley and the legacy walk keep EEVEE's A."""
+
+from ...luts import subsurface as walk
 from . import subsurface_method_of
 
 
 def diffuse_and_subsurface(b, s, albedo):
     """The diffuse and subsurface closures beneath the dielectric, of colour ``albedo`` (what
     of the base colour reaches them)."""
+    method = subsurface_method_of(s.lobes)
+    if method in walk.METHODS:
+        b.frame("Subsurface: Cycles' random walk's albedo (luts/subsurface.py)")
+        ratio = _object_ratio(b, s, method)
+        share = b.mix("VECTOR", s.subsurface_weight, (1.0, 1.0, 1.0), ratio, label="1 + weight (ratio - 1)")
+        albedo = b.vmath("MULTIPLY", albedo, share, label="colour, the walk's albedo")
     b.frame("Diffuse and subsurface: EEVEE's Principled, its share")
     inputs = {"Base Color": albedo, "Subsurface Weight": s.subsurface_weight, "Subsurface Radius": s.subsurface_radius,
               "Subsurface Scale": 1.0, "Specular IOR Level": 0.0, "Normal": s.N}
     principled = b.node("ShaderNodeBsdfPrincipled", "Diffuse and subsurface (EEVEE's Principled)", inputs,
-                        subsurface_method=subsurface_method_of(s.lobes))
+                        subsurface_method=method)
     return principled.outputs[0]
+
+
+def _object_ratio(b, s, method):
+    """min(k T, 1 / A) per channel: the walk's albedo on this object over its base colour A."""
+    A = s.clamped_base_color
+    kT = b.vmath("MULTIPLY", _half_space_ratio(b, s, method, A), _through(b, s, method, A), label="k T")
+    return b.vmath("MINIMUM", kT, b.vmath("DIVIDE", (1.0, 1.0, 1.0), A, label="1 / A"), label="walk albedo / A")
+
+
+def _half_space_ratio(b, s, method, A):
+    """k = sum_i A^i c_i(alpha, g, z): each c_i a sum over the fit's monomials, then Horner's
+    rule in A."""
+    alpha = b.math("MULTIPLY", s.roughness, s.roughness, label="alpha")
+    # the walk's interface is the dielectric's, Specular IOR Level included: z = F0^(1/4)
+    z = b.math("MINIMUM", b.math("MAXIMUM", s.dielectric_lobe.z, walk.Z_RANGE[0]), walk.Z_RANGE[1],
+               label="z in the fit's range")
+    variables, powers = (alpha, s.subsurface_anisotropy, z), {}
+
+    def monomial(exponents):  # alpha^j g^m z^l, each product built once
+        if exponents not in powers:
+            last = max(i for i, e in enumerate(exponents) if e)
+            lowered = tuple(e - (i == last) for i, e in enumerate(exponents))
+            powers[exponents] = variables[last] if not any(lowered) else b.math(
+                "MULTIPLY", monomial(lowered), variables[last], label="alpha^%d g^%d z^%d" % exponents)
+        return powers[exponents]
+
+    k = None
+    for i, row in reversed(list(enumerate(walk.COEFFICIENTS[method]))):
+        c = None
+        for exponents, value in zip(walk.MONOMIALS[method], row):
+            c = value if c is None and not any(exponents) else b.math(
+                "MULTIPLY_ADD", monomial(exponents), value, c if c is not None else 0.0)
+        c.node.label = f"c{i}"
+        k = c if k is None else b.vmath("MULTIPLY_ADD", k, A, c, label=f"k to A^{i}")
+    k.node.label = "k (half-space)"
+    return k
+
+
+def _through(b, s, method, A):
+    """T = max(1 + rho (t_1(A) + rho (t_2(A) + rho t_3(A))), 1), rho = radius / (half the
+    object's smallest dimension) x s(g), held at RHO_MAX; 0 (a half-space) where the object has
+    no size."""
+    size = b.node("ShaderNodeSeparateXYZ", "object dimensions", [
+        b.node("ShaderNodeAttribute", "Object dimensions", attribute_type="OBJECT",
+               attribute_name="dimensions").outputs["Vector"]]).outputs
+    half = b.math("MULTIPLY", b.math("MINIMUM", b.math("MINIMUM", size[0], size[1]), size[2]), 0.5,
+                  label="R = smallest dimension / 2")
+    rho = b.vmath("DIVIDE", s.subsurface_radius, half, label="radius / R")
+    rho = b.scale(rho, _stretch(b, s, method), label="rho, stretched by g")
+    rho = b.vmath("MINIMUM", rho, (walk.RHO_MAX,) * 3, label="rho <= RHO_MAX")
+    T = None
+    for i, row in reversed(list(enumerate(walk.THROUGH[method], start=1))):
+        t = None
+        for value in reversed(row):  # Horner's rule in A
+            t = (value,) * 3 if t is None else b.vmath("MULTIPLY_ADD", t, A, (value,) * 3)
+        t.node.label = f"t{i}(A)"
+        T = t if T is None else b.vmath("MULTIPLY_ADD", T, rho, t)
+    T = b.vmath("MULTIPLY_ADD", T, rho, (1.0, 1.0, 1.0), label="1 + rho (...)")
+    return b.vmath("MAXIMUM", T, (1.0, 1.0, 1.0), label="T")
+
+
+def _stretch(b, s, method):
+    """s(g) (``luts/subsurface.stretch``)."""
+    g = s.subsurface_anisotropy
+    if method == "RANDOM_WALK":
+        return b.math("DIVIDE", 1.0, b.math("MULTIPLY_ADD", g, -walk.STRETCH[method][0], 1.0), label="s(g)")
+    first, second = walk.STRETCH[method]
+    return b.math("MULTIPLY_ADD", g, b.math("MULTIPLY_ADD", g, second, first), 1.0, label="s(g)")

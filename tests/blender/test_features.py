@@ -23,7 +23,7 @@ def ignored_by_eevee():
     return {name: inputs for name, inputs in IGNORED_BY_EEVEE.items()
             if not (name == "Rough diffuse" and compat.CYCLES_DIFFUSE_IS_EON)}
 # rows checked on their own beside the coverage scene's: a lobe alone (black base, no specular):
-# the sheen reads Cycles' albedo, the subsurface closure is the built-in's
+# the sheen reads Cycles' albedo, the subsurface Cycles' random walk's
 EXTRA = {
     "Sheen alone": ({"Base Color": (0.0, 0.0, 0.0, 1.0), "Specular IOR Level": 0.0, "Sheen Weight": 1.0,
                      "Sheen Roughness": 0.6}, {}),
@@ -122,7 +122,7 @@ def errors(measurement, reference, rows, floor=True):
 # fit) read 2.4-8 % mean
 FEATURE_BOUNDS = {
     "Sheen fabric": (0.0145, 0.034),  # measured 0.95% / 2.3%
-    "Subsurface skin": (0.032, 0.07),  # 2.37% / 5.2%
+    "Subsurface skin": (0.032, 0.07),  # 2.28% / 4.5%
     "Glass": (0.003, 0.006),  # 0.02% / 0.07%
     "Anisotropic metal": (0.019, 0.04),  # 1.16% / 2.8%
     "Thin-film dielectric": (0.0145, 0.03),  # 0.95% / 2.0% (4.2: 1.05% / 2.4%)
@@ -158,8 +158,12 @@ def test_eevee_moves_towards_cycles_each_feature_within_its_bound(coverage):
     # never further than the built-in by 0.5% is the aim; two spheres where the built-in lands on
     # Cycles by its own errors cancelling read more (ring, roughness 0.9): the sheen fabric's blue 0.65% (4.2: 0.94%), the
     # thin film's red 0.84% (5.0: 0.70%), where the built-in's film-less Fresnel is 0.15% off;
-    # EEVEE's deferred closure store puts them there (the next test)
-    assert (ours - builtin).max() <= 0.01
+    # EEVEE's deferred closure store puts them there (the next test). The skin's centre at
+    # roughness 0.9 reads 1.8% more in red: the walk's albedo (its disc within 1%) drawn by EEVEE's
+    # closure, which spreads it as a diffuse does where Cycles' walk leaves more at the rim
+    skin = names.index("Subsurface skin")
+    assert (ours - builtin)[:, skin].max() <= 0.025
+    assert np.delete(ours - builtin, skin, axis=1).max() <= 0.01
 
 
 @pytest.mark.newest
@@ -204,14 +208,23 @@ def test_sheen_alone_lands_on_cycles_sheen(coverage):
     assert ours.max() <= 0.02 and builtin.max() >= 0.25
 
 
-def test_subsurface_alone_renders_as_eevee_s_principled(coverage):
+def test_subsurface_alone_reads_cycles_random_walk(coverage):
+    """EEVEE's closure reflects its colour; Cycles' walk on this sphere (the default radius x
+    0.05, no specular: k A, more in red, whose radius lets light through) does not. The node gives
+    the closure the walk's albedo (luts/subsurface.object_ratio, from the object's dimensions):
+    over each disc within 2% where the built-in is 5.2% off, EEVEE's world floor divided out. EEVEE's
+    closure spreads it as a diffuse does (the centre bright, the rim dark in both)."""
+    readout = importlib.import_module(ADDON + ".scenes.readout")
     features, grid, before, after, _, _ = coverage
     row = list(features).index("Subsurface alone")
-    for column in range(len(grid.roughness)):
-        ours = grid.cell(after.pixels["EEVEE"], row, column)
-        builtin = grid.cell(before.pixels["EEVEE"], row, column)
-        assert ours.max() > 0.05
-        assert np.abs(ours - builtin).max() <= 2e-3, (column, np.abs(ours - builtin).max())
+    discs = {(m, engine): readout.disc_means(m.pixels[engine], grid) for m, engine in
+             ((before, "CYCLES"), (before, "EEVEE"), (after, "EEVEE"))}
+    cycles = discs[before, "CYCLES"][row]
+    # EEVEE's world-lighting floor (its white Lambertian sphere, the last row) divided out
+    ours, builtin = (np.abs(discs[m, "EEVEE"][row] / discs[m, "EEVEE"][-1].mean(axis=0) / cycles - 1)
+                     for m in (after, before))
+    print(f"subsurface alone over its discs: ours max {ours.max():.4f}, built-in max {builtin.max():.4f}")
+    assert ours.max() <= 0.02 and builtin.max() >= 0.04
 
 
 def test_glass_lands_on_cycles_glass(coverage):
