@@ -26,6 +26,13 @@ THIN_FILM_SENSITIVITY = thin_film.XYZ_FIT if VERSION < (5, 0, 0) else thin_film.
 # the diffuse as EEVEE draws it.
 CYCLES_DIFFUSE_IS_EON = VERSION >= (5, 1, 0)
 
+# Cycles' Random Walk subsurface as luts/subsurface.py fits it (5.3's) from 5.2 on: a sphere of
+# base (0.9, 0.5, 0.3), no specular, the default radius x 0.05 reads (0.947, 0.494, 0.292) on 5.2
+# and 5.3, (0.907, 0.492, 0.291) on 5.0 and 5.1, (0.906, 0.493, 0.300) on 4.2 (Cycles 256, disc
+# means). Before 5.2 the node leaves that walk's colour as EEVEE's; the skin walk reads the same
+# on every release (within 0.5%).
+CYCLES_RANDOM_WALK_AS_FITTED = VERSION >= (5, 2, 0)
+
 # The longest data-block name: 63 bytes before 5.0, 255 from 5.0.
 MAX_ID_NAME = 63 if VERSION < (5, 0, 0) else 255
 

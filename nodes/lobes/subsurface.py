@@ -9,17 +9,22 @@ EEVEE's closure reflects its colour A; Cycles' random walks reflect their albedo
 (``luts/subsurface.object_ratio``: k A on a half-space, more where light gets through the
 object), so the walk's share of the colour is scaled by that ratio. The object's size is half
 its smallest dimension (an Attribute node reading the object's ``dimensions``: EEVEE gives a
-shader no thickness). Burley and the legacy walk keep EEVEE's A."""
+shader no thickness). Burley and the legacy walk keep EEVEE's A, and so does Random Walk before
+Blender 5.2, whose Cycles walks otherwise (``compat.CYCLES_RANDOM_WALK_AS_FITTED``)."""
 
 from ...luts import subsurface as walk
+from .. import compat
 from . import subsurface_method_of
+
+# the walks whose albedo luts/subsurface.py holds for this Blender's Cycles
+FITTED = ("RANDOM_WALK_SKIN",) + (("RANDOM_WALK",) if compat.CYCLES_RANDOM_WALK_AS_FITTED else ())
 
 
 def diffuse_and_subsurface(b, s, albedo):
     """The diffuse and subsurface closures beneath the dielectric, of colour ``albedo`` (what
     of the base colour reaches them)."""
     method = subsurface_method_of(s.lobes)
-    if method in walk.METHODS:
+    if method in FITTED:
         b.frame("Subsurface: Cycles' random walk's albedo (luts/subsurface.py)")
         ratio = _object_ratio(b, s, method)
         share = b.mix("VECTOR", s.subsurface_weight, (1.0, 1.0, 1.0), ratio, label="1 + weight (ratio - 1)")

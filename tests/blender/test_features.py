@@ -213,10 +213,16 @@ def test_subsurface_alone_reads_cycles_random_walk(coverage):
     0.05, no specular: k A, more in red, whose radius lets light through) does not. The node gives
     the closure the walk's albedo (luts/subsurface.object_ratio, from the object's dimensions):
     over each disc within 2% where the built-in is 5.2% off, EEVEE's world floor divided out. EEVEE's
-    closure spreads it as a diffuse does (the centre bright, the rim dark in both)."""
+    closure spreads it as a diffuse does (the centre bright, the rim dark in both). Before 5.2,
+    whose Cycles walks otherwise, the closure stays the built-in's."""
     readout = importlib.import_module(ADDON + ".scenes.readout")
     features, grid, before, after, _, _ = coverage
     row = list(features).index("Subsurface alone")
+    if not importlib.import_module(ADDON + ".nodes.compat").CYCLES_RANDOM_WALK_AS_FITTED:
+        for column in range(len(grid.roughness)):  # EEVEE's own closure where Cycles walks otherwise
+            ours, builtin = (grid.cell(m.pixels["EEVEE"], row, column) for m in (after, before))
+            assert ours.max() > 0.05 and np.abs(ours - builtin).max() <= 2e-3, column
+        return
     discs = {(m, engine): readout.disc_means(m.pixels[engine], grid) for m, engine in
              ((before, "CYCLES"), (before, "EEVEE"), (after, "EEVEE"))}
     cycles = discs[before, "CYCLES"][row]

@@ -49,9 +49,10 @@ def test_the_node_is_nearer_cycles_than_the_built_in_on_the_presets(presets):
     """Disc means, EEVEE's floor divided out; a glass against Cycles' solid sphere
     (``measure.solid_cycles``), as EEVEE's refraction closure draws it: there every glass within
     2.5% (5.3.0: 1.4% at most, the honey, a tinted glass, which read 58% off against this
-    furnace's Cycles refracting once). Measured (5.3.0, 64-pixel spheres, Cycles 64): the node
-    4.2% on average, the built-in 17%, which the subsurface presets (both engines 17-43% off:
-    EEVEE's closure) and the thin films (the built-in ignores the film) dominate."""
+    furnace's Cycles refracting once). Measured (5.3.0, 64-pixel spheres, Cycles 64, before the
+    walk's albedo joined the node): the node 4.2% on average, the built-in 17%, which the
+    subsurface presets (both engines 17-43% off then; at 100 pixels now the node 1-33%, the
+    built-in 2-43%) and the thin films (the built-in ignores the film) dominate."""
     measure = importlib.import_module(ADDON + ".scenes.measure")
     scene, grid = presets.build_scene()
     keys = [(name, "ANY") for name in grid.rows]
