@@ -7,7 +7,8 @@ separate diffuse closure 1% off its Principled's (measured), later versions the 
 
 EEVEE's closure reflects its colour A; Cycles' random walks reflect their albedo on the object
 (``luts/subsurface.object_ratio``: k A on a half-space, more where light gets through the
-object), so the walk's share of the colour is scaled by that ratio. The object's size is half
+object), so the colour both closures share is scaled by 1 + weight (ratio - 1): their sum is
+Cycles', the split between them EEVEE's Principled's. The object's size is half
 its smallest dimension (an Attribute node reading the object's ``dimensions``: EEVEE gives a
 shader no thickness). Burley and the legacy walk keep EEVEE's A, and so does Random Walk before
 Blender 5.2, whose Cycles walks otherwise (``compat.CYCLES_RANDOM_WALK_AS_FITTED``)."""
@@ -47,11 +48,12 @@ def _object_ratio(b, s, method):
 def _half_space_ratio(b, s, method, A):
     """k = sum_i A^i c_i(alpha, g, z): each c_i a sum over the fit's monomials, then Horner's
     rule in A."""
-    alpha = b.math("MULTIPLY", s.roughness, s.roughness, label="alpha")
+    used = {i for exponents in walk.MONOMIALS[method] for i, e in enumerate(exponents) if e}
+    alpha = b.math("MULTIPLY", s.roughness, s.roughness, label="alpha") if 0 in used else None
     # the walk's interface is the dielectric's, Specular IOR Level included: z = F0^(1/4)
     z = b.math("MINIMUM", b.math("MAXIMUM", s.dielectric_lobe.z, walk.Z_RANGE[0]), walk.Z_RANGE[1],
-               label="z in the fit's range")
-    variables, powers = (alpha, s.subsurface_anisotropy, z), {}
+               label="z in the fit's range") if 2 in used else None
+    variables, powers = (alpha, s.subsurface_anisotropy, z), {}  # the skin walk's k reads g alone
 
     def monomial(exponents):  # alpha^j g^m z^l, each product built once
         if exponents not in powers:
