@@ -86,13 +86,14 @@ def through_powers(rho, A):
     return np.stack([rho ** i * A ** j for i in range(1, 4) for j in range(5)], axis=-1)
 
 
-def object_ratio(A, roughness, ior, anisotropy, radius, size, method):
+def object_ratio(A, roughness, ior, anisotropy, radius, size, method, through_coefficients=None):
     """Cycles' random walk's albedo over the base colour ``A`` on an object of smallest
     dimension ``size`` (0: a half-space), ``radius`` = Subsurface Radius x Scale."""
     A = np.clip(np.asarray(A, float), 0.0, 1.0)
     half = np.asarray(size, float) / 2.0
     rho = np.divide(radius, half, out=np.zeros(np.broadcast(radius, half).shape), where=half > 0)
-    kT = ratio(A, roughness, ior, anisotropy, method) * through(rho * stretch(anisotropy, method), A, method)
+    T = through(rho * stretch(anisotropy, method), A, method, through_coefficients)
+    kT = ratio(A, roughness, ior, anisotropy, method) * T
     return np.minimum(kT, np.divide(1.0, A, out=np.full(A.shape, np.inf), where=A > 0))
 
 

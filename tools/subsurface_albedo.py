@@ -65,11 +65,18 @@ def measure(method, spp, iors):
     for row, light in zip(rows, means):
         roughness, ior, subsurface_ior, anisotropy = row
         if anisotropy is None:
-            W, spec = np.polyfit(A, light, 1)  # the diffuse's light: spec + A W
+            diffuse = light
             continue
-        k = (light - spec) / (W * A)
+        k = walk_ratio(light, diffuse, A)
         samples += [(subsurface.METHODS.index(method), a, roughness, ior, subsurface_ior, anisotropy, kv) for a, kv in zip(A, k)]
     return np.array(samples)
+
+
+def walk_ratio(light, diffuse, A):
+    """k: a walk's light over a diffuse's of the same base colours ``A`` under the same specular,
+    the diffuse's light ``diffuse`` being spec + A W."""
+    W, spec = np.polyfit(A, diffuse, 1)
+    return (light - spec) / (W * A)
 
 
 THROUGH_RADII = (0.001, 0.003, 0.006, 0.0125, 0.025, 0.05, 0.1, 0.2, 0.4, 0.8, 1.6, 3.2)
@@ -86,13 +93,12 @@ def measure_through(method, spp, rows=((0.5, 1.5, 1.4, 0.0), (0.5, 1.5, 1.4, 0.4
     means = readout.disc_means(furnace.render(scene, "CYCLES", spp), grid).reshape(len(grid_rows), -1)
     furnace.remove_scene(scene)
     A = np.array(COLOURS).reshape(-1)
-    diffuse = {row[:3]: np.polyfit(A, light, 1) for row, light in zip(references, means)}
+    diffuse = {row[:3]: light for row, light in zip(references, means)}
     samples = []
     lights = iter(means[len(references):])
     for row in rows:
-        W, spec = diffuse[row[:3]]
         for radius in THROUGH_RADII:
-            k = (next(lights) - spec) / (W * A)
+            k = walk_ratio(next(lights), diffuse[row[:3]], A)
             samples += [(subsurface.METHODS.index(method), a, *row, radius, kv) for a, kv in zip(A, k)]
     return np.array(samples)
 
@@ -116,10 +122,9 @@ def report_through(rows, method, coefficients):
     """The model's largest relative error against Cycles' albedo: over radius x scale 0.005-0.1
     on the 0.9 sphere, albedos from 0.2, per anisotropy."""
     A, roughness, ior, g, radius, kT = (rows[:, i] for i in (1, 2, 3, 5, 6, 7))
+    model = subsurface.object_ratio(A, roughness, ior, g, radius, 2.0 * furnace.RADIUS, method, coefficients)
+    error = np.abs(model / kT - 1.0)
     rho = radius / furnace.RADIUS * subsurface.stretch(g, method)
-    model = subsurface.ratio(A, roughness, ior, g, method) * subsurface.through(rho, A, method, coefficients)
-    model = np.minimum(model * A, 1.0)
-    error = np.abs(model / (kT * A) - 1.0)
     eevee = np.abs(1.0 / kT - 1.0)
     fitted = (A >= 0.2) & (rho <= subsurface.RHO_MAX)
     for anisotropy in np.unique(g):
@@ -151,29 +156,22 @@ def main():
     parser.add_argument("--through", action="store_true", help="measure (or --load) and fit T, the light through "
                         "the object, over the radius instead of the half-space's k")
     args = parser.parse_args()
-    if args.through:
-        samples = np.load(args.load) if args.load else np.concatenate(
-            [measure_through(m, args.spp) for m in args.methods])
-        if args.out:
-            np.save(args.out, samples)
-        for index, method in enumerate(subsurface.METHODS):
+    measured = measure_through if args.through else lambda m, spp: measure(m, spp, args.iors)
+    samples = np.load(args.load) if args.load else np.concatenate([measured(m, args.spp) for m in args.methods])
+    if args.out:
+        np.save(args.out, samples)
+    for index, method in enumerate(subsurface.METHODS):
+        if args.through:
             rows = samples[samples[:, 0] == index]
             coefficients = fit_through(rows, method)
             for name, c in (("fit", coefficients), ("shipped", subsurface.THROUGH[method])):
                 print(name, end=": ")
                 report_through(rows, method, c)
             print(f"{method} =", coefficients.tolist())
-        return
-    samples = np.load(args.load) if args.load else np.concatenate(
-        [measure(m, args.spp, args.iors) for m in args.methods])
-    if args.out:
-        np.save(args.out, samples)
-    for index, method in enumerate(subsurface.METHODS):
+            continue
         rows = samples[(samples[:, 0] == index) & (samples[:, 1] >= 0.05)]
         coefficients = fit(rows, method)
         for name, c in (("fit", coefficients), ("shipped", subsurface.COEFFICIENTS[method])):
-            if np.size(c) != np.size(coefficients):  # the shipped fit has other monomials
-                continue
             error = subsurface.ratio(*arguments(rows), method, c) - rows[:, 6]
             bright = rows[:, 1] >= 0.2
             print(f"{method} {name}: max |error| {np.abs(error).max():.4f} (albedo >= 0.2: "
