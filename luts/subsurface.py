@@ -22,10 +22,17 @@ radius R, at rho = radius x scale / R stretched by the anisotropy (s(g), fitted)
 
     albedo = min(k A T(rho, A), 1),   T(rho, A) = max(1 + sum of t_ij rho^i A^j, 1)  (i = 1..3, j = 0..4)
 
-with rho held at RHO_MAX beyond it (a cubic does not follow the walk further: a thin, dark
-object reads darker than Cycles there, never darker than the half-space). The node takes R as
-half the object's smallest dimension (EEVEE gives a shader no thickness; an Attribute node can
-read the object's dimensions), an object with no size as a half-space.
+up to RHO_MAX. A cubic does not follow the walk further; there the light the object absorbs
+falls as 1 / (1 + x), x growing with rho as light crosses more of the object unscattered (at
+large radii a sphere reflects nearly all it receives, whatever its colour), from the albedo a_c
+at RHO_MAX:
+
+    albedo = 1 - (1 - a_c) (1 + x(RHO_MAX, A)) / (1 + x(rho, A)),
+    x(rho, A) = rho max(sum of u_ij w^i A^j, 0),   w = rho / (1 + rho)  (i = 0..1, j = 0..2)
+
+continuous at RHO_MAX, never below a_c, 1 as rho grows. The node takes R as half the object's
+smallest dimension (EEVEE gives a shader no thickness; an Attribute node can read the object's
+dimensions), an object with no size as a half-space.
 """
 
 import numpy as np
@@ -86,15 +93,35 @@ def through_powers(rho, A):
     return np.stack([rho ** i * A ** j for i in range(1, 4) for j in range(5)], axis=-1)
 
 
-def object_ratio(A, roughness, ior, anisotropy, radius, size, method, through_coefficients=None):
+def absorbed_tail(rho, A, method, coefficients=None):
+    """(1 + x(RHO_MAX, A)) / (1 + x(rho, A)): how the absorbed light falls past RHO_MAX (1 before)."""
+    coefficients = TAIL[method] if coefficients is None else coefficients
+    rho = np.maximum(np.asarray(rho, float), RHO_MAX)
+    A = np.clip(np.asarray(A, float), 0.0, 1.0)
+    x = lambda r: r * np.maximum(tail_powers(r, A) @ np.ravel(coefficients), 0.0)
+    return (1.0 + x(np.full(rho.shape, RHO_MAX))) / (1.0 + x(rho))
+
+
+def tail_powers(rho, A):
+    """w^i A^j, w = rho / (1 + rho), i = 0..1 major, j = 0..2."""
+    w = rho / (1.0 + rho)
+    return np.stack([np.broadcast_to(w ** i * A ** j, np.broadcast(rho, A).shape)
+                     for i in range(2) for j in range(3)], axis=-1)
+
+
+def object_ratio(A, roughness, ior, anisotropy, radius, size, method, through_coefficients=None,
+                 tail_coefficients=None):
     """Cycles' random walk's albedo over the base colour ``A`` on an object of smallest
-    dimension ``size`` (0: a half-space), ``radius`` = Subsurface Radius x Scale."""
+    dimension ``size`` (0: a half-space), ``radius`` = Subsurface Radius x Scale:
+    tail min(k T, 1 / A) + (1 - tail) / A, the albedo of the docstring over A."""
     A = np.clip(np.asarray(A, float), 0.0, 1.0)
     half = np.asarray(size, float) / 2.0
     rho = np.divide(radius, half, out=np.zeros(np.broadcast(radius, half).shape), where=half > 0)
-    T = through(rho * stretch(anisotropy, method), A, method, through_coefficients)
-    kT = ratio(A, roughness, ior, anisotropy, method) * T
-    return np.minimum(kT, np.divide(1.0, A, out=np.full(A.shape, np.inf), where=A > 0))
+    rho = rho * stretch(anisotropy, method)
+    kT = ratio(A, roughness, ior, anisotropy, method) * through(rho, A, method, through_coefficients)
+    inverse = np.divide(1.0, A, out=np.zeros(A.shape), where=A > 0)
+    tail = absorbed_tail(rho, A, method, tail_coefficients)
+    return tail * np.minimum(kT, np.where(A > 0, inverse, np.inf)) + (1.0 - tail) * inverse
 
 
 def ratio(A, roughness, ior, anisotropy, method, coefficients=None):
@@ -148,4 +175,13 @@ THROUGH = {
     "RANDOM_WALK_SKIN": ((3.25869, -19.80998, 48.47433, -51.42427, 19.49508),
                          (-16.58732, 180.76505, -536.39258, 615.69776, -243.45585),
                          (128.5679, -1219.47834, 3544.36387, -4086.87147, 1635.9146)),
+}
+# fitted to the same furnace spheres past RHO_MAX (every anisotropy, albedos from 0.1): rows i = 0..1,
+# columns j = 0..2. With k and T, over radius x scale up to 0.8 past RHO_MAX and albedos from 0.2:
+# random walk within 7.4% / 3.4% / 2.8% at anisotropy 0 / 0.45 / 0.9, skin walk 5.7% / 8.2% / 10%
+# (T held at RHO_MAX: 53% / 65% / 73% and 47% / 42% / 27%); the random walk at anisotropy 0.9
+# over radius x scale 0.005-0.1, mostly past RHO_MAX, 3.6% (held: 44%)
+TAIL = {
+    "RANDOM_WALK": ((-0.91924, 6.93146, -5.6091), (1.59762, -7.25597, 24.31916)),
+    "RANDOM_WALK_SKIN": ((-1.08434, 7.05624, -8.92305), (2.37031, -7.03081, 8.52663)),
 }

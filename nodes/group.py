@@ -32,8 +32,9 @@ GROUP_NAME = "Compensated PBR"
 # 4: every Principled input; sheen, anisotropic, subsurface and transmission lobes; 5: thin film;
 # 6: the glass compensated (table format 4); 7: E and E_eevee from the corner blocks, Eavg a
 # polynomial (table format 5: fewer texel fetches); 8: the anisotropic lobe at Cycles' r', following the
-# view's azimuth against the tangent; the rough diffuse lobe; 9: the random walks' albedo on the object
-GROUP_VERSION = 9
+# view's azimuth against the tangent; the rough diffuse lobe; 9: the random walks' albedo on the object;
+# 10: past the cubic's end, the walk's absorbed tail
+GROUP_VERSION = 10
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)

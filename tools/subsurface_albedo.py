@@ -11,8 +11,8 @@ subsurface IOR x anisotropy; prints the fits' errors and coefficients, writes th
 (method, albedo, roughness, IOR, subsurface IOR, anisotropy, k) rows with --out.
 
 With --through: the same furnace sphere at radius x scale 0.001-3.2, where light gets through
-it, k T measured over the radius (rows with the radius before k T) and T fitted over its
-half-space row.
+it, k T measured over the radius (rows with the radius before k T), T fitted over its
+half-space row and the absorbed light's tail past RHO_MAX.
 """
 
 import argparse
@@ -103,34 +103,61 @@ def measure_through(method, spp, rows=((0.5, 1.5, 1.4, 0.0), (0.5, 1.5, 1.4, 0.4
     return np.array(samples)
 
 
-def fit_through(rows, method):
-    """T's least-squares coefficients (``subsurface.through``) over measured k T rows (method,
-    albedo, roughness, IOR, subsurface IOR, anisotropy, radius, k T), anisotropy 0 and 0.45,
-    rho up to RHO_MAX, albedos from 0.05 and below 1 after the clamp; each over its own
-    half-space row (the smallest radius)."""
+def through_variables(rows, method):
+    """(A, stretched rho, measured k T, the measured half-space k) of k T rows (method, albedo,
+    roughness, IOR, subsurface IOR, anisotropy, radius, k T), k from each row's smallest radius."""
     A, g, radius, kT = rows[:, 1], rows[:, 5], rows[:, 6], rows[:, 7]
     keys = [tuple(r) for r in rows[:, 1:6]]
     half = {key: v for key, v, r in zip(keys, kT, radius) if r == radius.min()}
-    T = kT / np.array([half[key] for key in keys])
-    rho = radius / furnace.RADIUS * subsurface.stretch(g, method)
-    used = (rho <= subsurface.RHO_MAX) & (A >= 0.05) & (g <= 0.45) & (kT * A < 1.0)
-    coefficients = np.linalg.lstsq(subsurface.through_powers(rho[used], A[used]), T[used] - 1.0, rcond=None)[0]
+    return A, radius / furnace.RADIUS * subsurface.stretch(g, method), kT, np.array([half[key] for key in keys])
+
+
+def fit_through(rows, method):
+    """T's least-squares coefficients (``subsurface.through``) over measured k T rows:
+    anisotropy 0 and 0.45, rho up to RHO_MAX, albedos from 0.05 and below 1 after the clamp."""
+    A, rho, kT, k = through_variables(rows, method)
+    used = (rho <= subsurface.RHO_MAX) & (A >= 0.05) & (rows[:, 5] <= 0.45) & (kT * A < 1.0)
+    coefficients = np.linalg.lstsq(subsurface.through_powers(rho[used], A[used]), kT[used] / k[used] - 1.0,
+                                   rcond=None)[0]
     return np.round(coefficients.reshape(3, -1), 5)
 
 
-def report_through(rows, method, coefficients):
-    """The model's largest relative error against Cycles' albedo: over radius x scale 0.005-0.1
-    on the 0.9 sphere, albedos from 0.2, per anisotropy."""
+def fit_tail(rows, method, through_coefficients):
+    """The absorbed tail's coefficients (``subsurface.absorbed_tail``) past RHO_MAX, every
+    anisotropy, albedos from 0.1 whose walk does not reflect everything. With a_c the albedo at
+    RHO_MAX (the measured k times T) and x = rho P(w, A), the measured albedo a satisfies
+    (1 - a) x(rho) - (1 - a_c) x(RHO_MAX) = a - a_c, linear in P's coefficients: solved by least
+    squares weighted to the albedo's relative error, 1 / ((1 + x) a), x from the previous pass."""
+    A, rho, kT, k = through_variables(rows, method)
+    albedo = kT * A
+    used = (rho > subsurface.RHO_MAX) & (A >= 0.1) & (albedo < 0.995)
+    A, rho, albedo = A[used], rho[used], albedo[used]
+    a_c = np.minimum(k[used] * A * subsurface.through(rho, A, method, through_coefficients), 1.0)
+    equations = ((1.0 - albedo) * rho)[:, None] * subsurface.tail_powers(rho, A) \
+        - ((1.0 - a_c) * subsurface.RHO_MAX)[:, None] * subsurface.tail_powers(subsurface.RHO_MAX, A)
+    x = rho
+    for _ in range(4):
+        weight = 1.0 / ((1.0 + x) * albedo)
+        coefficients = np.linalg.lstsq(equations * weight[:, None], (albedo - a_c) * weight, rcond=None)[0]
+        x = rho * np.maximum(subsurface.tail_powers(rho, A) @ coefficients, 0.0)
+    return np.round(coefficients.reshape(2, -1), 5)
+
+
+def report_through(rows, method, through_coefficients, tail_coefficients):
+    """The model's largest relative error against Cycles' albedo, albedos from 0.2, per
+    anisotropy: over radius x scale 0.005-0.1 on the 0.9 sphere, and past RHO_MAX up to 0.8."""
     A, roughness, ior, g, radius, kT = (rows[:, i] for i in (1, 2, 3, 5, 6, 7))
-    model = subsurface.object_ratio(A, roughness, ior, g, radius, 2.0 * furnace.RADIUS, method, coefficients)
+    model = subsurface.object_ratio(A, roughness, ior, g, radius, 2.0 * furnace.RADIUS, method,
+                                    through_coefficients, tail_coefficients)
     error = np.abs(model / kT - 1.0)
     rho = radius / furnace.RADIUS * subsurface.stretch(g, method)
     eevee = np.abs(1.0 / kT - 1.0)
-    fitted = (A >= 0.2) & (rho <= subsurface.RHO_MAX)
     for anisotropy in np.unique(g):
-        band = (A >= 0.2) & (radius >= 0.005) & (radius <= 0.1) & (g == anisotropy)
+        bright = (A >= 0.2) & (g == anisotropy)
+        band = bright & (radius >= 0.005) & (radius <= 0.1)
+        past = bright & (rho > subsurface.RHO_MAX) & (radius <= 0.8)
         print(f"{method} g {anisotropy:.2f}: max |error| {error[band].max():.4f} (EEVEE's A {eevee[band].max():.4f}), "
-              f"stretched rho <= {subsurface.RHO_MAX}: {error[fitted & (g == anisotropy)].max():.4f}")
+              f"past RHO_MAX to radius 0.8: {error[past].max():.4f} (EEVEE's A {eevee[past].max():.4f})")
 
 
 def arguments(rows):
@@ -163,11 +190,13 @@ def main():
     for index, method in enumerate(subsurface.METHODS):
         if args.through:
             rows = samples[samples[:, 0] == index]
-            coefficients = fit_through(rows, method)
-            for name, c in (("fit", coefficients), ("shipped", subsurface.THROUGH[method])):
+            through = fit_through(rows, method)
+            tail = fit_tail(rows, method, through)
+            for name, coefficients in (("fit", (through, tail)),
+                                       ("shipped", (subsurface.THROUGH[method], subsurface.TAIL[method]))):
                 print(name, end=": ")
-                report_through(rows, method, c)
-            print(f"{method} =", coefficients.tolist())
+                report_through(rows, method, *coefficients)
+            print(f"{method} = T {through.tolist()}, tail {tail.tolist()}")
             continue
         rows = samples[(samples[:, 0] == index) & (samples[:, 1] >= 0.05)]
         coefficients = fit(rows, method)

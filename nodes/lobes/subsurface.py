@@ -39,10 +39,14 @@ def diffuse_and_subsurface(b, s, albedo):
 
 
 def _object_ratio(b, s, method):
-    """min(k T, 1 / A) per channel: the walk's albedo on this object over its base colour A."""
+    """tail min(k T, 1 / A) + (1 - tail) / A per channel: the walk's albedo on this object over
+    its base colour A."""
     A = s.clamped_base_color
-    kT = b.vmath("MULTIPLY", _half_space_ratio(b, s, method, A), _through(b, s, method, A), label="k T")
-    return b.vmath("MINIMUM", kT, b.vmath("DIVIDE", (1.0, 1.0, 1.0), A, label="1 / A"), label="walk albedo / A")
+    rho = _rho(b, s, method)
+    kT = b.vmath("MULTIPLY", _half_space_ratio(b, s, method, A), _through(b, method, A, rho), label="k T")
+    inverse = b.vmath("DIVIDE", (1.0, 1.0, 1.0), A, label="1 / A")
+    held = b.vmath("SUBTRACT", b.vmath("MINIMUM", kT, inverse, label="min(k T, 1 / A)"), inverse)
+    return b.vmath("MULTIPLY_ADD", _absorbed_tail(b, method, A, rho), held, inverse, label="walk albedo / A")
 
 
 def _half_space_ratio(b, s, method, A):
@@ -75,27 +79,51 @@ def _half_space_ratio(b, s, method, A):
     return k
 
 
-def _through(b, s, method, A):
-    """T = max(1 + rho (t_1(A) + rho (t_2(A) + rho t_3(A))), 1), rho = radius / (half the
-    object's smallest dimension) x s(g), held at RHO_MAX; 0 (a half-space) where the object has
-    no size."""
+def _rho(b, s, method):
+    """rho = radius / (half the object's smallest dimension) x s(g); 0 (a half-space) where the
+    object has no size."""
     size = b.node("ShaderNodeSeparateXYZ", "object dimensions", [
         b.node("ShaderNodeAttribute", "Object dimensions", attribute_type="OBJECT",
                attribute_name="dimensions").outputs["Vector"]]).outputs
     half = b.math("MULTIPLY", b.math("MINIMUM", b.math("MINIMUM", size[0], size[1]), size[2]), 0.5,
                   label="R = smallest dimension / 2")
     rho = b.vmath("DIVIDE", s.subsurface_radius, half, label="radius / R")
-    rho = b.scale(rho, _stretch(b, s, method), label="rho, stretched by g")
+    return b.scale(rho, _stretch(b, s, method), label="rho, stretched by g")
+
+
+def _through(b, method, A, rho):
+    """T = max(1 + rho (t_1(A) + rho (t_2(A) + rho t_3(A))), 1), rho held at RHO_MAX."""
     rho = b.vmath("MINIMUM", rho, (walk.RHO_MAX,) * 3, label="rho <= RHO_MAX")
     T = None
     for i, row in reversed(list(enumerate(walk.THROUGH[method], start=1))):
-        t = None
-        for value in reversed(row):  # Horner's rule in A
-            t = (value,) * 3 if t is None else b.vmath("MULTIPLY_ADD", t, A, (value,) * 3)
-        t.node.label = f"t{i}(A)"
+        t = _in_A(b, row, A, f"t{i}(A)")
         T = t if T is None else b.vmath("MULTIPLY_ADD", T, rho, t)
     T = b.vmath("MULTIPLY_ADD", T, rho, (1.0, 1.0, 1.0), label="1 + rho (...)")
     return b.vmath("MAXIMUM", T, (1.0, 1.0, 1.0), label="T")
+
+
+def _absorbed_tail(b, method, A, rho):
+    """(1 + x(RHO_MAX, A)) / (1 + x(rho, A)), x = rho max(u_0(A) + w u_1(A), 0), w = rho / (1 +
+    rho), rho from RHO_MAX on (``luts/subsurface.absorbed_tail``)."""
+    u0, u1 = walk.TAIL[method]
+    rho = b.vmath("MAXIMUM", rho, (walk.RHO_MAX,) * 3, label="rho >= RHO_MAX")
+    w = b.vmath("DIVIDE", rho, b.vmath("ADD", rho, (1.0, 1.0, 1.0)), label="w = rho / (1 + rho)")
+    P = b.vmath("MULTIPLY_ADD", _in_A(b, u1, A, "u1(A)"), w, _in_A(b, u0, A, "u0(A)"))
+    x = b.vmath("MULTIPLY_ADD", rho, b.vmath("MAXIMUM", P, (0.0, 0.0, 0.0)), (1.0, 1.0, 1.0), label="1 + x")
+    w_end = walk.RHO_MAX / (1.0 + walk.RHO_MAX)
+    P_end = _in_A(b, [a + w_end * c for a, c in zip(u0, u1)], A, "u0(A) + w u1(A) at RHO_MAX")
+    x_end = b.vmath("MULTIPLY_ADD", b.vmath("MAXIMUM", P_end, (0.0, 0.0, 0.0)), (walk.RHO_MAX,) * 3,
+                    (1.0, 1.0, 1.0), label="1 + x at RHO_MAX")
+    return b.vmath("DIVIDE", x_end, x, label="absorbed tail")
+
+
+def _in_A(b, coefficients, A, label):
+    """sum_j c_j A^j per channel, by Horner's rule."""
+    p = None
+    for value in reversed(coefficients):
+        p = (value,) * 3 if p is None else b.vmath("MULTIPLY_ADD", p, A, (value,) * 3)
+    p.node.label = label
+    return p
 
 
 def _stretch(b, s, method):

@@ -233,6 +233,49 @@ def test_subsurface_alone_reads_cycles_random_walk(coverage):
     assert ours.max() <= 0.02 and builtin.max() >= 0.04
 
 
+# walks whose radius lets light through most of the 0.9 sphere (past luts/subsurface.RHO_MAX): a
+# thin, dark object; (method, anisotropy, Subsurface Radius at Scale 0.05, largest channel error)
+THIN_WALKS = [("RANDOM_WALK", 0.0, 8.0, 0.075), ("RANDOM_WALK", 0.45, 4.0, 0.035), ("RANDOM_WALK", 0.9, 1.0, 0.035),
+              ("RANDOM_WALK_SKIN", 0.0, 8.0, 0.035)]
+
+
+def test_a_walk_through_a_thin_object_reads_cycles_albedo(addon):
+    """Past the cubic's end the light the object absorbs falls as Cycles' walk's does: colours
+    (0.2, 0.5, 0.8), no specular, over each disc with EEVEE's floor divided out, the node within
+    3.5% (7.5% at radius x scale 0.4) where the built-in reads 18-46% dark and T held at
+    RHO_MAX read 17-30%. Walks this Blender's Cycles walks otherwise are left out
+    (nodes/lobes/subsurface.FITTED)."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+    fitted = importlib.import_module(ADDON + ".nodes.lobes.subsurface").FITTED
+    walks = [w for w in THIN_WALKS if w[0] in fitted]
+
+    def material_for(method, anisotropy, radius):
+        def make(_):
+            inputs = {"Base Color": (0.2, 0.5, 0.8, 1.0), "Specular IOR Level": 0.0, "Subsurface Weight": 1.0,
+                      "Subsurface Radius": (radius,) * 3, "Subsurface Scale": 0.05,
+                      "Subsurface Anisotropy": anisotropy}
+            material = furnace.principled_material(f"{method} {anisotropy} {radius}", inputs, 0.5, "MULTI_GGX")
+            next(n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"
+                 ).subsurface_method = method
+            return material
+        return make
+    rows = [(str(w), material_for(*w[:3])) for w in walks] + [furnace.LAMBERT_ROW]
+    scene, grid = furnace.build_scene("Thin walks", rows, [0.5], cell_px=64)
+    materials = sorted({o.material_slots[0].material for o in scene.objects
+                        if o.type == "MESH" and not o.name.startswith("Lambert")}, key=lambda m: m.name)
+    render = lambda engine, spp: readout.disc_means(furnace.render(scene, engine, spp), grid)[:, 0]
+    cycles, builtin = render("CYCLES", 256), render("EEVEE", 16)
+    convert.convert(materials)
+    ours = render("EEVEE", 16)
+    furnace.remove_scene(scene)
+    for row, (method, anisotropy, radius, bound) in enumerate(walks):
+        node, eevee = (np.abs(m[row] / m[-1].mean() / cycles[row] - 1).max() for m in (ours, builtin))
+        print(f"{method}, anisotropy {anisotropy}, radius {radius}: ours {node:.4f}, built-in {eevee:.4f}")
+        assert node <= bound and eevee >= 0.15
+
+
 def test_glass_lands_on_cycles_glass(coverage):
     """A white glass is invisible in Cycles' furnace; EEVEE's built-in squares its refraction's
     colour, the Fresnel's transmittance included, and reads 3.6% dark on average (4.9% at most),
