@@ -23,6 +23,9 @@ CASES = [  # label, Principled inputs, in range (when roughness is in [0, 1])
                                       "Specular Tint": (0, 0, 0, 1)}, True),
     ("white, sheen 1", {"Base Color": (1, 1, 1, 1), "Sheen Weight": 1.0, "Sheen Roughness": 1.0}, True),
     ("white, subsurface 1", {"Base Color": (1, 1, 1, 1), "Subsurface Weight": 1.0}, True),
+    ("white, subsurface radius 1e4, anisotropy 0.9", {"Base Color": (1, 1, 1, 1), "Subsurface Weight": 1.0,
+                                                      "Subsurface Radius": (1e4, 1e4, 1e4), "Subsurface Scale": 1.0,
+                                                      "Subsurface Anisotropy": 0.9}, True),
     ("glass, IOR 1", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 1.0, "IOR": 1.0}, True),
     ("white, half glass, half metal", {"Base Color": (1, 1, 1, 1), "Transmission Weight": 0.5,
                                        "Metallic": 0.5}, True),
@@ -56,6 +59,8 @@ LINKED = [  # label, Principled inputs, inputs fed by a Value or RGB node (so un
     *[(f"anisotropy {value}, rotation 0.7, linked", {"Base Color": (1, 1, 1, 1), "Metallic": 1.0},
        {"Anisotropic": value, "Anisotropic Rotation": 0.7}) for value in (-1.0, 1.0)],
     ("thin film NaN, linked", {"Base Color": (1, 1, 1, 1)}, {"Thin Film Thickness": NAN}),
+    *[(f"subsurface scale {value}, linked", {"Base Color": (1, 1, 1, 1), "Subsurface Weight": 1.0},
+       {"Subsurface Scale": value}) for value in (-1.0, 1e30, NAN)],
     *[(f"thin film IOR {value}, linked", {"Base Color": (1, 1, 1, 1), "Thin Film Thickness": 500.0},
        {"Thin Film IOR": value}) for value in (0.5, NAN)],
 ]
