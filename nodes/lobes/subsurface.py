@@ -109,12 +109,13 @@ def _absorbed_tail(b, method, A, rho):
     rho = b.vmath("MAXIMUM", rho, (walk.RHO_MAX,) * 3, label="rho >= RHO_MAX")
     w = b.vmath("DIVIDE", rho, b.vmath("ADD", rho, (1.0, 1.0, 1.0)), label="w = rho / (1 + rho)")
     P = b.vmath("MULTIPLY_ADD", _in_A(b, u1, A, "u1(A)"), w, _in_A(b, u0, A, "u0(A)"))
-    x = b.vmath("MULTIPLY_ADD", rho, b.vmath("MAXIMUM", P, (0.0, 0.0, 0.0)), (1.0, 1.0, 1.0), label="1 + x")
+    one_plus_x = b.vmath("MULTIPLY_ADD", rho, b.vmath("MAXIMUM", P, (0.0, 0.0, 0.0)), (1.0, 1.0, 1.0),
+                         label="1 + x")
     w_end = walk.RHO_MAX / (1.0 + walk.RHO_MAX)
     P_end = _in_A(b, [a + w_end * c for a, c in zip(u0, u1)], A, "u0(A) + w u1(A) at RHO_MAX")
-    x_end = b.vmath("MULTIPLY_ADD", b.vmath("MAXIMUM", P_end, (0.0, 0.0, 0.0)), (walk.RHO_MAX,) * 3,
-                    (1.0, 1.0, 1.0), label="1 + x at RHO_MAX")
-    return b.vmath("DIVIDE", x_end, x, label="absorbed tail")
+    one_plus_x_end = b.vmath("MULTIPLY_ADD", b.vmath("MAXIMUM", P_end, (0.0, 0.0, 0.0)), (walk.RHO_MAX,) * 3,
+                             (1.0, 1.0, 1.0), label="1 + x at RHO_MAX")
+    return b.vmath("DIVIDE", one_plus_x_end, one_plus_x, label="absorbed tail")
 
 
 def _in_A(b, coefficients, A, label):
