@@ -7,11 +7,15 @@ separate diffuse closure 1% off its Principled's (measured), later versions the 
 
 EEVEE's closure reflects its colour A; Cycles' random walks reflect their albedo on the object
 (``luts/subsurface.object_ratio``: k A on a half-space, more where light gets through the
-object), so the colour both closures share is scaled by 1 + weight (ratio - 1): their sum is
-Cycles', the split between them EEVEE's Principled's. The object's size is half
-its smallest dimension (an Attribute node reading the object's ``dimensions``: EEVEE gives a
-shader no thickness). Burley and the legacy walk keep EEVEE's A, and so does Random Walk before
-Blender 5.2, whose Cycles walks otherwise (``compat.CYCLES_RANDOM_WALK_AS_FITTED``)."""
+object). The half-space's share, k A, scales the colour both closures share by 1 + weight (k -
+1): their sum is Cycles' half-space, the split between them EEVEE's Principled's. The rest, the
+light that crossed the object, leaves it lit from the far side, which EEVEE's screen-space
+scattering does not carry: it is drawn as a diffuse closure facing away (normal -N), lit by the
+world behind the surface (in a uniform world the same light; under an HDRI what the far side
+sees). The object's size is half its smallest dimension (an Attribute node reading the object's
+``dimensions``: EEVEE gives a shader no thickness). Burley and the legacy walk keep EEVEE's A,
+and so does Random Walk before Blender 5.2, whose Cycles walks otherwise
+(``compat.CYCLES_RANDOM_WALK_AS_FITTED``)."""
 
 from ...luts import subsurface as walk
 from .. import compat
@@ -25,28 +29,38 @@ def diffuse_and_subsurface(b, s, albedo):
     """The diffuse and subsurface closures beneath the dielectric, of colour ``albedo`` (what
     of the base colour reaches them)."""
     method = subsurface_method_of(s.lobes)
+    through = None
     if method in FITTED:
         b.frame("Subsurface: Cycles' random walk's albedo (luts/subsurface.py)")
-        ratio = _object_ratio(b, s, method)
-        share = b.mix("VECTOR", s.subsurface_weight, (1.0, 1.0, 1.0), ratio, label="1 + weight (ratio - 1)")
-        albedo = b.vmath("MULTIPLY", albedo, share, label="colour, the walk's albedo")
+        ratio, k = _object_ratio(b, s, method)
+        half_space = b.vmath("MINIMUM", k, ratio, label="the half-space's ratio")
+        through = b.vmath("MULTIPLY", b.vmath("SUBTRACT", ratio, half_space),
+                          b.scale(albedo, s.subsurface_weight), label="colour through the object")
+        share = b.mix("VECTOR", s.subsurface_weight, (1.0, 1.0, 1.0), half_space, label="1 + weight (k - 1)")
+        albedo = b.vmath("MULTIPLY", albedo, share, label="colour, the half-space's albedo")
     b.frame("Diffuse and subsurface: EEVEE's Principled, its share")
     inputs = {"Base Color": albedo, "Subsurface Weight": s.subsurface_weight, "Subsurface Radius": s.subsurface_radius,
               "Subsurface Scale": 1.0, "Specular IOR Level": 0.0, "Normal": s.N}
     principled = b.node("ShaderNodeBsdfPrincipled", "Diffuse and subsurface (EEVEE's Principled)", inputs,
                         subsurface_method=method)
-    return principled.outputs[0]
+    if through is None:
+        return principled.outputs[0]
+    b.frame("Light through the object: a diffuse facing away, lit from the far side")
+    away = b.node("ShaderNodeBsdfDiffuse", "Through the object (normal -N)",
+                  {"Color": through, "Normal": b.scale(s.N, -1.0, label="-N")})
+    return b.node("ShaderNodeAddShader", "subsurface + through", [principled.outputs[0], away.outputs[0]]).outputs[0]
 
 
 def _object_ratio(b, s, method):
-    """tail min(k T, 1 / A) + (1 - tail) / A per channel: the walk's albedo on this object over
-    its base colour A."""
+    """(tail min(k T, 1 / A) + (1 - tail) / A, k) per channel: the walk's albedo on this object
+    over its base colour A, and the half-space's."""
     A = s.clamped_base_color
     rho = _rho(b, s, method)
-    kT = b.vmath("MULTIPLY", _half_space_ratio(b, s, method, A), _through(b, method, A, rho), label="k T")
+    k = _half_space_ratio(b, s, method, A)
+    kT = b.vmath("MULTIPLY", k, _through(b, method, A, rho), label="k T")
     inverse = b.vmath("DIVIDE", (1.0, 1.0, 1.0), A, label="1 / A")
     held = b.vmath("SUBTRACT", b.vmath("MINIMUM", kT, inverse, label="min(k T, 1 / A)"), inverse)
-    return b.vmath("MULTIPLY_ADD", _absorbed_tail(b, method, A, rho), held, inverse, label="walk albedo / A")
+    return b.vmath("MULTIPLY_ADD", _absorbed_tail(b, method, A, rho), held, inverse, label="walk albedo / A"), k
 
 
 def _half_space_ratio(b, s, method, A):

@@ -96,3 +96,49 @@ def test_the_velvet_s_residue_is_eevee_s_deferred_store(presets):
     for column, (ours, theirs) in enumerate(zip(node, builtin)):
         print(f"velvet, forward, column {column}: node {np.round(ours, 4)}, built-in {np.round(theirs, 4)}")
         assert ours.max() <= theirs.max()
+
+
+def turned_world(name, degrees):
+    """One of Blender's studio-light HDRIs turned about the vertical by ``degrees``."""
+    import math
+
+    import bpy
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    world = compat.new_world(f"{name} turned {degrees}")
+    tree = world.node_tree
+    texture = tree.nodes.new("ShaderNodeTexEnvironment")
+    folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
+    texture.image = bpy.data.images.load(f"{folder}/{name}.exr", check_existing=True)
+    mapping = tree.nodes.new("ShaderNodeMapping")
+    mapping.inputs["Rotation"].default_value[2] = math.radians(degrees)
+    tree.links.new(tree.nodes.new("ShaderNodeTexCoord").outputs["Generated"], mapping.inputs["Vector"])
+    tree.links.new(mapping.outputs["Vector"], texture.inputs["Vector"])
+    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
+    tree.links.new(texture.outputs["Color"], background.inputs["Color"])
+    return world
+
+
+@pytest.mark.newest
+def test_a_translucent_pearl_reads_cycles_from_its_lit_side_and_the_other(presets):
+    """Much of the OpenPBR pearl's light crosses the sphere (radius 0.3-0.5 on it), which Cycles
+    carries from where it entered; the node draws it as a diffuse facing away, lit from the far
+    side. Under forest.exr as seen and turned half round, over each disc: the node within 7.5%
+    in both views (measured 5.3.0: 6.6% / 3.7%; drawn where it leaves, as EEVEE's closure
+    lights it, 18% and 11%), the built-in 11% and 25% off."""
+    furnace = importlib.import_module(ADDON + ".scenes.furnace")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    name = "OpenPBR pearl"
+    model, _, values = presets.PRESETS[name]
+    inputs = presets.available_inputs(presets.principled(model, values))
+    rows = [(name, lambda rougher: presets.material(name, inputs, rougher))]
+    for degrees in (0, 180):
+        scene, grid = furnace.build_scene("Pearl", rows, presets.ROUGHER, cell_px=64, world=turned_world("forest", degrees))
+        keys = [(name, "ANY")]
+        before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 128)
+        convert_scene(scene)
+        after = measure.render_all(scene, grid, keys, ("EEVEE",), 16, 128)
+        node, builtin = (np.abs(e[0]).max() for e in measure.disc_errors(
+            before, after, grid, lambert=False, cycles=before.pixels["CYCLES"]))
+        furnace.remove_scene(scene)
+        print(f"pearl under forest.exr turned {degrees} deg: ours {node:.4f}, built-in {builtin:.4f}")
+        assert node <= 0.075 and builtin >= 0.10, degrees
