@@ -29,13 +29,13 @@ def diffuse_and_subsurface(b, s, albedo):
     """The diffuse and subsurface closures beneath the dielectric, of colour ``albedo`` (what
     of the base colour reaches them)."""
     method = subsurface_method_of(s.lobes)
-    through = None
+    crossed = None
     if method in FITTED:
         b.frame("Subsurface: Cycles' random walk's albedo (luts/subsurface.py)")
         ratio, k = _object_ratio(b, s, method)
         half_space = b.vmath("MINIMUM", k, ratio, label="the half-space's ratio")
-        through = b.vmath("MULTIPLY", b.vmath("SUBTRACT", ratio, half_space),
-                          b.scale(albedo, s.subsurface_weight), label="colour through the object")
+        crossed = b.vmath("MULTIPLY", b.vmath("SUBTRACT", ratio, half_space),
+                          b.scale(albedo, s.subsurface_weight), label="colour that crossed the object")
         share = b.mix("VECTOR", s.subsurface_weight, (1.0, 1.0, 1.0), half_space, label="1 + weight (k - 1)")
         albedo = b.vmath("MULTIPLY", albedo, share, label="colour, the half-space's albedo")
     b.frame("Diffuse and subsurface: EEVEE's Principled, its share")
@@ -43,11 +43,11 @@ def diffuse_and_subsurface(b, s, albedo):
               "Subsurface Scale": 1.0, "Specular IOR Level": 0.0, "Normal": s.N}
     principled = b.node("ShaderNodeBsdfPrincipled", "Diffuse and subsurface (EEVEE's Principled)", inputs,
                         subsurface_method=method)
-    if through is None:
+    if crossed is None:
         return principled.outputs[0]
     b.frame("Light through the object: a diffuse facing away, lit from the far side")
     away = b.node("ShaderNodeBsdfDiffuse", "Through the object (normal -N)",
-                  {"Color": through, "Normal": b.scale(s.N, -1.0, label="-N")})
+                  {"Color": crossed, "Normal": b.scale(s.N, -1.0, label="-N")})
     return b.node("ShaderNodeAddShader", "subsurface + through", [principled.outputs[0], away.outputs[0]]).outputs[0]
 
 
