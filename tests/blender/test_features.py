@@ -242,8 +242,8 @@ THIN_WALKS = [("RANDOM_WALK", 0.0, 8.0, 0.075), ("RANDOM_WALK", 0.45, 4.0, 0.035
 def test_a_walk_through_a_thin_object_reads_cycles_albedo(addon):
     """Past the cubic's end the light the object absorbs falls as Cycles' walk's does: colours
     (0.2, 0.5, 0.8), no specular, over each disc with EEVEE's floor divided out, the node within
-    3.5% (7.5% at radius x scale 0.4) where the built-in reads 18-46% dark and T held at
-    RHO_MAX read 17-30%. Walks this Blender's Cycles walks otherwise are left out
+    3.5% (7.5% at radius x scale 0.4; measured 5.3.0: 6.5%, 1.5%, 2.8%, 2.0%) where the built-in
+    reads 37-46% dark and T held at RHO_MAX read 17-30% (29% at 0.4, the test broken so). Walks this Blender's Cycles walks otherwise are left out
     (nodes/lobes/subsurface.FITTED)."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     readout = importlib.import_module(ADDON + ".scenes.readout")

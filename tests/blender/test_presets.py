@@ -99,22 +99,16 @@ def test_the_velvet_s_residue_is_eevee_s_deferred_store(presets):
 
 
 def turned_world(name, degrees):
-    """One of Blender's studio-light HDRIs turned about the vertical by ``degrees``."""
+    """One of Blender's studio-light HDRIs (test_lighting's) turned about the vertical by ``degrees``."""
     import math
 
-    import bpy
-    compat = importlib.import_module(ADDON + ".nodes.compat")
-    world = compat.new_world(f"{name} turned {degrees}")
+    from test_lighting import hdri_world
+    world = hdri_world(name)
     tree = world.node_tree
-    texture = tree.nodes.new("ShaderNodeTexEnvironment")
-    folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")
-    texture.image = bpy.data.images.load(f"{folder}/{name}.exr", check_existing=True)
     mapping = tree.nodes.new("ShaderNodeMapping")
     mapping.inputs["Rotation"].default_value[2] = math.radians(degrees)
     tree.links.new(tree.nodes.new("ShaderNodeTexCoord").outputs["Generated"], mapping.inputs["Vector"])
-    tree.links.new(mapping.outputs["Vector"], texture.inputs["Vector"])
-    background = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeBackground")
-    tree.links.new(texture.outputs["Color"], background.inputs["Color"])
+    tree.links.new(mapping.outputs["Vector"], tree.nodes["Environment Texture"].inputs["Vector"])
     return world
 
 
@@ -122,9 +116,9 @@ def turned_world(name, degrees):
 def test_a_translucent_pearl_reads_cycles_from_its_lit_side_and_the_other(presets):
     """Much of the OpenPBR pearl's light crosses the sphere (radius 0.3-0.5 on it), which Cycles
     carries from where it entered; the node draws it as a diffuse facing away, lit from the far
-    side. Under forest.exr as seen and turned half round, over each disc: the node within 7.5%
-    in both views (measured 5.3.0: 6.6% / 3.7%; drawn where it leaves, as EEVEE's closure
-    lights it, 18% and 11%), the built-in 11% and 25% off."""
+    side. Under forest.exr as seen and turned half round, over each disc, as authored and 0.3
+    rougher: the node within 7.5% in both views (measured 5.3.0: 6.1% / 5.2%; drawn where it
+    leaves, as EEVEE's closure lights it, 18.1% as seen), the built-in 13.1% / 25.6% off."""
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     name = "OpenPBR pearl"
