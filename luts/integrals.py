@@ -89,17 +89,19 @@ def eevee_albedo(lobe):
 
 
 # R(mu, r, eta) = integral f_r N.L dL and T(mu, r, eta) = integral f_t |N.L| dL: the
-# reflection and refraction of a GGX glass entering a denser medium (Walter et al. 2007,
-# eqs. 20-21, radiance not scaled by 1/eta^2, as Cycles). R, the reflection with the real
-# Fresnel (eq. 22), is also the albedo of a dielectric specular lobe. With H ~ D_V(H) the refracted
+# reflection and refraction of a GGX glass of relative IOR eta (Walter et al. 2007, eqs. 20-21,
+# radiance not scaled by 1/eta^2, as Cycles). R, the reflection with the real Fresnel (eq. 22),
+# is also the albedo of a dielectric specular lobe. With H ~ D_V(H) the refracted
 # L = (V.H / eta - c) H - V / eta, c = sqrt(1 - (1 - V.H^2) / eta^2) (eq. 40), is weighted
-# (1 - F) G2(V, L) / G1(V), G2 height-correlated on |N.L| (Heitz 2014 eq. 99).
+# (1 - F) G2(V, L) / G1(V), G2 height-correlated on |N.L| (Heitz 2014 eq. 99); below 1 (light
+# leaving the denser side) a microfacet past its critical angle reflects all (F = 1, no L).
 def glass_albedo(lobe, eta):
     F = fresnel_dielectric(lobe.VoH, eta)
     R = lobe.mean(lobe.weight * F)
-    c = np.sqrt(np.maximum(1.0 - (1.0 - lobe.VoH ** 2) / eta ** 2, 0.0))
+    c2 = 1.0 - (1.0 - lobe.VoH ** 2) / eta ** 2
+    c = np.sqrt(np.maximum(c2, 0.0))
     NoL = (lobe.VoH / eta - c) * lobe.NoH - lobe.NoV / eta
-    below = NoL < 0.0
+    below = (NoL < 0.0) & (c2 > 0.0)
     G2 = G2_height_correlated(lobe.NoV, np.where(below, -NoL, 1.0), lobe.alpha)
     T = lobe.mean(np.where(below, (1.0 - F) * G2, 0.0) / lobe.G1_V)
     return R, T
@@ -125,6 +127,22 @@ def glass_average_albedo(roughness, etas, count, nodes=32):
     lobe = _Lobe(np.tile(mu, r.size), np.repeat(r, nodes), count)
     return np.stack([2.0 * np.sum(sum(glass_albedo(lobe, eta)).reshape(r.size, nodes) * mu * w, axis=-1)
                      for eta in etas], axis=-1)
+
+
+# Ebar_in(r, eta) = 2 integral_0^1 (R + T)(mu, r, 1/eta) mu dmu and Tbar_in = 2 integral_0^1
+# T(mu, r, 1/eta) mu dmu: a glass of IOR eta seen from inside, its light spread over the
+# hemisphere (a solid's interior after its first bounces), total internal reflection included.
+# Gauss-Legendre on each side of the critical cosine mu_c = sqrt(1 - 1/eta^2), where a smooth
+# surface's albedo jumps. Reciprocity (the BTDF's eta^2 symmetry) gives Tbar_in = Tbar_out / eta^2.
+def glass_inside_average(roughness, eta, count, nodes=24):
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    mu_c = np.sqrt(1.0 - 1.0 / eta ** 2)
+    mu = np.concatenate([0.5 * (x + 1.0) * mu_c, mu_c + 0.5 * (x + 1.0) * (1.0 - mu_c)])
+    w = np.concatenate([0.5 * w * mu_c, 0.5 * w * (1.0 - mu_c)])
+    r = np.asarray(roughness, dtype=np.float64).reshape(-1)
+    lobe = _Lobe(np.tile(mu, r.size), np.repeat(r, mu.size), count)
+    R, T = (v.reshape(r.size, mu.size) for v in glass_albedo(lobe, 1.0 / eta))
+    return 2.0 * np.sum((R + T) * mu * w, axis=-1), 2.0 * np.sum(T * mu * w, axis=-1)
 
 
 # E(mu, alpha_x, alpha_y, phi) = integral f/F N.L dL for V = (sin cos phi, sin sin phi, mu): the

@@ -26,13 +26,14 @@ def G2_height_correlated(NoV, NoL, alpha):
 
 
 def fresnel_dielectric(cos_i, eta):
-    """Unpolarized Fresnel reflectance entering a denser dielectric (eta >= 1, so no total
-    internal reflection), Walter et al. 2007 eq. 22."""
+    """Unpolarized Fresnel reflectance at a dielectric of relative IOR ``eta`` (Walter et al.
+    2007 eq. 22); 1 beyond the critical angle where eta < 1 (total internal reflection)."""
     c = np.abs(cos_i)
-    g = np.sqrt(eta * eta - 1.0 + c * c)
+    g2 = eta * eta - 1.0 + c * c
+    g = np.sqrt(np.maximum(g2, 0.0))
     a = (g - c) / (g + c)
     b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0)
-    return 0.5 * a * a * (1.0 + b * b)
+    return np.where(g2 > 0.0, 0.5 * a * a * (1.0 + b * b), 1.0)
 
 
 def schlick_weight(VoH):

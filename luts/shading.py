@@ -7,6 +7,7 @@ Each function takes arrays that broadcast against each other; colours are (..., 
 
 import numpy as np
 
+from . import integrals
 from .table import f0_of_ior
 
 # shared with the node group (nodes/group.py imports them)
@@ -146,6 +147,69 @@ def glass(table, ior, NoV, roughness, base_color, tint=(1.0, 1.0, 1.0), specular
     Eavg = table.glass_average(roughness, eta)[..., None]
     k = 1.0 + Favg * Eavg / (1.0 - Favg * (1.0 - Eavg)) * (1.0 / np.maximum(E_g, E_MIN) - 1.0)
     return reflected * k, np.maximum(refracted, 0.0) * c * k
+
+
+# A solid glass's interior (its light past the first interface, until it leaves): in Cycles'
+# Multiscatter GGX every interface the light meets inside scales by 1 + Fms (1/E_in - 1) with
+# Fms from Favg = c, keeping e = E_in + Fms (1 - E_in) of what arrives (1 for a white glass),
+# and a share t = T_in / E_in of that leaves, tinted c. With the light inside spread over the
+# hemisphere (Ebar_in, Tbar_in: ``integrals.glass_inside_average``), what leaves after n
+# meetings is t (1 - t)^(n - 1) e^n, summing to the interior factor
+#
+#     M(c) = t e / (1 - (1 - t) e)
+#
+# over the c^2 of two smooth interfaces (M = 1 for a white glass and a smooth one). Ebar_in and
+# Tbar_out = Tbar_in eta^2 as polynomials in roughness r and x = 1/eta (rows r^i, columns x^j;
+# the loss 1 - Ebar_in from r^2): least squares through the integrals at IOR 1.01-3
+# (``fit_glass_inside``), within 0.009 and 0.006 of them.
+GLASS_INSIDE_LOSS = ((-1.63059, 8.43087, -16.9821, 10.361),
+                     (12.9523, -64.5621, 125.077, -73.1408),
+                     (-19.1291, 104.691, -197.456, 111.207),
+                     (8.40687, -48.6657, 89.9404, -49.3341))
+GLASS_OUTSIDE_TRANSMISSION = ((0.268718, 1.95424, -2.03449, 0.807938),
+                              (0.0708695, -0.428761, 0.67107, -0.213177),
+                              (0.136874, -0.032144, 0.87888, -1.35306),
+                              (-0.289591, 0.138674, -0.919859, 1.17861))
+GLASS_INSIDE_X = (1.0 / 3.0, 0.99)  # the fit's range of 1/IOR; the node clamps to it
+
+
+def glass_inside_basis(roughness, x, loss):
+    r, x = np.asarray(roughness, dtype=np.float64), np.asarray(x, dtype=np.float64)
+    return np.stack([r ** (i + 2 * loss) * x ** j for i in range(4) for j in range(4)], axis=-1)
+
+
+def fit_glass_inside(count=2048):
+    """(GLASS_INSIDE_LOSS, GLASS_OUTSIDE_TRANSMISSION) refitted: 4 x 4 each, and the integrals
+    (roughness, x, Ebar_in, Tbar_in) they were fitted through."""
+    roughness = np.linspace(0.0, 1.0, 21)
+    x = np.linspace(GLASS_INSIDE_X[1], GLASS_INSIDE_X[0], 23)
+    E, T = np.array([integrals.glass_inside_average(roughness, 1.0 / xk, count) for xk in x]).transpose(1, 0, 2)
+    r, X = np.meshgrid(roughness, x)
+    fits = [np.linalg.lstsq(glass_inside_basis(r, X, loss).reshape(-1, 16), y.ravel(), rcond=None)[0].reshape(4, 4)
+            for loss, y in ((True, 1.0 - E), (False, T / X ** 2))]
+    return (*fits, r, X, E, T)
+
+
+def glass_inside_average(roughness, ior):
+    """(Ebar_in, Tbar_in) of a glass of IOR ``ior`` seen from inside, from the fits."""
+    x = np.clip(1.0 / np.asarray(ior, dtype=np.float64), *GLASS_INSIDE_X)
+    r = np.clip(roughness, 0.0, 1.0)
+    loss = glass_inside_basis(r, x, True) @ np.ravel(GLASS_INSIDE_LOSS)
+    T_out = glass_inside_basis(r, x, False) @ np.ravel(GLASS_OUTSIDE_TRANSMISSION)
+    return 1.0 - loss, T_out * x * x
+
+
+def glass_interior(roughness, ior, base_color, compensation=1.0):
+    """M(c), c = sqrt(base colour): the solid's interior over two smooth interfaces' c^2, Fms
+    scaled by ``compensation`` (0: plain single-scattering GGX, every interface losing 1 - E_in);
+    1 where the IOR is below 1 (a bubble: light leaves it into the denser side, no total
+    internal reflection holds it)."""
+    E, T = (np.asarray(v)[..., None] for v in glass_inside_average(roughness, ior))
+    c = np.sqrt(np.clip(base_color, 0.0, 1.0))
+    e = E + c * E / (1.0 - c * (1.0 - E)) * compensation * (1.0 - E)
+    t = T / np.maximum(E, E_MIN)
+    M = t * e / (1.0 - (1.0 - t) * e)
+    return np.where(np.asarray(ior)[..., None] > 1.0, M, 1.0)
 
 
 def inside_reflection(table_reflection, ior, NoV, roughness):

@@ -8,8 +8,10 @@ and k = 1 + Fms (1/E_g - 1), Fms = Favg Eavg_g / (1 - Favg (1 - Eavg_g)) (Cycles
 
 at its surface. EEVEE's refraction closure stands for the whole solid, entering and leaving (it
 squares the closure's colour for that, and its Principled feeds it sqrt(base colour)), so the node
-tints the refraction c at both interfaces, c^2 = base colour; what the second interface reflects
-stays inside until it leaves, so it adds no Fresnel loss (a white glass in a furnace reads 1).
+tints the refraction c at both interfaces, c^2 = base colour, times the interior's M(c)
+(``luts.shading.glass_interior``): each interface the light meets inside keeps e = E_in + Fms
+(1 - E_in) of it, t = T_in / E_in leaving, M = t e / (1 - (1 - t) e), 1 for a white glass
+(which in a furnace reads 1) and for a smooth one.
 
 each weighted by (1 - metallic) x transmission x what reaches it. The reflection joins the base
 layer's glossy closure (one GGX closure, as EEVEE's Principled builds it); the base layer draws
@@ -17,6 +19,7 @@ the refraction beside its diffuse, since EEVEE renders a refraction closure's co
 beside it (``specular.py``). The dielectric and diffuse keep the rest."""
 
 from . import Layer, ggx
+from ...luts.shading import GLASS_INSIDE_LOSS, GLASS_INSIDE_X, GLASS_OUTSIDE_TRANSMISSION
 
 
 def layer(b, s, above):
@@ -45,6 +48,9 @@ def layer(b, s, above):
     kept = b.vmath("DIVIDE", not_reflected, b.math("SUBTRACT", 1.0, lobe.F0), label="(1 - F0 tint) / (1 - F0)")
     # EEVEE's refraction closure stands for the solid, both its interfaces: tinted c at each
     refracted = b.vmath("MULTIPLY", b.scale(kept, refracted), s.clamped_base_color, label="refraction x c^2")
+    with b.new_frame("Transmission: the solid's interior"):
+        interior = _interior(b, s, lobe, tint)
+    refracted = b.vmath("MULTIPLY", refracted, interior, label="refraction x c^2 M(c)")
     share = s.transmission
     if "metal" in s.lobes:
         share = b.math("MULTIPLY", share, s.not_metallic, label="(1 - metallic) t")
@@ -53,6 +59,39 @@ def layer(b, s, above):
         weight = b.vmath("MULTIPLY", weight, above.reaching, label="k x share x reaching")
     return Layer([], glossy=b.vmath("MULTIPLY", reflected, weight, label="glass reflection"),
                  refraction=b.vmath("MULTIPLY", refracted, weight, label="glass refraction"))
+
+
+def _interior(b, s, lobe, c):
+    """M(c), what the solid's interior keeps of the light it refracts (``luts.shading.
+    glass_interior``): Ebar_in and Tbar_in from their fits in roughness and x = 1/eta, Fms
+    scaled by the Compensation amount as every lobe's; 1 where the IOR is below 1."""
+    x = b.math("DIVIDE", 1.0, ggx.dielectric_eta(b, lobe), label="x = 1/eta")
+    x = b.math("MINIMUM", b.math("MAXIMUM", x, GLASS_INSIDE_X[0]), GLASS_INSIDE_X[1], label="x in the fit's range")
+    r = s.roughness
+    loss = b.math("MULTIPLY", _in_r_and_x(b, GLASS_INSIDE_LOSS, r, x), b.math("MULTIPLY", r, r), label="1 - Ebar_in")
+    E = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, loss), ggx.E_MIN, label="Ebar_in")
+    T = b.math("MULTIPLY", _in_r_and_x(b, GLASS_OUTSIDE_TRANSMISSION, r, x, "Tbar_out"), b.math("MULTIPLY", x, x),
+               label="Tbar_in = Tbar_out / eta^2")
+    t = b.math("DIVIDE", T, E, label="t = Tbar_in / Ebar_in")
+    Fms = b.vmath("DIVIDE", b.scale(c, E), b.vmath("MULTIPLY_ADD", c, b.math("SUBTRACT", E, 1.0), (1.0, 1.0, 1.0)),
+                  label="Fms = c E / (1 - c (1 - E))")
+    lost = b.math("MULTIPLY", s.compensation, b.math("SUBTRACT", 1.0, E), label="amount (1 - E)")
+    e = b.vmath("MULTIPLY_ADD", Fms, lost, E, label="e = E + Fms amount (1 - E)")
+    left = b.vmath("MULTIPLY_ADD", e, b.math("SUBTRACT", t, 1.0), (1.0, 1.0, 1.0), label="1 - (1 - t) e")
+    M = b.vmath("DIVIDE", b.scale(e, t), left, label="M = t e / (1 - (1 - t) e)")
+    bubble = b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1")
+    return b.mix("VECTOR", bubble, M, (1.0, 1.0, 1.0), label="M (1 below IOR 1)")
+
+
+def _in_r_and_x(b, rows, r, x, label=None):
+    """sum_i r^i sum_j a_ij x^j, Horner's rule in each."""
+    value = None
+    for coefficients in reversed(rows):
+        p = coefficients[-1]
+        for a in reversed(coefficients[:-1]):
+            p = b.math("MULTIPLY_ADD", p, x, a)
+        value = p if value is None else b.math("MULTIPLY_ADD", value, r, p)
+    return b.math("ADD", value, 0.0, label=label) if label else value
 
 
 def _inside_reflection(b, s, table_reflection):

@@ -279,25 +279,25 @@ def test_a_walk_through_a_thin_object_reads_cycles_albedo(addon):
 def test_glass_lands_on_cycles_glass(coverage):
     """A white glass is invisible in Cycles' furnace; EEVEE's built-in squares its refraction's
     colour, the Fresnel's transmittance included, and reads 3.6% dark on average (4.9% at most),
-    more beside a diffuse. A tinted glass: the furnace's Cycles (spheres seen by the camera only)
-    refracts at one interface, EEVEE's refraction stands for the solid's two, so EEVEE should read
-    Cycles' surface with its refraction (luts/shading.glass) tinted c once more. That is Cycles'
-    solid sphere at roughness 0.2 (within 0.3%, 5.3.0); rough tinted solids read darker there
-    (docs/accuracy.md, the coverage scene)."""
+    more beside a diffuse. A tinted glass against Cycles' solid sphere (``measure.solid_cycles``:
+    in, around inside, out), which EEVEE's refraction closure stands for: its rough interior
+    keeps less of a tinted light (``luts.shading.glass_interior``): the node 2.2% mean, 9.7% at
+    most (roughness 0.5, the centre, where the interior's light is not yet spread: the built-in
+    there within 2.3%, its darker refraction cancelling), the built-in 9.8% / 41%; the two
+    interfaces' c^2 alone read 14.6% / 54% (5.3.0)."""
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
-    luts = importlib.import_module(ADDON + ".luts")
-    shading = importlib.import_module(ADDON + ".luts.shading")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
     scene, grid = coverage_scene.build_scene(GLASSES, lambert=True)
     keys = [(name, "ANY") for name in GLASSES] + [("Lambert", "ANY")]
     glasses = {obj.material_slots[0].material for obj in scene.objects
                if obj.type == "MESH" and not obj.name.startswith("Lambert")}
-    before, after, _ = converted_renders(scene, grid, keys, glasses)
-    importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
     tinted = list(GLASSES).index("Tinted glass")
-    base = np.array(GLASSES["Tinted glass"][0]["Base Color"][:3])
-    for band, NoV in BAND_NOV.items():  # Cycles' surface, its refraction tinted c once more
-        _, refraction = shading.glass(luts.load(), 1.5, NoV, np.array(grid.roughness), base)
-        before.means["CYCLES"][band][tinted] += refraction * (np.sqrt(base) - 1.0)
+    before, after, _ = converted_renders(scene, grid, keys, glasses)
+    solid = readout.sphere_means(measure.solid_cycles(scene, grid, [tinted], 64, before.pixels["CYCLES"]), grid)
+    importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
+    for band in BAND_NOV:
+        before.means["CYCLES"][band][tinted] = solid[band][tinted]
     features, _, coverage_before, coverage_after, _, _ = coverage
     found = {}
     for name, (ours, builtin) in {
@@ -306,9 +306,9 @@ def test_glass_lands_on_cycles_glass(coverage):
             **{name: [errors(m, before, [k]) for m in (after, before)] for k, name in enumerate(GLASSES)}}.items():
         print(f"{name}, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
               f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
-        found[name] = ours.max(), builtin.mean()
+        found[name] = ours.max(), builtin.mean(), ours.mean()
     assert found["Glass"][0] <= 0.005 and found["Glass"][1] >= 0.03
-    assert found["Tinted glass"][0] <= 0.01 and found["Tinted glass"][1] >= 0.02
+    assert found["Tinted glass"][0] <= 0.11 and found["Tinted glass"][2] <= 0.03 and found["Tinted glass"][1] >= 0.07
     assert found["Glass beside diffuse"][0] <= 0.005 and found["Glass beside diffuse"][1] >= 0.015
 
 

@@ -935,3 +935,62 @@ def test_the_glass_lands_on_cycles_glass():
     assert np.abs(cycles[white] - 1.0).max() <= 0.003  # what a white glass is: invisible
     # a Specular Tint lowers the reflection and Cycles refracts the rest: a white rough glass gains
     assert cycles[(tinted > 0) & (base == 1.0)].max() >= 1.01
+
+
+def test_the_glass_interior_fits_hold_their_integrals():
+    """GLASS_INSIDE_LOSS and GLASS_OUTSIDE_TRANSMISSION, which the node evaluates: refitted, what
+    the constants say; within 0.009 (Ebar_in) and 0.006 (Tbar_in eta^2) of the integrals over IOR
+    1.01-3. The integral keeps reciprocity: seen from inside, Tbar_in eta^2 is the outside's Tbar."""
+    loss, transmission, roughness, x, E, T = shading.fit_glass_inside()
+    assert np.abs(loss - np.array(shading.GLASS_INSIDE_LOSS)).max() <= 1e-4 * np.abs(loss).max()
+    assert np.abs(transmission - np.array(shading.GLASS_OUTSIDE_TRANSMISSION)).max() <= 1e-4 * np.abs(transmission).max()
+    E_fit, T_fit = shading.glass_inside_average(roughness, 1.0 / x)
+    assert np.abs(E_fit - E).max() <= 0.009 and np.abs((T_fit - T) / x ** 2).max() <= 0.006
+    assert np.abs(E[:, 0] - 1.0).max() <= 1e-3  # a smooth interface loses nothing, reflecting or not
+    for eta in (1.2, 2.0):
+        _, T_in = integrals.glass_inside_average([0.3, 0.8], eta, 2048)
+        mu, w = np.polynomial.legendre.leggauss(32)
+        mu, w = 0.5 * (mu + 1.0), 0.5 * w
+        lobe = integrals._Lobe(np.tile(mu, 2), np.repeat([0.3, 0.8], 32), 2048)
+        T_out = 2.0 * np.sum(integrals.glass_albedo(lobe, eta)[1].reshape(2, 32) * mu * w, axis=-1)
+        assert np.abs(T_in * eta ** 2 - T_out).max() <= 0.003
+
+
+# Cycles' Principled glass spheres rendered as the solids they are (scenes/measure.solid_cycles:
+# 64 bounces, Filter Glossy off), read in bands of N.V: rows (IOR, base R, G, B, roughness, N.V,
+# R, G, B), 256 samples (tools/glass_albedo.py --solid), Blender 5.3.0
+GLASS_SOLID_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "glass_solid_cycles_5.3.npy"))
+
+
+def test_a_rough_tinted_solid_glass_lands_on_cycles_solid():
+    """The surface's reflection and its refraction tinted c once more and by the interior's M(c):
+    within 12% of Cycles' solid, 2.5% on average (measured 11.7%, 2.3%: the interior's light
+    taken as spread over the hemisphere, Cycles' brighter at the centre and darker at the rim),
+    where the two interfaces' c^2 alone read up to 103% over it, 14% on average. A white glass
+    is M = 1 (Cycles' white solids of IOR 1.2 and 1.5 within 1.4% of 1; of IOR 2, 0.92 at
+    roughness 1: its own compensation inside)."""
+    ior, base, roughness, NoV = GLASS_SOLID_CYCLES[:, 0], GLASS_SOLID_CYCLES[:, 1:4], GLASS_SOLID_CYCLES[:, 4], \
+        GLASS_SOLID_CYCLES[:, 5]
+    cycles = GLASS_SOLID_CYCLES[:, 6:]
+    reflection, refraction = shading.glass(TABLE, ior, NoV, roughness, base)
+    interior = shading.glass_interior(roughness, ior, base)
+    error = np.abs((reflection + refraction * np.sqrt(base) * interior) / cycles - 1.0)
+    squared_only = np.abs((reflection + refraction * np.sqrt(base)) / cycles - 1.0)
+    assert error.max() <= 0.12 and error.mean() <= 0.025
+    assert squared_only.max() >= 0.9 and squared_only.mean() >= 0.1
+    white = base[:, 0] == 1.0
+    assert np.abs(interior[white] - 1.0).max() <= 1e-6
+    assert np.abs(cycles[white & (ior < 2.0)] - 1.0).max() <= 0.015
+    smooth = shading.glass_interior(0.0, 1.5, np.array([0.8, 0.3, 0.1]))
+    assert np.abs(smooth - 1.0).max() <= 1e-3
+
+
+@pytest.mark.parametrize("roughness, ior, base", [(1.0, 1.0001, 0.0), (1.0, 1e6, 0.5), (1.0, 3.0, 1e-9),
+                                                  (2.0, 1.5, 0.5), (-1.0, 1.5, 0.5)])
+def test_the_glass_interior_stays_a_fraction_in_hard_cases(roughness, ior, base):
+    interior = shading.glass_interior(roughness, ior, np.full(3, base))
+    assert np.isfinite(interior).all() and interior.min() >= 0.0 and interior.max() <= 1.0 + 1e-6
+
+
+def test_a_bubble_has_no_interior_to_lose_light_in():
+    assert np.array_equal(shading.glass_interior(0.9, 0.75, np.array([0.8, 0.3, 0.1])), np.ones(3))
