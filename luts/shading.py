@@ -212,6 +212,13 @@ def glass_interior(roughness, ior, base_color, compensation=1.0):
     return np.where(np.asarray(ior)[..., None] > 1.0, M, 1.0)
 
 
+def solid_glass(table, ior, NoV, roughness, base_color):
+    """What EEVEE's refraction closure should draw for a solid glass: ``glass``'s reflection plus
+    its refraction tinted c once more (the second interface) and by the interior's M(c)."""
+    reflection, refraction = glass(table, ior, NoV, roughness, base_color)
+    return reflection + refraction * np.sqrt(np.clip(base_color, 0.0, 1.0)) * glass_interior(roughness, ior, base_color)
+
+
 def inside_reflection(table_reflection, ior, NoV, roughness):
     """A glass's reflection where its IOR is below 1 (light leaving the denser side): the table
     holds the IOR's inverse, which misses total internal reflection, so the reflection moves

@@ -76,11 +76,9 @@ def measure_solid(spp, cell_px):
 
 
 def model_solid(samples, table):
-    """What EEVEE's refraction closure should draw for each solid row: luts/shading.glass's
-    reflection + its refraction tinted c once more and by the interior's M(c), R G B."""
+    """luts/shading.solid_glass for each solid row, R G B."""
     ior, base, roughness, NoV = samples[:, 0], samples[:, 1:4], samples[:, 4], samples[:, 5]
-    reflection, refraction = shading.glass(table, ior, NoV, roughness, base)
-    return reflection + refraction * np.sqrt(base) * shading.glass_interior(roughness, ior, base)
+    return shading.solid_glass(table, ior, NoV, roughness, base)
 
 
 def model(samples, table):

@@ -974,7 +974,7 @@ def test_a_rough_tinted_solid_glass_lands_on_cycles_solid():
     cycles = GLASS_SOLID_CYCLES[:, 6:]
     reflection, refraction = shading.glass(TABLE, ior, NoV, roughness, base)
     interior = shading.glass_interior(roughness, ior, base)
-    error = np.abs((reflection + refraction * np.sqrt(base) * interior) / cycles - 1.0)
+    error = np.abs(shading.solid_glass(TABLE, ior, NoV, roughness, base) / cycles - 1.0)
     squared_only = np.abs((reflection + refraction * np.sqrt(base)) / cycles - 1.0)
     assert error.max() <= 0.12 and error.mean() <= 0.025
     assert squared_only.max() >= 0.9 and squared_only.mean() >= 0.1
