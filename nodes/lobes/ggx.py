@@ -34,13 +34,14 @@ class Lobe:
 @dataclass(frozen=True, kw_only=True)
 class DielectricLobe(Lobe):
     """A lobe with a dielectric's Fresnel: F0, z = F0^(1/4), its place on the table's z slices
-    (``slice`` k and ``slice_t`` between k and k + 1), the table's s there and sqrt F0."""
+    (``slice`` k and ``slice_t`` between k and k + 1), the table's s there and the IOR eta of
+    F0 (``dielectric_eta``)."""
     F0: object
     z: object
     slice: object
     slice_t: object
     s: object
-    z2: object
+    eta: object
 
 
 def lookup(b, image, table, NoV, roughness, moments=False):
@@ -95,7 +96,7 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
     slice_t = b.math("SUBTRACT", zk, slice_k, label="between k and k+1")
     s = _sliced(b, image, table, lobe.cell, slice_k, slice_t, table.layout.dielectric_s(), "s")
     return DielectricLobe(**vars(lobe), F0=F0, z=z, slice=slice_k, slice_t=slice_t, s=s,
-                          z2=b.math("SQRT", F0, label="sqrt F0"))
+                          eta=dielectric_eta(b, b.math("SQRT", F0, label="sqrt F0")))
 
 
 def glass_albedo(b, image, table, lobe):
@@ -247,17 +248,17 @@ def dielectric_albedo(b, tint, lobe, amount, variant):
     return b.vmath("MULTIPLY", single, factor, label="dielectric albedo")
 
 
-def dielectric_eta(b, lobe):
-    """The IOR of ``lobe``'s F0, (1 + sqrt F0) / (1 - sqrt F0) (Cycles' ``ior_from_F0``)."""
-    return b.math("DIVIDE", b.math("ADD", 1.0, lobe.z2), b.math("SUBTRACT", 1.0, lobe.z2), label="eta")
+def dielectric_eta(b, sqrt_F0):
+    """The IOR of F0, (1 + sqrt F0) / (1 - sqrt F0) (Cycles' ``ior_from_F0``)."""
+    return b.math("DIVIDE", b.math("ADD", 1.0, sqrt_F0), b.math("SUBTRACT", 1.0, sqrt_F0), label="eta")
 
 
 def dielectric_average(b, lobe, F0_tint):
     """Favg of the tinted dielectric Fresnel: mix(F0 tint, 1, s) at the s of the untinted
     Favg, Kulla & Conty's fit (``luts.shading.dielectric_average``), as Cycles."""
-    eta = dielectric_eta(b, lobe)
-    Fss = b.math("DIVIDE", b.math("SUBTRACT", eta, 1.0),
-                 b.math("MULTIPLY_ADD", eta, DIELECTRIC_AVERAGE_FIT[1], DIELECTRIC_AVERAGE_FIT[0]), label="Favg (fit)")
+    Fss = b.math("DIVIDE", b.math("SUBTRACT", lobe.eta, 1.0),
+                 b.math("MULTIPLY_ADD", lobe.eta, DIELECTRIC_AVERAGE_FIT[1], DIELECTRIC_AVERAGE_FIT[0]),
+                 label="Favg (fit)")
     s_avg = b.math("DIVIDE", b.math("SUBTRACT", Fss, lobe.F0),
                    b.math("SUBTRACT", 1.0, lobe.F0), label="s of Favg", clamp=True)
     return b.vmath("MULTIPLY_ADD", F0_tint, b.math("SUBTRACT", 1.0, s_avg), s_avg,

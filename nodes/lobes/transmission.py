@@ -65,7 +65,7 @@ def _interior(b, s, lobe, c):
     """M(c), what the solid's interior keeps of the light it refracts (``luts.shading.
     glass_interior``): Ebar_in and Tbar_in from their fits in roughness and x = 1/eta, Fms
     scaled by the Compensation amount as every lobe's; 1 where the IOR is below 1."""
-    x = b.math("DIVIDE", 1.0, ggx.dielectric_eta(b, lobe), label="x = 1/eta")
+    x = b.math("DIVIDE", 1.0, lobe.eta, label="x = 1/eta")
     x = b.math("MINIMUM", b.math("MAXIMUM", x, GLASS_INSIDE_X[0]), GLASS_INSIDE_X[1], label="x in the fit's range")
     r = s.roughness
     loss = b.math("MULTIPLY", _in_r_and_x(b, GLASS_INSIDE_LOSS, r, x), b.math("MULTIPLY", r, r), label="1 - Ebar_in")
@@ -91,7 +91,9 @@ def _in_r_and_x(b, rows, r, x, label=None):
         for a in reversed(coefficients[:-1]):
             p = b.math("MULTIPLY_ADD", p, x, a)
         value = p if value is None else b.math("MULTIPLY_ADD", value, r, p)
-    return b.math("ADD", value, 0.0, label=label) if label else value
+    if label:
+        value.node.label = label
+    return value
 
 
 def _inside_reflection(b, s, table_reflection):
@@ -123,6 +125,5 @@ def _inside_reflection(b, s, table_reflection):
 def closure_ior(b, s, lobe):
     """The IOR Cycles refracts with: from F0, so Specular IOR Level moves it as it moves the
     Fresnel; below 1 where the IOR input is (Cycles' ``ior_from_F0``, then 1/eta)."""
-    eta = ggx.dielectric_eta(b, lobe)
     inside = b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1")
-    return b.mix("FLOAT", inside, eta, b.math("DIVIDE", 1.0, eta, label="1 / eta"), label="refraction IOR")
+    return b.mix("FLOAT", inside, lobe.eta, b.math("DIVIDE", 1.0, lobe.eta, label="1 / eta"), label="refraction IOR")
