@@ -96,15 +96,19 @@ def eevee_albedo(lobe):
 # (1 - F) G2(V, L) / G1(V), G2 height-correlated on |N.L| (Heitz 2014 eq. 99); below 1 (light
 # leaving the denser side) a microfacet past its critical angle reflects all (F = 1, no L).
 def glass_albedo(lobe, eta):
+    F, _, transmitted = _refraction(lobe, eta)
+    return lobe.mean(lobe.weight * F), lobe.mean(transmitted)
+
+
+def _refraction(lobe, eta):
+    """Per sample: the Fresnel F, the refracted |N.L| and the refraction's weight."""
     F = fresnel_dielectric(lobe.VoH, eta)
-    R = lobe.mean(lobe.weight * F)
     c2 = 1.0 - (1.0 - lobe.VoH ** 2) / eta ** 2
     c = np.sqrt(np.maximum(c2, 0.0))
     NoL = (lobe.VoH / eta - c) * lobe.NoH - lobe.NoV / eta
     below = (NoL < 0.0) & (c2 > 0.0)
     G2 = G2_height_correlated(lobe.NoV, np.where(below, -NoL, 1.0), lobe.alpha)
-    T = lobe.mean(np.where(below, (1.0 - F) * G2, 0.0) / lobe.G1_V)
-    return R, T
+    return F, np.where(below, -NoL, 0.0), np.where(below, (1.0 - F) * G2, 0.0) / lobe.G1_V
 
 
 # Eavg(r) = 2 integral_0^1 E(mu) mu dmu (Kulla & Conty 2017, slide 18), by Gauss-Legendre.
@@ -135,14 +139,39 @@ def glass_average_albedo(roughness, etas, count, nodes=32):
 # Gauss-Legendre on each side of the critical cosine mu_c = sqrt(1 - 1/eta^2), where a smooth
 # surface's albedo jumps. Reciprocity (the BTDF's eta^2 symmetry) gives Tbar_in = Tbar_out / eta^2.
 def glass_inside_average(roughness, eta, count, nodes=24):
-    x, w = np.polynomial.legendre.leggauss(nodes)
-    mu_c = np.sqrt(1.0 - 1.0 / eta ** 2)
-    mu = np.concatenate([0.5 * (x + 1.0) * mu_c, mu_c + 0.5 * (x + 1.0) * (1.0 - mu_c)])
-    w = np.concatenate([0.5 * w * mu_c, 0.5 * w * (1.0 - mu_c)])
+    mu, w = _split_gauss_legendre(np.sqrt(1.0 - 1.0 / eta ** 2), nodes)
     r = np.asarray(roughness, dtype=np.float64).reshape(-1)
     lobe = _Lobe(np.tile(mu, r.size), np.repeat(r, mu.size), count)
     R, T = (v.reshape(r.size, mu.size) for v in glass_albedo(lobe, 1.0 / eta))
     return 2.0 * np.sum((R + T) * mu * w, axis=-1), 2.0 * np.sum(T * mu * w, axis=-1)
+
+
+def _split_gauss_legendre(mu_c, nodes):
+    """Gauss-Legendre cosines and weights on [0, mu_c] and [mu_c, 1], ``nodes`` each."""
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    mu = np.concatenate([0.5 * (x + 1.0) * mu_c, mu_c + 0.5 * (x + 1.0) * (1.0 - mu_c)])
+    return mu, np.concatenate([0.5 * w * mu_c, 0.5 * w * (1.0 - mu_c)])
+
+
+# T1(mu, r, eta) = integral T(mu', r, 1/eta) p(mu') dmu' and E1 the same of (R + T)(mu', r, 1/eta),
+# p(mu') = integral f_t |N.L| delta(|N.L| - mu') dL / T(mu, r, eta): where the light a solid
+# sphere of glass refracts at N.V = mu first meets its surface from inside, and what that meeting
+# lets out (T1) and keeps in all (E1). A sphere's chord meets the far side at the angle it makes
+# with the near side's normal, so the refracted |N.L| is the cosine of that first meeting. R and T
+# from inside on Gauss-Legendre cosines each side of the critical cosine, linear between them.
+def glass_first_meeting(NoV, roughness, eta, count, nodes=48):
+    mu, _ = _split_gauss_legendre(np.sqrt(1.0 - 1.0 / eta ** 2), nodes)
+    mu = np.concatenate([[0.0], mu, [1.0]])
+    r = np.asarray(roughness, dtype=np.float64).reshape(-1)
+    inside = _Lobe(np.tile(mu, r.size), np.repeat(r, mu.size), count)
+    R, T = (v.reshape(r.size, mu.size) for v in glass_albedo(inside, 1.0 / eta))
+    NoV = np.asarray(NoV, dtype=np.float64).reshape(-1)
+    outside = _Lobe(np.tile(NoV, r.size), np.repeat(r, NoV.size), count)
+    _, NoL, transmitted = _refraction(outside, eta)
+    NoL, transmitted = NoL.reshape(r.size, NoV.size, count), transmitted.reshape(r.size, NoV.size, count)
+    T1, E1 = (np.array([np.sum(np.interp(NoL[k], mu, y[k]) * transmitted[k], axis=-1) for k in range(r.size)])
+              / np.maximum(np.sum(transmitted, axis=-1), 1e-30) for y in (T, R + T))
+    return E1, T1
 
 
 # E(mu, alpha_x, alpha_y, phi) = integral f/F N.L dL for V = (sin cos phi, sin sin phi, mu): the

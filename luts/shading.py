@@ -152,16 +152,20 @@ def glass(table, ior, NoV, roughness, base_color, tint=(1.0, 1.0, 1.0), specular
 # A solid glass's interior (its light past the first interface, until it leaves): in Cycles'
 # Multiscatter GGX every interface the light meets inside scales by 1 + Fms (1/E_in - 1) with
 # Fms from Favg = c, keeping e = E_in + Fms (1 - E_in) of what arrives (1 for a white glass),
-# and a share t = T_in / E_in of that leaves, tinted c. With the light inside spread over the
-# hemisphere (Ebar_in, Tbar_in: ``integrals.glass_inside_average``), what leaves after n
-# meetings is t (1 - t)^(n - 1) e^n, summing to the interior factor
+# and a share t = T_in / E_in of that leaves, tinted c. The first meeting is directional: a
+# sphere's chord meets the far side at the angle the refracted light left the near side at,
+# which the view's N.V decides (E1, t1: ``integrals.glass_first_meeting``; at the centre most
+# of the light leaves there, at the rim little). After it the light is taken as spread over the
+# hemisphere (Ebar_in, Tbar_in: ``integrals.glass_inside_average``), where what leaves after
+# n more meetings is t (1 - t)^(n - 1) e^n, so the interior factor over the c^2 of two smooth
+# interfaces is
 #
-#     M(c) = t e / (1 - (1 - t) e)
+#     M(c) = e1 (t1 + (1 - t1) M_avg),   M_avg = t e / (1 - (1 - t) e)
 #
-# over the c^2 of two smooth interfaces (M = 1 for a white glass and a smooth one). Ebar_in and
-# Tbar_out = Tbar_in eta^2 as polynomials in roughness r and x = 1/eta (rows r^i, columns x^j;
-# the loss 1 - Ebar_in from r^2): least squares through the integrals at IOR 1.01-3
-# (``fit_glass_inside``), within 0.009 and 0.006 of them.
+# (M = 1 for a white glass and a smooth one). Ebar_in and Tbar_out = Tbar_in eta^2 are
+# polynomials in roughness r and x = 1/eta (rows r^i, columns x^j; the loss 1 - Ebar_in from
+# r^2): least squares through the integrals at IOR 1.01-3 (``fit_glass_inside``), within 0.009
+# and 0.006 of them.
 GLASS_INSIDE_LOSS = ((-1.63059, 8.43087, -16.9821, 10.361),
                      (12.9523, -64.5621, 125.077, -73.1408),
                      (-19.1291, 104.691, -197.456, 111.207),
@@ -171,6 +175,24 @@ GLASS_OUTSIDE_TRANSMISSION = ((0.268718, 1.95424, -2.03449, 0.807938),
                               (0.136874, -0.032144, 0.87888, -1.35306),
                               (-0.289591, 0.138674, -0.919859, 1.17861))
 GLASS_INSIDE_X = (1.0 / 3.0, 0.99)  # the fit's range of 1/IOR; the node clamps to it
+# t1 and the loss 1 - E1 as polynomials in mu = N.V, r and x (t1[i][j][k] mu^i r^j x^k; the
+# loss r^2 times its own), least squares through the integrals weighted by how far M moves
+# with t1 at c = 0.3 (``fit_glass_first``).
+GLASS_FIRST_DEGREES = {"t1": (3, 3, 2), "loss": (2, 2, 2)}
+GLASS_FIRST_TRANSMITTED = (((-0.0717729, 0.850569, -1.18966), (0.678191, -4.87456, 6.19082),
+                            (-1.0919, 6.99814, -7.20028), (0.522188, -3.05754, 2.94782)),
+                           ((7.83636, -26.7794, 31.4756), (-24.0477, 87.9637, -108.839),
+                            (27.6241, -111.59, 145.537), (-12.0291, 52.6196, -67.652)),
+                           ((-27.2211, 112.926, -111.372), (89.1349, -383.245, 403.05),
+                            (-102.776, 459.504, -508.992), (40.4852, -186.903, 212.455)),
+                           ((23.1832, -94.9253, 86.6078), (-83.6521, 354.184, -339.555),
+                            (99.2017, -432.447, 431.255), (-38.5693, 172.277, -176.286)))
+GLASS_FIRST_LOSS = (((0.588612, -2.62171, 5.04221), (1.1565, 1.55606, -6.07507),
+                     (-1.16919, 0.418258, 1.82013)),
+                    ((-5.46215, 15.2498, -17.0709), (8.54606, -14.6839, 17.499),
+                     (-3.13649, 1.71521, -3.81752)),
+                    ((4.8145, -17.0829, 16.7619), (-8.64529, 27.1378, -27.4361),
+                     (3.67008, -10.2326, 11.5048)))
 
 
 def glass_inside_basis(roughness, x, loss):
@@ -196,19 +218,63 @@ def glass_inside_average(roughness, ior):
     r = np.clip(roughness, 0.0, 1.0)
     loss = glass_inside_basis(r, x, True) @ np.ravel(GLASS_INSIDE_LOSS)
     T_out = glass_inside_basis(r, x, False) @ np.ravel(GLASS_OUTSIDE_TRANSMISSION)
-    return 1.0 - loss, T_out * x * x
+    return np.minimum(1.0 - loss, 1.0), T_out * x * x
 
 
-def glass_interior(roughness, ior, base_color, compensation=1.0):
+def glass_first_basis(NoV, roughness, x, degrees):
+    mu, r, x = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (NoV, roughness, x)))
+    return np.stack([mu ** i * r ** j * x ** k for i in range(degrees[0] + 1) for j in range(degrees[1] + 1)
+                     for k in range(degrees[2] + 1)], axis=-1)
+
+
+def fit_glass_first(count=2048):
+    """(GLASS_FIRST_TRANSMITTED, GLASS_FIRST_LOSS) refitted, and the integrals (N.V, roughness,
+    x, E1, t1) they were fitted through."""
+    NoV, roughness = np.linspace(0.02, 1.0, 15), np.linspace(0.0, 1.0, 11)
+    x = np.linspace(GLASS_INSIDE_X[1], GLASS_INSIDE_X[0], 10)
+    E1, T1 = np.array([integrals.glass_first_meeting(NoV, roughness, 1.0 / xk, count)
+                       for xk in x]).transpose(1, 0, 2, 3)
+    X, r, mu = np.meshgrid(x, roughness, NoV, indexing="ij")
+    t1 = T1 / E1
+    # weighted by dM/dt1 over M at c = 0.3: (1 - M_avg) / (t1 + (1 - t1) M_avg)
+    M_avg, _ = _spread_interior(*glass_inside_average(r, 1.0 / X), E1, 0.3, 1.0)
+    weight = np.ravel((1.0 - M_avg) / (t1 + (1.0 - t1) * M_avg))
+    fits = []
+    for name, y, scale in (("t1", t1, 1.0), ("loss", 1.0 - E1, r ** 2)):
+        degrees = GLASS_FIRST_DEGREES[name]
+        basis = glass_first_basis(mu, r, X, degrees) * np.asarray(scale)[..., None]
+        basis = basis.reshape(-1, basis.shape[-1]) * weight[:, None]
+        fits.append(np.linalg.lstsq(basis, y.ravel() * weight, rcond=None)[0].reshape(np.add(degrees, 1)))
+    return (*fits, mu, r, X, E1, t1)
+
+
+def glass_first_meeting(NoV, roughness, ior):
+    """(E1, t1) of a glass of IOR ``ior`` seen at ``NoV``, from the fits."""
+    x = np.clip(1.0 / np.asarray(ior, dtype=np.float64), *GLASS_INSIDE_X)
+    mu, r = np.clip(NoV, 0.0, 1.0), np.clip(roughness, 0.0, 1.0)
+    t1 = glass_first_basis(mu, r, x, GLASS_FIRST_DEGREES["t1"]) @ np.ravel(GLASS_FIRST_TRANSMITTED)
+    loss = r * r * (glass_first_basis(mu, r, x, GLASS_FIRST_DEGREES["loss"]) @ np.ravel(GLASS_FIRST_LOSS))
+    return np.clip(1.0 - loss, E_MIN, 1.0), np.clip(t1, 0.0, 1.0)
+
+
+def _spread_interior(E, T, E1, c, compensation):
+    """(M_avg, e1): the spread interior's factor and what the first meeting keeps."""
+    Fms = c * E / (1.0 - c * (1.0 - E)) * compensation
+    e = E + Fms * (1.0 - E)
+    t = T / np.maximum(E, E_MIN)
+    return t * e / (1.0 - (1.0 - t) * e), E1 + Fms * (1.0 - E1)
+
+
+def glass_interior(NoV, roughness, ior, base_color, compensation=1.0):
     """M(c), c = sqrt(base colour): the solid's interior over two smooth interfaces' c^2, Fms
     scaled by ``compensation`` (0: plain single-scattering GGX, every interface losing 1 - E_in);
     1 where the IOR is below 1 (a bubble: light leaves it into the denser side, no total
     internal reflection holds it)."""
     E, T = (np.asarray(v)[..., None] for v in glass_inside_average(roughness, ior))
+    E1, t1 = (np.asarray(v)[..., None] for v in glass_first_meeting(NoV, roughness, ior))
     c = np.sqrt(np.clip(base_color, 0.0, 1.0))
-    e = E + c * E / (1.0 - c * (1.0 - E)) * compensation * (1.0 - E)
-    t = T / np.maximum(E, E_MIN)
-    M = t * e / (1.0 - (1.0 - t) * e)
+    M_avg, e1 = _spread_interior(E, T, E1, c, compensation)
+    M = e1 * (t1 + (1.0 - t1) * M_avg)
     return np.where(np.asarray(ior)[..., None] > 1.0, M, 1.0)
 
 
@@ -216,7 +282,8 @@ def solid_glass(table, ior, NoV, roughness, base_color):
     """What EEVEE's refraction closure should draw for a solid glass: ``glass``'s reflection plus
     its refraction tinted c once more (the second interface) and by the interior's M(c)."""
     reflection, refraction = glass(table, ior, NoV, roughness, base_color)
-    return reflection + refraction * np.sqrt(np.clip(base_color, 0.0, 1.0)) * glass_interior(roughness, ior, base_color)
+    c = np.sqrt(np.clip(base_color, 0.0, 1.0))
+    return reflection + refraction * c * glass_interior(NoV, roughness, ior, base_color)
 
 
 def inside_reflection(table_reflection, ior, NoV, roughness):

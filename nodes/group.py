@@ -34,8 +34,9 @@ GROUP_NAME = "Compensated PBR"
 # polynomial (table format 5: fewer texel fetches); 8: the anisotropic lobe at Cycles' r', following the
 # view's azimuth against the tangent; the rough diffuse lobe; 9: the random walks' albedo on the object;
 # 10: past the cubic's end, the walk's absorbed tail; the light through the object drawn facing away;
-# 11: a tinted glass's rough interior (what a solid keeps of a tinted light)
-GROUP_VERSION = 11
+# 11: a tinted glass's rough interior (what a solid keeps of a tinted light); 12: its first meeting inside
+# following the view's N.V
+GROUP_VERSION = 12
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)

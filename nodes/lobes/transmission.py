@@ -10,8 +10,9 @@ at its surface. EEVEE's refraction closure stands for the whole solid, entering 
 squares the closure's colour for that, and its Principled feeds it sqrt(base colour)), so the node
 tints the refraction c at both interfaces, c^2 = base colour, times the interior's M(c)
 (``luts.shading.glass_interior``): each interface the light meets inside keeps e = E_in + Fms
-(1 - E_in) of it, t = T_in / E_in leaving, M = t e / (1 - (1 - t) e), 1 for a white glass
-(which in a furnace reads 1) and for a smooth one.
+(1 - E_in) of it, t = T_in / E_in leaving; the first meeting at the angle the view's N.V sends the
+light in at (e1, t1), the later ones with the light spread (M_avg = t e / (1 - (1 - t) e)),
+M = e1 (t1 + (1 - t1) M_avg), 1 for a white glass (which in a furnace reads 1) and for a smooth one.
 
 each weighted by (1 - metallic) x transmission x what reaches it. The reflection joins the base
 layer's glossy closure (one GGX closure, as EEVEE's Principled builds it); the base layer draws
@@ -19,7 +20,8 @@ the refraction beside its diffuse, since EEVEE renders a refraction closure's co
 beside it (``specular.py``). The dielectric and diffuse keep the rest."""
 
 from . import Layer, ggx
-from ...luts.shading import GLASS_INSIDE_LOSS, GLASS_INSIDE_X, GLASS_OUTSIDE_TRANSMISSION
+from ...luts.shading import (GLASS_FIRST_LOSS, GLASS_FIRST_TRANSMITTED, GLASS_INSIDE_LOSS, GLASS_INSIDE_X,
+                             GLASS_OUTSIDE_TRANSMISSION)
 
 
 def layer(b, s, above):
@@ -63,34 +65,46 @@ def layer(b, s, above):
 
 def _interior(b, s, lobe, c):
     """M(c), what the solid's interior keeps of the light it refracts (``luts.shading.
-    glass_interior``): Ebar_in and Tbar_in from their fits in roughness and x = 1/eta, Fms
+    glass_interior``): the first meeting inside (E1, t1) from its fits in N.V, roughness and
+    x = 1/eta, the spread light after it (Ebar_in, Tbar_in) from theirs in roughness and x, Fms
     scaled by the Compensation amount as every lobe's; 1 where the IOR is below 1."""
     x = b.math("DIVIDE", 1.0, lobe.eta, label="x = 1/eta")
     x = b.math("MINIMUM", b.math("MAXIMUM", x, GLASS_INSIDE_X[0]), GLASS_INSIDE_X[1], label="x in the fit's range")
     r = s.roughness
-    loss = b.math("MULTIPLY", _in_r_and_x(b, GLASS_INSIDE_LOSS, r, x), b.math("MULTIPLY", r, r), label="1 - Ebar_in")
-    E = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, loss), ggx.E_MIN, label="Ebar_in")
-    T = b.math("MULTIPLY", _in_r_and_x(b, GLASS_OUTSIDE_TRANSMISSION, r, x, "Tbar_out"), b.math("MULTIPLY", x, x),
+    r2 = b.math("MULTIPLY", r, r, label="r^2")
+    loss = b.math("MULTIPLY", _polynomial(b, GLASS_INSIDE_LOSS, (r, x)), r2, label="1 - Ebar_in")
+    E = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, loss, clamp=True), ggx.E_MIN, label="Ebar_in")
+    T = b.math("MULTIPLY", _polynomial(b, GLASS_OUTSIDE_TRANSMISSION, (r, x), "Tbar_out"), b.math("MULTIPLY", x, x),
                label="Tbar_in = Tbar_out / eta^2")
-    t = b.math("DIVIDE", T, E, label="t = Tbar_in / Ebar_in")
+    t = b.math("DIVIDE", T, E, clamp=True, label="t = Tbar_in / Ebar_in")
     Fms = b.vmath("DIVIDE", b.scale(c, E), b.vmath("MULTIPLY_ADD", c, b.math("SUBTRACT", E, 1.0), (1.0, 1.0, 1.0)),
                   label="Fms = c E / (1 - c (1 - E))")
-    lost = b.math("MULTIPLY", s.compensation, b.math("SUBTRACT", 1.0, E), label="amount (1 - E)")
-    e = b.vmath("MULTIPLY_ADD", Fms, lost, E, label="e = E + Fms amount (1 - E)")
+    Fms = b.scale(Fms, s.compensation, label="Fms amount")
+    e = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E), E, label="e = E + Fms amount (1 - E)")
     left = b.vmath("MULTIPLY_ADD", e, b.math("SUBTRACT", t, 1.0), (1.0, 1.0, 1.0), label="1 - (1 - t) e")
-    M = b.vmath("DIVIDE", b.scale(e, t), left, label="M = t e / (1 - (1 - t) e)")
+    M_avg = b.vmath("DIVIDE", b.scale(e, t), left, label="M_avg = t e / (1 - (1 - t) e)")
+    mu = b.math("ADD", s.NoV, 0.0, clamp=True, label="N.V in [0, 1]")
+    first_loss = b.math("MULTIPLY", _polynomial(b, GLASS_FIRST_LOSS, (mu, r, x)), r2, label="1 - E1")
+    E1 = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, first_loss, clamp=True), ggx.E_MIN, label="E1")
+    t1 = b.math("ADD", _polynomial(b, GLASS_FIRST_TRANSMITTED, (mu, r, x)), 0.0, clamp=True, label="t1")
+    e1 = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E1), E1, label="e1 = E1 + Fms amount (1 - E1)")
+    stays = b.vmath("MULTIPLY_ADD", M_avg, b.math("SUBTRACT", 1.0, t1), t1, label="t1 + (1 - t1) M_avg")
+    M = b.vmath("MULTIPLY", e1, stays, label="M = e1 (t1 + (1 - t1) M_avg)")
     bubble = b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1")
     return b.mix("VECTOR", bubble, M, (1.0, 1.0, 1.0), label="M (1 below IOR 1)")
 
 
-def _in_r_and_x(b, rows, r, x, label=None):
-    """sum_i r^i sum_j a_ij x^j, Horner's rule in each."""
-    value = None
-    for coefficients in reversed(rows):
-        p = coefficients[-1]
-        for a in reversed(coefficients[:-1]):
-            p = b.math("MULTIPLY_ADD", p, x, a)
-        value = p if value is None else b.math("MULTIPLY_ADD", value, r, p)
+def _polynomial(b, coefficients, variables, label=None):
+    """sum_i v0^i sum_j v1^j ... a_ij..., Horner's rule in each variable, the last innermost."""
+    def horner(a, rest):
+        if not rest:
+            return a
+        value = None
+        for inner in reversed(a):
+            term = horner(inner, rest[1:])
+            value = term if value is None else b.math("MULTIPLY_ADD", value, rest[0], term)
+        return value
+    value = horner(coefficients, variables)
     if label:
         value.node.label = label
     return value

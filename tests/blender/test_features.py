@@ -281,10 +281,10 @@ def test_glass_lands_on_cycles_glass(coverage):
     colour, the Fresnel's transmittance included, and reads 3.6% dark on average (4.9% at most),
     more beside a diffuse. A tinted glass against Cycles' solid sphere (``measure.solid_cycles``:
     in, around inside, out), which EEVEE's refraction closure stands for: its rough interior
-    keeps less of a tinted light (``luts.shading.glass_interior``): the node 2.2% mean, 9.7% at
-    most (roughness 0.5, the centre, where the interior's light is not yet spread: the built-in
-    there within 2.3%, its darker refraction cancelling), the built-in 9.8% / 41%; the two
-    interfaces' c^2 alone read 14.6% / 54% (5.3.0)."""
+    keeps less of a tinted light (``luts.shading.glass_interior``, its first meeting inside
+    following N.V): the node 0.63% mean, 2.9% at most, the built-in 9.8% / 41%; with the first
+    meeting spread as the later ones 2.2% / 9.7% (the centre at roughness 0.5), the two
+    interfaces' c^2 alone 14.6% / 54% (5.3.0)."""
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     readout = importlib.import_module(ADDON + ".scenes.readout")
@@ -305,10 +305,12 @@ def test_glass_lands_on_cycles_glass(coverage):
                       for m in (coverage_after, coverage_before)],
             **{name: [errors(m, before, [k]) for m in (after, before)] for k, name in enumerate(GLASSES)}}.items():
         print(f"{name}, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
-              f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}")
+              f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}; "
+              f"worst against the built-in {(ours - builtin).max():+.4f} (band, row, roughness, channel "
+              f"{np.unravel_index((ours - builtin).argmax(), ours.shape)})")
         found[name] = ours.max(), builtin.mean(), ours.mean()
     assert found["Glass"][0] <= 0.005 and found["Glass"][1] >= 0.03
-    assert found["Tinted glass"][0] <= 0.11 and found["Tinted glass"][2] <= 0.03 and found["Tinted glass"][1] >= 0.07
+    assert found["Tinted glass"][0] <= 0.04 and found["Tinted glass"][2] <= 0.01 and found["Tinted glass"][1] >= 0.07
     assert found["Glass beside diffuse"][0] <= 0.005 and found["Glass beside diffuse"][1] >= 0.015
 
 

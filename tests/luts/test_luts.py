@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import luts
-from luts import exr, integrals, shading
+from luts import exr, integrals, microfacet, shading
 
 import reference
 from cycles_tables import GGX_E, GGX_EAVG
@@ -956,6 +956,29 @@ def test_the_glass_interior_fits_hold_their_integrals():
         assert np.abs(T_in * eta ** 2 - T_out).max() <= 0.003
 
 
+def test_the_first_meeting_inside_fits_hold_their_integrals():
+    """GLASS_FIRST_TRANSMITTED and GLASS_FIRST_LOSS, which the node evaluates: refitted, what the
+    constants say; the interior's M from them within 5% of M from the integrals at IOR 1.09-3,
+    roughness 0.2-1, N.V 0.1-1 and c = 0.3 (measured 4.4%; 12% at IOR 1.01, where a grazing
+    first meeting's loss bends sharply), 1.1% on average. A smooth sphere's first meeting is at
+    the angle the light entered at: it lets out 1 - F(N.V) and keeps all."""
+    transmitted, loss, NoV, roughness, x, E1, t1 = shading.fit_glass_first()
+    for fitted, constants in ((transmitted, shading.GLASS_FIRST_TRANSMITTED), (loss, shading.GLASS_FIRST_LOSS)):
+        assert np.abs(fitted - np.array(constants)).max() <= 1e-4 * np.abs(fitted).max()
+    E, T = shading.glass_inside_average(roughness, 1.0 / x)
+    E1_fit, t1_fit = shading.glass_first_meeting(NoV, roughness, 1.0 / x)
+
+    def interior(E1, t1):
+        M_avg, e1 = shading._spread_interior(E, T, E1, 0.3, 1.0)
+        return e1 * (t1 + (1.0 - t1) * M_avg)
+    error = np.abs(interior(E1_fit, t1_fit) / interior(E1, t1) - 1.0)
+    held = (x < 0.95) & (roughness >= 0.2) & (NoV >= 0.1)
+    assert error[held].max() <= 0.05 and error.mean() <= 0.011
+    smooth = roughness == 0.0
+    assert np.abs(t1[smooth] - (1.0 - microfacet.fresnel_dielectric(NoV[smooth], 1.0 / x[smooth]))).max() <= 0.05
+    assert np.abs(E1[smooth] - 1.0).max() <= 1e-9
+
+
 # Cycles' Principled glass spheres rendered as the solids they are (scenes/measure.solid_cycles:
 # 64 bounces, Filter Glossy off), read in bands of N.V: rows (IOR, base R, G, B, roughness, N.V,
 # R, G, B), 256 samples (tools/glass_albedo.py --solid), Blender 5.3.0
@@ -964,33 +987,33 @@ GLASS_SOLID_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "glass_soli
 
 def test_a_rough_tinted_solid_glass_lands_on_cycles_solid():
     """The surface's reflection and its refraction tinted c once more and by the interior's M(c):
-    within 12% of Cycles' solid, 2.5% on average (measured 11.7%, 2.3%: the interior's light
-    taken as spread over the hemisphere, Cycles' brighter at the centre and darker at the rim),
-    where the two interfaces' c^2 alone read up to 103% over it, 14% on average. A white glass
-    is M = 1 (Cycles' white solids of IOR 1.2 and 1.5 within 1.4% of 1; of IOR 2, 0.92 at
-    roughness 1: its own compensation inside)."""
+    tinted, within 6% of Cycles' solid (measured 5.3%, the rim at roughness 0.6), 1.5% on
+    average over every sphere (1.3%), where the two interfaces' c^2 alone read up to 103% over
+    it, 14% on average, and the interior with its first meeting spread as the later ones 11.7%
+    and 3.1%. A white glass is M = 1 (Cycles' white solids of IOR 1.2 and 1.5 within 1.4% of
+    1; of IOR 2, 0.92 at roughness 1: its own compensation inside, 8.4% from the node's)."""
     ior, base, roughness, NoV = GLASS_SOLID_CYCLES[:, 0], GLASS_SOLID_CYCLES[:, 1:4], GLASS_SOLID_CYCLES[:, 4], \
         GLASS_SOLID_CYCLES[:, 5]
     cycles = GLASS_SOLID_CYCLES[:, 6:]
     reflection, refraction = shading.glass(TABLE, ior, NoV, roughness, base)
-    interior = shading.glass_interior(roughness, ior, base)
+    interior = shading.glass_interior(NoV, roughness, ior, base)
     error = np.abs(shading.solid_glass(TABLE, ior, NoV, roughness, base) / cycles - 1.0)
     squared_only = np.abs((reflection + refraction * np.sqrt(base)) / cycles - 1.0)
-    assert error.max() <= 0.12 and error.mean() <= 0.025
-    assert squared_only.max() >= 0.9 and squared_only.mean() >= 0.1
     white = base[:, 0] == 1.0
+    assert error[~white].max() <= 0.06 and error.max() <= 0.09 and error.mean() <= 0.015
+    assert squared_only.max() >= 0.9 and squared_only.mean() >= 0.1
     assert np.abs(interior[white] - 1.0).max() <= 1e-6
     assert np.abs(cycles[white & (ior < 2.0)] - 1.0).max() <= 0.015
-    smooth = shading.glass_interior(0.0, 1.5, np.array([0.8, 0.3, 0.1]))
+    smooth = shading.glass_interior(np.linspace(0.0, 1.0, 5), 0.0, 1.5, np.array([0.8, 0.3, 0.1]))
     assert np.abs(smooth - 1.0).max() <= 1e-3
 
 
 @pytest.mark.parametrize("roughness, ior, base", [(1.0, 1.0001, 0.0), (1.0, 1e6, 0.5), (1.0, 3.0, 1e-9),
                                                   (2.0, 1.5, 0.5), (-1.0, 1.5, 0.5)])
 def test_the_glass_interior_stays_a_fraction_in_hard_cases(roughness, ior, base):
-    interior = shading.glass_interior(roughness, ior, np.full(3, base))
+    interior = shading.glass_interior(np.linspace(-1.0, 2.0, 13)[:, None], roughness, ior, np.full(3, base))
     assert np.isfinite(interior).all() and interior.min() >= 0.0 and interior.max() <= 1.0 + 1e-6
 
 
 def test_a_bubble_has_no_interior_to_lose_light_in():
-    assert np.array_equal(shading.glass_interior(0.9, 0.75, np.array([0.8, 0.3, 0.1])), np.ones(3))
+    assert np.array_equal(shading.glass_interior(0.5, 0.9, 0.75, np.array([0.8, 0.3, 0.1])), np.ones(3))
