@@ -176,8 +176,8 @@ GLASS_OUTSIDE_TRANSMISSION = ((0.268718, 1.95424, -2.03449, 0.807938),
                               (-0.289591, 0.138674, -0.919859, 1.17861))
 GLASS_INSIDE_X = (1.0 / 3.0, 0.99)  # the fit's range of 1/IOR; the node clamps to it
 # t1 and the loss 1 - E1 as polynomials in mu = N.V, r and x (t1[i][j][k] mu^i r^j x^k; the
-# loss r^2 times its own), least squares through the integrals weighted by how far M moves
-# with t1 at c = 0.3 (``fit_glass_first``).
+# loss r^2 times its own; the node evaluates the two side by side), least squares through the
+# integrals weighted by how far M moves with t1 at c = 0.3 (``fit_glass_first``).
 GLASS_FIRST_DEGREES = {"t1": (3, 3, 2), "loss": (2, 2, 2)}
 GLASS_FIRST_TRANSMITTED = (((-0.0717729, 0.850569, -1.18966), (0.678191, -4.87456, 6.19082),
                             (-1.0919, 6.99814, -7.20028), (0.522188, -3.05754, 2.94782)),

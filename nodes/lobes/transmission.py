@@ -19,6 +19,8 @@ layer's glossy closure (one GGX closure, as EEVEE's Principled builds it); the b
 the refraction beside its diffuse, since EEVEE renders a refraction closure's colour by what lies
 beside it (``specular.py``). The dielectric and diffuse keep the rest."""
 
+import itertools
+
 from . import Layer, ggx
 from ...luts.shading import (GLASS_FIRST_LOSS, GLASS_FIRST_TRANSMITTED, GLASS_INSIDE_LOSS, GLASS_INSIDE_X,
                              GLASS_OUTSIDE_TRANSMISSION)
@@ -72,10 +74,11 @@ def _interior(b, s, lobe, c):
     x = b.math("MINIMUM", b.math("MAXIMUM", x, GLASS_INSIDE_X[0]), GLASS_INSIDE_X[1], label="x in the fit's range")
     r = s.roughness
     r2 = b.math("MULTIPLY", r, r, label="r^2")
-    loss = b.math("MULTIPLY", _polynomial(b, GLASS_INSIDE_LOSS, (r, x)), r2, label="1 - Ebar_in")
-    E = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, loss, clamp=True), ggx.E_MIN, label="Ebar_in")
-    T = b.math("MULTIPLY", _polynomial(b, GLASS_OUTSIDE_TRANSMISSION, (r, x), "Tbar_out"), b.math("MULTIPLY", x, x),
-               label="Tbar_in = Tbar_out / eta^2")
+    spread_loss, T_out, _ = _side_by_side(b, (GLASS_INSIDE_LOSS, GLASS_OUTSIDE_TRANSMISSION), (r, x),
+                                          "(1 - Ebar_in) / r^2, Tbar_out")
+    E = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, b.math("MULTIPLY", spread_loss, r2, label="1 - Ebar_in"), clamp=True),
+               ggx.E_MIN, label="Ebar_in")
+    T = b.math("MULTIPLY", T_out, b.math("MULTIPLY", x, x), label="Tbar_in = Tbar_out / eta^2")
     t = b.math("DIVIDE", T, E, clamp=True, label="t = Tbar_in / Ebar_in")
     Fms = b.vmath("DIVIDE", b.scale(c, E), b.vmath("MULTIPLY_ADD", c, b.math("SUBTRACT", E, 1.0), (1.0, 1.0, 1.0)),
                   label="Fms = c E / (1 - c (1 - E))")
@@ -84,9 +87,10 @@ def _interior(b, s, lobe, c):
     left = b.vmath("MULTIPLY_ADD", e, b.math("SUBTRACT", t, 1.0), (1.0, 1.0, 1.0), label="1 - (1 - t) e")
     M_avg = b.vmath("DIVIDE", b.scale(e, t), left, label="M_avg = t e / (1 - (1 - t) e)")
     mu = b.math("ADD", s.NoV, 0.0, clamp=True, label="N.V in [0, 1]")
-    first_loss = b.math("MULTIPLY", _polynomial(b, GLASS_FIRST_LOSS, (mu, r, x)), r2, label="1 - E1")
-    E1 = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, first_loss, clamp=True), ggx.E_MIN, label="E1")
-    t1 = b.math("ADD", _polynomial(b, GLASS_FIRST_TRANSMITTED, (mu, r, x)), 0.0, clamp=True, label="t1")
+    t1, first_loss, _ = _side_by_side(b, (GLASS_FIRST_TRANSMITTED, GLASS_FIRST_LOSS), (mu, r, x), "t1, (1 - E1) / r^2")
+    E1 = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, b.math("MULTIPLY", first_loss, r2, label="1 - E1"), clamp=True),
+                ggx.E_MIN, label="E1")
+    t1 = b.math("ADD", t1, 0.0, clamp=True, label="t1 in [0, 1]")
     e1 = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E1), E1, label="e1 = E1 + Fms amount (1 - E1)")
     stays = b.vmath("MULTIPLY_ADD", M_avg, b.math("SUBTRACT", 1.0, t1), t1, label="t1 + (1 - t1) M_avg")
     M = b.vmath("MULTIPLY", e1, stays, label="M = e1 (t1 + (1 - t1) M_avg)")
@@ -94,20 +98,25 @@ def _interior(b, s, lobe, c):
     return b.mix("VECTOR", bubble, M, (1.0, 1.0, 1.0), label="M (1 below IOR 1)")
 
 
-def _polynomial(b, coefficients, variables, label=None):
-    """sum_i v0^i sum_j v1^j ... a_ij..., Horner's rule in each variable, the last innermost."""
-    def horner(a, rest):
+def _side_by_side(b, fits, variables, label):
+    """Up to three polynomial fits (coefficients nested a variable a level, the last variable
+    innermost; a fit of lower degree padded with zeros), one a component of a vector, by Horner's
+    rule in each variable: their values, x, y, z."""
+    def stacked(parts, depth):
+        if depth == len(variables):
+            return tuple(parts) + (0.0,) * (3 - len(parts))
+        parts = [() if isinstance(part, (int, float)) else part for part in parts]  # 0: no terms here
+        return [stacked(inner, depth + 1) for inner in itertools.zip_longest(*parts, fillvalue=0.0)]
+
+    def horner(coefficients, rest):
         if not rest:
-            return a
+            return coefficients
         value = None
-        for inner in reversed(a):
+        for inner in reversed(coefficients):
             term = horner(inner, rest[1:])
-            value = term if value is None else b.math("MULTIPLY_ADD", value, rest[0], term)
+            value = term if value is None else b.vmath("MULTIPLY_ADD", value, rest[0], term)
         return value
-    value = horner(coefficients, variables)
-    if label:
-        value.node.label = label
-    return value
+    return b.node("ShaderNodeSeparateXYZ", label, [horner(stacked(fits, 0), variables)]).outputs
 
 
 def _inside_reflection(b, s, table_reflection):
