@@ -140,9 +140,7 @@ def glass_average_albedo(roughness, etas, count, nodes=32):
 # surface's albedo jumps. Reciprocity (the BTDF's eta^2 symmetry) gives Tbar_in = Tbar_out / eta^2.
 def glass_inside_average(roughness, eta, count, nodes=24):
     mu, w = _split_gauss_legendre(np.sqrt(1.0 - 1.0 / eta ** 2), nodes)
-    r = np.asarray(roughness, dtype=np.float64).reshape(-1)
-    lobe = _Lobe(np.tile(mu, r.size), np.repeat(r, mu.size), count)
-    R, T = (v.reshape(r.size, mu.size) for v in glass_albedo(lobe, 1.0 / eta))
+    R, T = _seen_from_inside(mu, roughness, eta, count)
     return 2.0 * np.sum((R + T) * mu * w, axis=-1), 2.0 * np.sum(T * mu * w, axis=-1)
 
 
@@ -151,6 +149,13 @@ def _split_gauss_legendre(mu_c, nodes):
     x, w = np.polynomial.legendre.leggauss(nodes)
     mu = np.concatenate([0.5 * (x + 1.0) * mu_c, mu_c + 0.5 * (x + 1.0) * (1.0 - mu_c)])
     return mu, np.concatenate([0.5 * w * mu_c, 0.5 * w * (1.0 - mu_c)])
+
+
+def _seen_from_inside(mu, roughness, eta, count):
+    """(R, T) of a glass of IOR eta seen from inside at cosines ``mu``: a row per roughness."""
+    r = np.asarray(roughness, dtype=np.float64).reshape(-1)
+    lobe = _Lobe(np.tile(mu, r.size), np.repeat(r, mu.size), count)
+    return tuple(v.reshape(r.size, mu.size) for v in glass_albedo(lobe, 1.0 / eta))
 
 
 # T1(mu, r, eta) = integral T(mu', r, 1/eta) p(mu') dmu' and E1 the same of (R + T)(mu', r, 1/eta),
@@ -162,9 +167,8 @@ def _split_gauss_legendre(mu_c, nodes):
 def glass_first_meeting(NoV, roughness, eta, count, nodes=48):
     mu, _ = _split_gauss_legendre(np.sqrt(1.0 - 1.0 / eta ** 2), nodes)
     mu = np.concatenate([[0.0], mu, [1.0]])
+    R, T = _seen_from_inside(mu, roughness, eta, count)
     r = np.asarray(roughness, dtype=np.float64).reshape(-1)
-    inside = _Lobe(np.tile(mu, r.size), np.repeat(r, mu.size), count)
-    R, T = (v.reshape(r.size, mu.size) for v in glass_albedo(inside, 1.0 / eta))
     NoV = np.asarray(NoV, dtype=np.float64).reshape(-1)
     outside = _Lobe(np.tile(NoV, r.size), np.repeat(r, NoV.size), count)
     _, NoL, transmitted = _refraction(outside, eta)
