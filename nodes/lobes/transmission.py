@@ -79,7 +79,7 @@ def _interior(b, s, lobe, c):
     E = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, b.math("MULTIPLY", spread_loss, r2, label="1 - Ebar_in"), clamp=True),
                ggx.E_MIN, label="Ebar_in")
     T = b.math("MULTIPLY", T_out, b.math("MULTIPLY", x, x), label="Tbar_in = Tbar_out / eta^2")
-    t = b.math("DIVIDE", T, E, clamp=True, label="t = Tbar_in / Ebar_in")
+    t = b.math("DIVIDE", T, E, label="t = Tbar_in / Ebar_in")
     Fms = b.vmath("DIVIDE", b.scale(c, E), b.vmath("MULTIPLY_ADD", c, b.math("SUBTRACT", E, 1.0), (1.0, 1.0, 1.0)),
                   label="Fms = c E / (1 - c (1 - E))")
     Fms = b.scale(Fms, s.compensation, label="Fms amount")
