@@ -1008,8 +1008,9 @@ def test_a_rough_tinted_solid_glass_lands_on_cycles_solid():
     assert np.abs(smooth - 1.0).max() <= 1e-3
 
 
+# (0.1, 3.0, 0.1): where the spread fit's Ebar_in would read 1.0008 uncapped (M 1.004)
 @pytest.mark.parametrize("roughness, ior, base", [(1.0, 1.0001, 0.0), (1.0, 1e6, 0.5), (1.0, 3.0, 1e-9),
-                                                  (2.0, 1.5, 0.5), (-1.0, 1.5, 0.5)])
+                                                  (2.0, 1.5, 0.5), (-1.0, 1.5, 0.5), (0.1, 3.0, 0.1)])
 def test_the_glass_interior_stays_a_fraction_in_hard_cases(roughness, ior, base):
     interior = shading.glass_interior(np.linspace(-1.0, 2.0, 13)[:, None], roughness, ior, np.full(3, base))
     assert np.isfinite(interior).all() and interior.min() >= 0.0 and interior.max() <= 1.0 + 1e-6
