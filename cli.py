@@ -55,8 +55,9 @@ def _parser():
         sub.set_defaults(run=run)
         return sub
 
-    for name, run, verb in (("convert", _convert, "Convert the file's Principled BSDFs to Compensated PBR"),
-                            ("restore", _restore, "Put the original Principled BSDFs back")):
+    for name, run, verb in (("convert", _convert, "Give EEVEE an energy-compensated twin of each Principled BSDF "
+                                                  "(Cycles and exporters read the materials as before)"),
+                            ("restore", _restore, "Take out what convert added")):
         sub = command(name, run, f"{verb}; exit 1 where a material is left untouched." if name == "convert"
                       else f"{verb}.")
         sub.add_argument("--scope", choices=("ALL", "SCENE"), default="ALL",

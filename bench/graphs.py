@@ -92,11 +92,11 @@ def one_link_seconds(tree, count=10):
 
 def handler_seconds(materials, edits=20):
     """The depsgraph handler's time on the first update after converting ``materials`` (every
-    one of them changed), then after each of ``edits`` edits of one converted node's Roughness
-    (median and worst); the materials are on an object in the scene."""
+    one of them changed), then after each of ``edits`` edits of one converted Principled's
+    Roughness (median and worst); the materials are on an object in the scene."""
     handlers = addon_module("nodes.handlers")
     post = bpy.app.handlers.depsgraph_update_post
-    index = next(i for i, h in enumerate(post) if h.__name__ == "specialise_edited")
+    index = next(i for i, h in enumerate(post) if h.__name__ == "sync_edited")
     original, times = post[index], []
 
     def measured(scene, depsgraph):
@@ -107,7 +107,7 @@ def handler_seconds(materials, edits=20):
     try:
         bpy.context.view_layer.update()
         first = times.pop() if times else 0.0
-        node = next(n for n in materials[len(materials) // 2].node_tree.nodes if n.bl_idname == "ShaderNodeGroup")
+        node = next(n for n in materials[len(materials) // 2].node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
         roughness = node.inputs["Roughness"].default_value
         for i in range(edits):
             node.inputs["Roughness"].default_value = 0.1 + 0.8 * i / edits
@@ -117,7 +117,7 @@ def handler_seconds(materials, edits=20):
         times.pop()
     finally:
         post[index] = original
-    assert handlers.specialise_edited is original
+    assert handlers.sync_edited is original
     times.sort()
     return {"first": first, "calls": len(times), "median": times[len(times) // 2], "max": times[-1]}
 

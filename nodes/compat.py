@@ -33,6 +33,10 @@ CYCLES_DIFFUSE_IS_EON = VERSION >= (5, 1, 0)
 # on every release (within 0.5%).
 CYCLES_RANDOM_WALK_AS_FITTED = VERSION >= (5, 2, 0)
 
+# The Principled's declared Subsurface Anisotropy range (what its slider offers): [0, 1] on 4.2, 4.5
+# and 5.0, [-1, 1] on 5.3 (read from each release's declaration; 5.1 and 5.2 not measured).
+SUBSURFACE_ANISOTROPY_RANGE = (-1.0, 1.0) if VERSION >= (5, 3, 0) else (0.0, 1.0)
+
 # The longest data-block name: 63 bytes before 5.0, 255 from 5.0.
 MAX_ID_NAME = 63 if VERSION < (5, 0, 0) else 255
 
@@ -63,9 +67,10 @@ def new_world(name):
     return world
 
 
-def new_socket(tree, name, in_out, socket_type, subtype=None):
-    """A group interface socket; float subtypes are a property of the socket since 4.0."""
-    socket = tree.interface.new_socket(name, in_out=in_out, socket_type=socket_type)
+def new_socket(tree, name, in_out, socket_type, subtype=None, parent=None):
+    """A group interface socket (in the panel ``parent``); float subtypes are a property of the
+    socket since 4.0."""
+    socket = tree.interface.new_socket(name, in_out=in_out, socket_type=socket_type, parent=parent)
     if subtype:
         socket.subtype = subtype
     return socket
@@ -93,6 +98,32 @@ def action_fcurves(action, slot):
         return [fcurve for layer in action.layers for strip in layer.strips
                 for fcurve in (strip.channelbag(slot).fcurves if slot and strip.channelbag(slot) else [])]
     return list(getattr(action, "fcurves", ()))
+
+
+def new_fcurve(action, slot, data_path, index, group):
+    """A new F-curve of ``action`` for ``slot``: layered actions (4.4 and later) keep curves per
+    slot in a strip's channel bag, in the channel group ``group`` from 5.0 on (a group emptied by
+    a node's removal goes with it there); older actions keep them directly, with no group (4.2.23
+    crashes making a curve in a group whose curves a node's removal freed)."""
+    if getattr(action, "layers", None):
+        bag = action.layers[0].strips[0].channelbag(slot, ensure=True)
+        if "group_name" in bag.fcurves.bl_rna.functions["new"].parameters:
+            return bag.fcurves.new(data_path, index=index, group_name=group)
+        return bag.fcurves.new(data_path, index=index)
+    return action.fcurves.new(data_path, index=index)
+
+
+def remove_fcurve(action, slot, fcurve):
+    """Remove ``fcurve`` from ``action`` (its ``slot``'s channel bag on 4.4 and later)."""
+    if getattr(action, "layers", None):
+        for layer in action.layers:
+            for strip in layer.strips:
+                bag = strip.channelbag(slot) if slot else None
+                if bag is not None and any(c == fcurve for c in bag.fcurves):
+                    bag.fcurves.remove(fcurve)
+                    return
+        return
+    action.fcurves.remove(fcurve)
 
 
 def animation_actions(animation_data):

@@ -1,23 +1,22 @@
-"""Principled BSDF <-> Compensated PBR, losslessly.
+"""Converting a material for EEVEE, and back, losslessly.
 
-Converting replaces each Principled BSDF node with the group, moves every link and value
-across, and stores on the group node everything needed to put the Principled node back
-exactly (its name, settings, every input value, links into inputs the group lacks). Then
-``engine_paths`` gives Cycles its own path through whatever combines the shaders.
+Converting leaves every node the artist made as it is: the Principled BSDFs, the Material Output
+and everything between them, which Cycles, the exporters and every other tool read. It adds
+EEVEE's own path beside them (``engine_paths``): a twin Compensated PBR node mirroring each
+Principled (``twins``), copies of the shader-combining nodes between them and the output, and a
+Material Output targeted at EEVEE. Restoring removes exactly what was added. ``sync`` keeps
+EEVEE's path in step with the artist's edits: values, links and animation onto the twins, and
+the path made again when the artist's nodes or links change. A material converted by 0.1.0 is
+restored by ``legacy`` first.
 """
 
-import json
+import heapq
 
 import bpy
 
-from . import animation, engine_paths, group, identity, library, lobes, marks, tree_api, user_groups
+from . import animation, engine_paths, legacy, marks, tree_api, twins, user_groups
 
-CONVERTIBLE = {"GGX", "MULTI_GGX"}
-# Principled inputs the group's EEVEE side does not model: a material using any of them (on,
-# or linked) is left as it is. (Thin Wall, in 5.3 but not 5.0, changes EEVEE's glass and subsurface.)
-UNMODELLED = ("Thin Wall",)
 NOTHING_TO_CONVERT = "no Principled BSDF"
-NODE_SETTINGS = ("name", "label", "width", "hide", "mute", "distribution", "subsurface_method")
 
 
 class Report:
@@ -38,10 +37,15 @@ class Report:
 
 
 def materials_in_scope(context, scope):
+    """The materials ``scope`` names: ACTIVE the material the context shows (the Properties
+    editor's), else the active object's active material; SELECTED the selected objects', SCENE
+    the scene's objects', ALL every material of the file."""
     if scope == "ALL":
         return list(bpy.data.materials)
     if scope == "ACTIVE":
         material = getattr(context, "material", None)
+        if material is None and getattr(context, "object", None) is not None:
+            material = context.object.active_material
         return [material] if material is not None else []
     objects = context.selected_objects if scope == "SELECTED" else context.scene.objects
     seen = []
@@ -62,12 +66,8 @@ def holds_principled(tree, memo=None):
 
 
 def holds_converted(tree, memo=None):
-    """Whether ``tree`` or a group it uses holds what convert made (``memo``: user_groups.anywhere)."""
-    return user_groups.anywhere(tree, _converted_here, {} if memo is None else memo)
-
-
-def _converted_here(tree):
-    return identity.ENGINE_PATHS in tree or any(identity.RESTORE in n for n in tree.nodes)
+    """Whether ``tree`` or a group it uses has EEVEE's path (``memo``: user_groups.anywhere)."""
+    return user_groups.anywhere(tree, engine_paths.is_converted, {} if memo is None else memo)
 
 
 def why_not_convertible(material):
@@ -78,30 +78,21 @@ def why_not_convertible(material):
     if material.node_tree is None:
         return "no node tree"
     trees = [material.node_tree] + user_groups.reachable(material.node_tree)
-    if not any(principled_nodes(tree) for tree in trees):
+    if not any(principled_nodes(tree) for tree in trees) and not legacy.holds_converted(material.node_tree):
         return NOTHING_TO_CONVERT
     for tree in trees:
         where = "" if tree == material.node_tree else f"in group '{tree.name}': "
         if tree.library is not None and principled_nodes(tree):
             return f"group '{tree.name}' is linked from a library"
         for node in principled_nodes(tree):
-            reason = _why_not_node(tree, node)
+            reason = twins.why_not(node)
             if reason:
                 return where + reason
     return None
 
 
-def _why_not_node(tree, node):
-    if node.distribution not in CONVERTIBLE:
-        return f"'{node.name}' uses {node.distribution}"
-    for name in UNMODELLED:
-        socket = node.inputs.get(name)
-        if socket is not None and (socket.is_linked or socket.default_value != 0.0):
-            return f"'{node.name}' uses {name}"
-    return animation.why_not_movable(tree, node, group.exposed_inputs(node))
-
-
 def convert(materials, variant="KULLA_CONTY"):
+    """Give ``materials`` EEVEE's path (the group of ``variant``); a Report of what was done."""
     report = Report()
     ready = []
     for material in materials:
@@ -112,138 +103,140 @@ def convert(materials, variant="KULLA_CONTY"):
             ready.append(material)
     if not ready:
         return report
-
-    groups = {}  # lobes: group, found or built once per run
-
-    def change(tree):
-        for node in principled_nodes(tree):
-            wanted = lobes.used(tree, node)
-            if wanted not in groups:
-                groups[wanted] = library.ensure_group(variant, wanted)
-            _replace(tree, node, groups[wanted])
-        engine_paths.split(tree)
-    plan = user_groups.Plan(ready, holds_principled, change, "convert")
-    for material in ready:
-        plan.take(material.node_tree)
-        report.converted.append(material.name)
-    library.upgrade_older(user_groups.shader_trees())
-    report.notes += plan.notes()
+    upgraded = legacy.restore(ready, report)
+    if upgraded:
+        report.notes.append("converted by 0.1.0, restored and converted again: "
+                            + ", ".join(m.name for m in upgraded))
+    memo = {}
+    groups = [group for group in _groups_of(ready) if holds_principled(group, memo)]
+    materials = [m.node_tree for m in ready]
+    sync(groups + materials, remade=materials, variant=variant)
+    report.converted += [m.name for m in ready]
     return report
 
 
-def _socket_value(socket):
-    if not hasattr(socket, "default_value"):
-        return None
-    value = socket.default_value
-    try:
-        return list(value)
-    except TypeError:
-        return value
-
-
-def _replace(tree, principled, group_tree):
-    node = tree.nodes.new("ShaderNodeGroup")
-    node.node_tree = group_tree
-    tree_api.assign(node, "parent", principled.parent)  # first: parenting moves a node to keep where it is drawn
-    node.location = principled.location
-    node.width = 240
-    tree_api.assign(node, "label", principled.label)
-    state = {key: getattr(principled, key) for key in NODE_SETTINGS}
-    state["inputs"] = {s.identifier: _socket_value(s) for s in principled.inputs}
-    state["extra_links"] = []
-    state["on_node"] = {}  # the values as the group node took them (its sockets may clamp)
-    exposed = set(group.exposed_inputs(principled))
-    for socket in principled.inputs:
-        target = node.inputs.get(socket.name) if socket.name in exposed else None
-        if target is None:
-            state["extra_links"] += [[marks.mark(l.from_node), l.from_socket.identifier, socket.identifier]
-                                     for l in tree_api.links_into(socket)]
-            continue
-        if not target.hide_value:
-            tree_api.assign(target, "default_value", socket.default_value)
-            state["on_node"][target.name] = _socket_value(target)
-        for link in tree_api.links_into(socket):
-            tree.links.new(link.from_socket, target)
-    for link in list(principled.outputs[0].links):
-        tree.links.new(node.outputs["BSDF"], link.to_socket)
-    animation.move(tree, principled.name, node.name, animation.input_map(principled, node))
-    tree.nodes.remove(principled)
-    node.name = state["name"]
-    node[identity.RESTORE] = json.dumps(state)
-
-
 def restore(materials):
+    """Take EEVEE's path out of ``materials``, leaving each tree exactly as the artist has it;
+    a Report of what was done."""
     report = Report()
     ready, memo = [], {}
     for material in materials:
         if material.library is not None:
             report.skip(material, "linked from a library")
-        elif material.node_tree is not None and holds_converted(material.node_tree, memo):
+        elif material.node_tree is not None and (holds_converted(material.node_tree, memo)
+                                                 or legacy.holds_converted(material.node_tree)):
             ready.append(material)
-
-    owners = {m.node_tree.as_pointer(): m.name for m in ready}
-
-    def change(tree):
-        where = owners.get(tree.as_pointer(), tree.name)
-        missing = engine_paths.join(tree)
-        converted = [n for n in tree.nodes if n.bl_idname == "ShaderNodeGroup" and identity.RESTORE in n]
-        if animation.own_actions(tree, converted):
-            report.notes.append(f"'{where}' shared its animation with other data: it now has its own copy")
-        index = marks.Index(tree)
-        for node in converted:
-            missing += _restore_node(tree, node, index)
-        marks.unmark(tree)
-        report.notes += [f"in '{where}': {what}" for what in missing]
-    plan = user_groups.Plan(ready, holds_converted, change, "restore")
+    legacy.restore(ready, report)
     for material in ready:
-        plan.take(material.node_tree)
+        tree = material.node_tree
+        if animation.own_actions(tree, [twin for _, twin in twins.of(tree)]):  # its twins' curves are shared too
+            report.notes.append(f"'{material.name}' shared its animation with other data: it now has its own copy")
+        report.notes += [f"in '{material.name}': {what}" for what in _join(tree)]
         report.restored.append(material.name)
-    plan.finish()
-    report.notes += plan.notes()
+    still = {g.as_pointer() for m in bpy.data.materials if m.node_tree is not None
+             and engine_paths.is_converted(m.node_tree) for g in user_groups.reachable(m.node_tree)}
+    for group in _groups_of(ready):
+        if engine_paths.is_converted(group) and group.as_pointer() not in still:
+            report.notes += [f"in group '{group.name}': {what}" for what in _join(group)]
     return report
 
 
-def _restore_node(tree, node, index):
-    """Put back the Principled BSDF that ``node`` stands for, as the user has left the node
-    since (its name, label, place, values and links); returns what could not be put back."""
-    state = json.loads(node[identity.RESTORE])
-    missing = []
-    principled = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    tree_api.assign(principled, "parent", node.parent)
-    principled.location = node.location
-    for key in NODE_SETTINGS:
-        if key not in ("name", "label"):  # those as the user left the node
-            tree_api.assign(principled, key, state[key])
-    tree_api.assign(principled, "label", node.label)
-    by_id = {s.identifier: s for s in principled.inputs}
-    for identifier, value in state["inputs"].items():
-        if identifier in by_id and value is not None:
-            tree_api.assign(by_id[identifier], "default_value", value)
-    by_name = {s.name: s for s in principled.inputs}  # inputs[name] skips unavailable ones
-    for name, value in state.get("on_node", {}).items():  # values the user changed since
-        if name in node.inputs and _socket_value(node.inputs[name]) != value:
-            by_name[name].default_value = node.inputs[name].default_value
-    for name in group.exposed_inputs(principled):
-        for link in tree_api.links_into(node.inputs[name]) if name in node.inputs else ():
-            tree.links.new(link.from_socket, by_name[name])
-    for reference, from_socket, to_socket in state["extra_links"]:
-        source = index.find(reference)
-        out = next((s for s in source.outputs if s.identifier == from_socket), None) if source else None
-        if out is None:
-            missing.append(f"the link into '{node.name}'s {by_id[to_socket].name} from a removed node")
-        else:
-            tree.links.new(out, by_id[to_socket])
-    for link in node.outputs["BSDF"].links:
-        tree.links.new(principled.outputs[0], link.to_socket)
-    for entry in state.get("outputs", ()):  # 0.1.0 split outputs per node
-        added = tree.nodes.get(entry["added"])
-        if added is not None:
-            tree.nodes.remove(added)
-        output = tree.nodes.get(entry["output"])
-        if output is not None:
-            output.target = "ALL"
-    name = node.name
-    animation.move(tree, name, principled.name, animation.input_map(node, principled))
-    tree.nodes.remove(node)
-    principled.name = name
+def add_principled(material, location, variant="KULLA_CONTY"):
+    """A Principled BSDF in ``material``'s tree at ``location``, the only node selected and the
+    active one (the Add menu's entry), and the material converted: the Principled gets its twin
+    once it feeds what EEVEE renders."""
+    tree = material.node_tree
+    for node in tree.nodes:
+        node.select = False
+    node = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    node.location = location
+    node.select = True
+    tree.nodes.active = node
+    convert([material], variant)
+    return node
+
+
+def sync(trees, remade=(), variant=None):
+    """Bring EEVEE's path of every converted tree among ``trees`` in step with the artist's
+    nodes: made again where the artist's nodes or links changed (and in every converted tree
+    using a group whose path was made again), else each twin brought in step with its
+    Principled. ``remade``: trees whose path must be made again whatever their nodes say;
+    ``variant``: convert ``trees`` (converted or not) to that variant. Groups go before the trees
+    using them, so each tree is made again at most once. Returns the number of trees changed."""
+    pending, forced, seen, changed = [], {t.as_pointer() for t in remade}, set(), 0
+    given = {t.as_pointer() for t in trees}
+
+    def add(tree):
+        if tree.as_pointer() not in seen and tree.library is None and (
+                engine_paths.is_converted(tree) or (tree.as_pointer() in given and variant is not None)):
+            seen.add(tree.as_pointer())
+            heapq.heappush(pending, (_depth(tree), len(seen), tree.as_pointer(), tree))
+    for tree in trees:
+        add(tree)
+    while pending:
+        *_, tree = heapq.heappop(pending)
+        key = tree.as_pointer()
+        if _update(tree, variant if key in given else None, force=key in forced):
+            changed += 1
+            for user in _converted_users([tree]):  # they read its EEVEE sockets, made anew
+                forced.add(user.as_pointer())
+                add(user)
+        elif _sync_values(tree):
+            changed += 1
+    return changed
+
+
+def _depth(tree, memo=None):
+    """How deep groups nest inside ``tree``: 0 for a tree using none."""
+    memo = {} if memo is None else memo
+    key = tree.as_pointer()
+    if key not in memo:
+        memo[key] = 0
+        memo[key] = 1 + max((_depth(group, memo) for group in user_groups.used_groups(tree)), default=-1)
+    return memo[key]
+
+
+def converted_trees():
+    """Every tree of the file that has EEVEE's path."""
+    return [tree for tree in user_groups.shader_trees() if engine_paths.is_converted(tree)]
+
+
+def _update(tree, variant=None, force=False):
+    """Make ``tree``'s path again if ``force``, the artist's nodes changed since, a node of the
+    path is gone, or another ``variant`` is asked for; returns whether it did."""
+    state = engine_paths.record(tree)
+    if not force and state and state["signature"] == engine_paths.signature(tree, state) \
+            and len(engine_paths.added(tree, state)) == len(state["added"]) and variant in (None, state["variant"]):
+        return False
+    engine_paths.split(tree, variant or state.get("variant", "KULLA_CONTY"))
+    return True
+
+
+def _sync_values(tree):
+    """Bring every twin and copy of ``tree``'s path in step with the artist's node it mirrors."""
+    links = tree_api.Links(tree)
+    changed = sum(twins.sync(tree, principled, twin, links) for principled, twin in twins.of(tree)) > 0
+    return engine_paths.sync_copies(tree) or changed
+
+
+def _join(tree):
+    missing = engine_paths.join(tree)
+    marks.unmark(tree)
     return missing
+
+
+def _groups_of(materials):
+    """The user groups ``materials`` reach, each once, inner ones first."""
+    found = {}
+    for material in materials:
+        for group in user_groups.reachable(material.node_tree):
+            found.setdefault(group.as_pointer(), group)
+    return list(found.values())
+
+
+def _converted_users(groups):
+    """The converted trees that use one of ``groups`` directly."""
+    keys = {group.as_pointer() for group in groups}
+    return [tree for tree in converted_trees()
+            if any(group.as_pointer() in keys for group in user_groups.used_groups(tree))]
+

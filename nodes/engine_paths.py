@@ -1,111 +1,133 @@
-"""One path per engine from the Compensated PBR nodes to the outputs, however the shaders are
-combined on the way.
+"""EEVEE's own path through a converted tree, beside the artist's nodes.
 
-A converted tree's shader graph leads from each Compensated PBR node's ``BSDF`` (EEVEE's
-network) through Mix Shaders, Add Shaders, reroutes and node groups to an output. Cycles must
-render exactly what it rendered before: its own Principled, the group's ``Cycles BSDF``,
-through the same chain. So every node on a shader path from a *source* (a socket with a Cycles
-twin) to an output is copied once, the copies are wired as the originals (every factor,
-texture and other input kept) but fed from the twins, and they end in the output's Cycles twin:
+The artist's nodes stay as they are: Cycles, the exporters (glTF, USD, OBJ, FBX) and every
+other tool read them as before. EEVEE reads a path of its own. Each Principled BSDF on a shader
+path to what EEVEE renders gets a twin (``twins``), and every node between such a Principled and
+the output (Mix and Add Shaders, reroutes, node groups) is copied once, the copies wired as the
+originals (every factor, texture and other input kept) but fed from the twins, ending in
 
-- in a material, a Material Output targeted at Cycles (the original then serves EEVEE);
-- in a node group, a shader output "<name> (Cycles)" on the group's interface, and a shader
-  input "<name> (Cycles)" for each shader input on such a path; a material using the group
-  reads Cycles' path from those, so group nodes are sources and sinks like any other node.
+- in a material, a Material Output targeted at EEVEE beside the artist's: Blender's renderers
+  take the output targeted at them over one targeted at All (``ntreeShaderOutputNode``), and it
+  is not the active output, which exporters follow. Where the artist's output EEVEE renders is
+  itself targeted at EEVEE, its Surface is fed from the path instead (recorded, put back);
+- in a node group, a shader output "<name> (EEVEE)" on the group's interface, and a shader input
+  "<name> (EEVEE)" for each shader input on such a path; a material using the group reads EEVEE's
+  path from those, so group nodes are sources and sinks like any other node. The artist's
+  outputs and sockets are untouched, so every other user of the group renders as before.
 
-What was added is recorded on the tree, by ``marks`` (not by names, which the user may change
-before restoring), so ``join`` takes exactly that away. Each walk visits every node and link of
-the graph once, however many paths share them.
+What was added is recorded on the tree by ``marks`` (not by names, which the artist may change),
+so ``join`` takes exactly that away; the record also holds a ``signature`` of the artist's nodes
+and links, which tells ``convert.sync`` when the path must be made again. Each walk visits every
+node and link of the graph once, however many paths share them.
 """
 
 import json
 
-from . import identity, library, marks, tree_api
+from . import identity, marks, tree_api, twins, user_groups
 
-TWIN_SUFFIX = " (Cycles)"
+TWIN_SUFFIX = " (EEVEE)"
 _NOT_COPIED = {"name", "location", "select", "parent", "label", "width", "height", "dimensions",
                "type", "rna_type", "inputs", "outputs", "internal_links", "show_options",
                "show_preview", "show_texture", "is_active_output", "target", "color",
                "use_custom_color", "width_hidden", "warning_propagation"}
-_OUTPUT_SOCKETS = ("Volume", "Displacement", "Thickness")  # beside Surface, kept on both outputs
+_OUTPUT_SOCKETS = ("Volume", "Displacement", "Thickness")  # beside Surface, the same on both outputs
 
 
-def twins(tree):
-    """{"inputs"|"outputs": {interface identifier: its Cycles twin's identifier}} of a group."""
-    return json.loads(tree.get(identity.CYCLES_TWINS, '{"inputs": {}, "outputs": {}}'))
+def is_converted(tree):
+    return identity.EEVEE_PATH in tree
 
 
-def twin_of(socket):
-    """The output socket giving Cycles' version of what output ``socket`` gives EEVEE, or None
-    where both engines read the same."""
-    node = socket.node
-    if library.is_group_node(node):
-        return node.outputs["Cycles BSDF"] if socket.identifier == node.outputs["BSDF"].identifier else None
-    if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None:
-        return _socket(node.outputs, twins(node.node_tree)["outputs"].get(socket.identifier))
-    if node.bl_idname == "NodeGroupInput":
-        return _socket(node.outputs, twins(node.id_data)["inputs"].get(socket.identifier))
-    return None
+def record(tree):
+    return json.loads(tree.get(identity.EEVEE_PATH, "{}"))
 
 
-def split(tree):
-    """Give every output that a source reaches a Cycles path of its own. Splitting a tree
-    already split starts again from the joined tree."""
+def interface_twins(tree, key=identity.EEVEE_TWINS):
+    """{"inputs"|"outputs": {interface identifier: its twin's identifier}} of a group."""
+    return json.loads(tree.get(key, '{"inputs": {}, "outputs": {}}'))
+
+
+def split(tree, variant):
+    """Give what EEVEE renders of ``tree`` a path of its own, each Principled BSDF the group
+    models (``twins.why_not``) drawn by its twin (the group of ``variant``). A tree already split
+    is joined first; twins made again keep what the artist set on them."""
+    carried = twins.kept(tree)
     join(tree)
-    record = {"added": [], "outputs": [], "interface": []}
+    state = {"variant": variant, "added": [], "outputs": [], "interface": []}
+    made = {}
+
+    def twin_of(socket):
+        """The socket giving EEVEE's version of what output ``socket`` gives, or None."""
+        node = socket.node
+        if node.bl_idname == "ShaderNodeBsdfPrincipled":
+            if twins.why_not(node):
+                return None
+            if node.name not in made:
+                made[node.name] = twins.make(tree, node, variant, carried.get(node.name))
+                state["added"].append(marks.mark(made[node.name]))
+            return made[node.name].outputs["BSDF"]
+        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None:
+            return _socket(node.outputs, interface_twins(node.node_tree)["outputs"].get(socket.identifier))
+        if node.bl_idname == "NodeGroupInput":
+            return _socket(node.outputs, interface_twins(tree)["inputs"].get(socket.identifier))
+        return None
+
     reached_inputs = set()
     is_group_tree = not tree.is_embedded_data
 
     def is_source(socket):
-        if twin_of(socket) is not None:
-            return True
-        if is_group_tree and socket.node.bl_idname == "NodeGroupInput" and socket.type == "SHADER":
+        node = socket.node
+        if node.bl_idname == "ShaderNodeBsdfPrincipled":
+            return not twins.why_not(node)
+        if is_group_tree and node.bl_idname == "NodeGroupInput" and socket.type == "SHADER":
             reached_inputs.add(socket.identifier)
             return True
-        return False
+        return twin_of(socket) is not None
 
     sinks = [(socket, kind) for socket, kind in _sinks(tree) if socket.is_linked]
     links = tree_api.Links(tree)
     paths = _Paths(is_source, links)
     reaches = [paths.reaches(socket.links[0].from_socket) for socket, _ in sinks]
-    if not any(reached or kind == "group input" for (_, kind), reached in zip(sinks, reaches)):
-        return
-    _add_input_twins(tree, reached_inputs, record)
-    copies = {name: _copy(tree, tree.nodes[name]) for name in paths.order}
-    record["added"] += [marks.mark(copy) for copy in copies.values()]
-    for name, copy in copies.items():
-        _wire(tree, tree.nodes[name], copy, copies, links)
-    output_twins = {}
-    for (socket, kind), reached in zip(sinks, reaches):
-        link = socket.links[0]
-        source = _cycles_source(link.from_socket, copies)
-        if kind == "group input":  # a twin input of a converted group inside this tree
-            twin = twins(socket.node.node_tree)["inputs"][socket.identifier]
-            tree.links.new(source, _socket(socket.node.inputs, twin))
-        elif not reached:
-            continue
-        elif kind == "material output":
-            _split_material_output(tree, socket.node, link, source, record)
-        else:
-            identifier = output_twins.get(socket.identifier) or _add_output_twin(tree, socket, record)
-            output_twins[socket.identifier] = identifier
-            tree.links.new(source, _socket(socket.node.inputs, identifier))
-    if output_twins:
-        found = twins(tree)
-        found["outputs"].update(output_twins)
-        tree[identity.CYCLES_TWINS] = json.dumps(found)
-    tree[identity.ENGINE_PATHS] = json.dumps(record)
+    if any(reached or kind == "group input" for (_, kind), reached in zip(sinks, reaches)):
+        _add_input_twins(tree, reached_inputs, state)
+        copies = {name: _copy(tree, tree.nodes[name]) for name in paths.order}
+        state["added"] += [marks.mark(copy) for copy in copies.values()]
+        state["copies"] = [[marks.mark(copy), name] for name, copy in copies.items()]
+        for name, copy in copies.items():
+            _wire(tree, tree.nodes[name], copy, copies, links, twin_of)
+        output_twins = {}
+        for (socket, kind), reached in zip(sinks, reaches):
+            link = socket.links[0]
+            source = _eevee_source(link.from_socket, copies, twin_of)
+            if kind == "group input":  # a twin input of a converted group inside this tree
+                twin = interface_twins(socket.node.node_tree)["inputs"][socket.identifier]
+                tree.links.new(source, _socket(socket.node.inputs, twin))
+            elif not reached:
+                continue
+            elif kind == "material output":
+                _output_for_eevee(tree, socket.node, link, source, state)
+            else:
+                identifier = output_twins.get(socket.identifier) or _add_output_twin(tree, socket, state)
+                output_twins[socket.identifier] = identifier
+                tree.links.new(source, _socket(socket.node.inputs, identifier))
+        if output_twins:
+            found = interface_twins(tree)
+            found["outputs"].update(output_twins)
+            tree[identity.EEVEE_TWINS] = json.dumps(found)
+    state["signature"] = signature(tree, state)
+    tree[identity.EEVEE_PATH] = json.dumps(state)
 
 
-def join(tree):
-    """Undo ``split``: the added nodes and interface sockets go, each output gets back its
-    target and its link. Returns what could not be put back (the user removed it), in words."""
-    state = json.loads(tree.pop(identity.ENGINE_PATHS, "{}"))
+def join(tree, record_key=identity.EEVEE_PATH, twins_key=identity.EEVEE_TWINS):
+    """Undo ``split``: the added nodes (twins included, with the curves on them) and interface
+    sockets go, each output the path fed gets back its link (and, in a file converted by 0.1.0,
+    whose record and twins ``record_key`` and ``twins_key`` name, its target). Returns what could
+    not be put back (the artist removed it), in words."""
+    state = json.loads(tree.pop(record_key, "{}"))
     index = marks.Index(tree)
     missing = []
-    for node in tree.nodes:  # the links split made into converted groups' Cycles inputs
-        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and identity.CYCLES_TWINS in node.node_tree:
-            for identifier in twins(node.node_tree)["inputs"].values():
+    for node in tree.nodes:  # the links split made into converted groups' twin inputs
+        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and twins_key in node.node_tree:
+            for identifier in interface_twins(node.node_tree, twins_key)["inputs"].values():
                 socket = _socket(node.inputs, identifier)
                 for link in list(tree_api.links_into(socket)) if socket is not None else []:
                     tree.links.remove(link)
@@ -116,24 +138,86 @@ def join(tree):
     for item in [i for i in tree.interface.items_tree if getattr(i, "identifier", None) in
                  state.get("interface", [])] if not tree.is_embedded_data else []:
         tree.interface.remove(item)
-    tree.pop(identity.CYCLES_TWINS, None)
+    tree.pop(twins_key, None)
     for entry in state.get("outputs", []):
         output = index.find(entry["output"])
         if output is None:
-            missing.append(f"the Material Output '{_name(entry['output'])}' was removed: its target "
-                           f"({entry['target']}) was not put back")
+            missing.append(f"the Material Output '{_name(entry['output'])}' was removed"
+                           + (f": its target ({entry['target']}) was not put back" if "target" in entry else ""))
             continue
-        output.target = entry["target"]
-        if entry["target"] != "CYCLES":
-            continue  # split changed only its target
+        if "target" in entry:  # 0.1.0 retargeted the output and relinked only those targeted at Cycles
+            output.target = entry["target"]
+            if entry["target"] != "CYCLES":
+                continue
         reference, identifier = entry["surface"]
         source = index.find(reference)
         socket = _socket(source.outputs, identifier) if source is not None else None
         if socket is None:
-            missing.append(f"'{_name(reference)}', which fed the Cycles output '{output.name}', was removed")
+            missing.append(f"'{_name(reference)}', which fed the output '{output.name}', was removed")
         else:
             tree.links.new(socket, output.inputs["Surface"])
     return missing
+
+
+def added(tree, state=None):
+    """The nodes ``split`` added to ``tree`` (twins, copies, the EEVEE output) still in it."""
+    state = record(tree) if state is None else state
+    index = marks.Index(tree)
+    return [node for node in map(index.find, state.get("added", [])) if node is not None]
+
+
+def signature(tree, state=None):
+    """What of the artist's nodes EEVEE's path was made from: the nodes with a shader socket
+    (Principled BSDFs and other shaders, Mix and Add Shaders, reroutes, groups, outputs), each
+    with its name, type and the settings that decide the path (a Principled's: whether the
+    group models it), and the links into those nodes but a Principled's (its twin mirrors them,
+    ``twins.sync``). What feeds only values, and what the path added, are left out: a texture
+    linked into a Principled's Roughness does not make the path again."""
+    ours = {node.as_pointer() for node in added(tree, state)}
+    nodes, memo = [], {}
+    for node in tree.nodes:
+        if node.as_pointer() in ours or not _on_shader_paths(node):
+            continue
+        entry = [node.name, node.bl_idname, node.mute]
+        if node.bl_idname == "ShaderNodeOutputMaterial":
+            entry += [node.target, node.is_active_output,
+                      [tree_api.plain(s.default_value) for s in node.inputs if hasattr(s, "default_value")]]
+        elif node.bl_idname == "ShaderNodeGroup":  # its name, and whether a Principled is in it
+            entry += [node.node_tree.name, user_groups.anywhere(node.node_tree, _principled_here, memo)] \
+                if node.node_tree is not None else [None]
+        elif node.bl_idname == "ShaderNodeBsdfPrincipled":
+            entry.append(twins.why_not(node))
+        nodes.append(entry)
+    links = sorted([link.from_node.name, link.from_socket.identifier, link.to_node.name, link.to_socket.identifier]
+                   for link in tree.links
+                   if link.from_node.as_pointer() not in ours and link.to_node.as_pointer() not in ours
+                   and _on_shader_paths(link.to_node) and link.to_node.bl_idname != "ShaderNodeBsdfPrincipled")
+    return json.dumps([nodes, links])
+
+
+def _on_shader_paths(node):
+    return node.bl_idname in ("ShaderNodeGroup", "NodeGroupOutput", "NodeGroupInput") or \
+        any(socket.type == "SHADER" for socket in (*node.inputs, *node.outputs))
+
+
+def sync_copies(tree, state=None):
+    """Give each copy on EEVEE's path the input values its original has now (a Mix Shader's
+    factor set since); returns whether any changed."""
+    state = record(tree) if state is None else state
+    index, changed = marks.Index(tree), False
+    for reference, name in state.get("copies", []):
+        copy, original = index.find(reference), tree.nodes.get(name)
+        if copy is None or original is None:
+            continue
+        for source, socket in zip(original.inputs, copy.inputs):
+            if hasattr(source, "default_value") and tree_api.plain(socket.default_value) != tree_api.plain(source.default_value):
+                socket.default_value = source.default_value
+                changed = True
+    return changed
+
+
+def _principled_here(tree):
+    return any(node.bl_idname == "ShaderNodeBsdfPrincipled" for node in tree.nodes)
 
 
 def _name(reference):
@@ -143,7 +227,7 @@ def _name(reference):
 class _Paths:
     """Which shader outputs have a source upstream along shader links, each node asked once;
     ``order``: the names of the nodes between sources and the outputs asked about, each after
-    what feeds it (the nodes Cycles' path copies)."""
+    what feeds it (the nodes EEVEE's path copies)."""
 
     def __init__(self, is_source, links):
         self.is_source, self.links, self.order, self._reaches = is_source, links, [], {}
@@ -165,17 +249,32 @@ class _Paths:
         return self._reaches[node.name]
 
 
-def _sinks(tree):
-    """(input socket, kind) for every input whose Cycles version must come from a path of
-    its own: material outputs, group outputs' shaders, twinned inputs of group nodes."""
-    found = []
+def rendered_output(tree, target):
+    """The Material Output ``target`` ("EEVEE", "CYCLES") renders, as Blender picks it
+    (``ntreeShaderOutputNode``): one targeted at it over one targeted at All, then the active
+    one, then the first."""
+    found = None
     for node in tree.nodes:
-        if node.bl_idname == "ShaderNodeOutputMaterial" and node.target != "EEVEE":
-            found.append((node.inputs["Surface"], "material output"))
-        elif node.bl_idname == "NodeGroupOutput" and not tree.is_embedded_data:
+        if node.bl_idname != "ShaderNodeOutputMaterial" or node.target not in ("ALL", target):
+            continue
+        if found is None or (node.target == target and found.target == "ALL") \
+                or (node.target == found.target and node.is_active_output and not found.is_active_output):
+            found = node
+    return found
+
+
+def _sinks(tree):
+    """(input socket, kind) for every input whose EEVEE version must come from a path of its
+    own: the material output EEVEE renders, group outputs' shaders, twinned inputs of group nodes."""
+    found = []
+    output = rendered_output(tree, "EEVEE") if tree.is_embedded_data else None
+    if output is not None:
+        found.append((output.inputs["Surface"], "material output"))
+    for node in tree.nodes:
+        if node.bl_idname == "NodeGroupOutput" and not tree.is_embedded_data:
             found += [(s, "group output") for s in node.inputs if s.type == "SHADER"]
         elif node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None and not identity.is_ours(node.node_tree):
-            inputs = twins(node.node_tree)["inputs"]
+            inputs = interface_twins(node.node_tree)["inputs"]
             found += [(s, "group input") for s in node.inputs if s.identifier in inputs]
     return found
 
@@ -195,19 +294,20 @@ def _copy(tree, node):
         if hasattr(source, "default_value"):
             tree_api.assign(socket, "default_value", source.default_value)
     tree_api.assign(copy, "parent", node.parent)
-    copy.location = (node.location[0], node.location[1] - 400.0)
+    copy.location = (node.location[0], node.location[1] + twins.ABOVE)
+    twins.paint(copy)
     copy.label = f"{node.label or node.name}{TWIN_SUFFIX}"
     return copy
 
 
-def _wire(tree, node, copy, copies, links):
+def _wire(tree, node, copy, copies, links, twin_of):
     for index, socket in enumerate(node.inputs):
         for link in links.into(socket):
-            tree.links.new(_cycles_source(link.from_socket, copies), copy.inputs[index])
+            tree.links.new(_eevee_source(link.from_socket, copies, twin_of), copy.inputs[index])
 
 
-def _cycles_source(socket, copies):
-    """Where Cycles' path reads what output ``socket`` gives EEVEE's."""
+def _eevee_source(socket, copies, twin_of):
+    """Where EEVEE's path reads what output ``socket`` gives the artist's."""
     twin = twin_of(socket)
     if twin is not None:
         return twin
@@ -220,46 +320,47 @@ def _socket(sockets, identifier):
     return next((s for s in sockets if s.identifier == identifier), None) if identifier else None
 
 
-def _split_material_output(tree, output, surface, source, record):
-    record["outputs"].append({"output": marks.mark(output), "target": output.target,
-                              "surface": [marks.mark(surface.from_node), surface.from_socket.identifier]})
-    if output.target == "CYCLES":  # an output that already served only Cycles reads the Cycles path
+def _output_for_eevee(tree, output, surface, source, state):
+    """Feed EEVEE's path to what renders ``output`` (the artist's output EEVEE renders)."""
+    if output.target == "EEVEE":  # the artist's own EEVEE output reads the path, and is given it back
+        state["outputs"].append({"output": marks.mark(output),
+                                 "surface": [marks.mark(surface.from_node), surface.from_socket.identifier]})
         tree.links.new(source, output.inputs["Surface"])
         return
-    output.target = "EEVEE"
-    cycles = tree.nodes.new("ShaderNodeOutputMaterial")
-    cycles.target = "CYCLES"
-    tree_api.assign(cycles, "parent", output.parent)
-    cycles.location = (output.location[0], output.location[1] - 160)
-    cycles.label = "Cycles (Compensated PBR)"
+    eevee = tree.nodes.new("ShaderNodeOutputMaterial")
+    eevee.target = "EEVEE"
+    tree_api.assign(eevee, "parent", output.parent)
+    eevee.location = (output.location[0], output.location[1] + twins.ABOVE)
+    twins.paint(eevee)
+    eevee.label = "EEVEE (Compensated PBR)"
     for name in _OUTPUT_SOCKETS:
-        if name in output.inputs and name in cycles.inputs:
+        if name in output.inputs and name in eevee.inputs:
             for link in tree_api.links_into(output.inputs[name]):
-                tree.links.new(link.from_socket, cycles.inputs[name])
+                tree.links.new(link.from_socket, eevee.inputs[name])
             if hasattr(output.inputs[name], "default_value"):
-                tree_api.assign(cycles.inputs[name], "default_value", output.inputs[name].default_value)
-    tree.links.new(source, cycles.inputs["Surface"])
-    record["added"].append(marks.mark(cycles))
+                tree_api.assign(eevee.inputs[name], "default_value", output.inputs[name].default_value)
+    tree.links.new(source, eevee.inputs["Surface"])
+    state["added"].append(marks.mark(eevee))
 
 
 def _interface_item(tree, identifier):
     return next(i for i in tree.interface.items_tree if getattr(i, "identifier", None) == identifier)
 
 
-def _new_twin(tree, item, record):
+def _new_twin(tree, item, state):
     twin = tree.interface.new_socket(item.name + TWIN_SUFFIX, in_out=item.in_out, socket_type="NodeSocketShader")
-    twin.description = f"What Cycles reads in place of '{item.name}' (Compensated PBR)"
-    record["interface"].append(twin.identifier)
+    twin.description = f"What EEVEE reads in place of '{item.name}' (Compensated PBR)"
+    state["interface"].append(twin.identifier)
     return twin.identifier
 
 
-def _add_output_twin(tree, socket, record):
-    return _new_twin(tree, _interface_item(tree, socket.identifier), record)
+def _add_output_twin(tree, socket, state):
+    return _new_twin(tree, _interface_item(tree, socket.identifier), state)
 
 
-def _add_input_twins(tree, identifiers, record):
-    found = twins(tree)
+def _add_input_twins(tree, identifiers, state):
+    found = interface_twins(tree)
     for identifier in sorted(identifiers):
-        found["inputs"][identifier] = _new_twin(tree, _interface_item(tree, identifier), record)
+        found["inputs"][identifier] = _new_twin(tree, _interface_item(tree, identifier), state)
     if identifiers:
-        tree[identity.CYCLES_TWINS] = json.dumps(found)
+        tree[identity.EEVEE_TWINS] = json.dumps(found)

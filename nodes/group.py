@@ -1,29 +1,27 @@
-"""The "Compensated PBR" shader node group.
+"""The "Compensated PBR" shader node group: what EEVEE draws for a Principled BSDF.
 
-Two outputs, one per engine (the converter wires them to Material Outputs targeted at
-EEVEE and at Cycles):
+Its ``BSDF`` is a GGX Glossy and a Diffuse closure whose colours carry the whole
+energy-compensated albedo. EEVEE multiplies a glossy closure by its own split-sum albedo
+E_eevee (separable Smith masking, not the height-correlated one Cycles integrates), so the
+glossy colour is ``target / E_eevee``: what EEVEE applies cancels and the pixel is what Cycles'
+Multiscatter GGX computes. ``target`` is, per lobe, single-scattering albedo x
+(1 + Fms (1/E - 1)) (Kulla & Conty 2017, as Cycles' ``microfacet_ggx_preserve_energy``), with
+Fms = Favg Eavg / (1 - Favg (1 - Eavg)). ``Compensation`` blends from plain single scattering
+(0) to full compensation (1).
 
-* ``BSDF`` (EEVEE): a GGX Glossy and a Diffuse closure whose colours carry the whole
-  energy-compensated albedo. EEVEE multiplies a glossy closure by its own split-sum albedo
-  E_eevee (separable Smith masking, not the height-correlated one Cycles integrates), so
-  the glossy colour is ``target / E_eevee``: what EEVEE applies cancels and the pixel is
-  what Cycles' Multiscatter GGX computes. ``target`` is, per lobe,
-  single-scattering albedo x (1 + Fms (1/E - 1)) (Kulla & Conty 2017, as Cycles'
-  ``microfacet_ggx_preserve_energy``), with Fms = Favg Eavg / (1 - Favg (1 - Eavg)).
-* ``Cycles BSDF``: Cycles' own Principled BSDF, Multiscatter GGX, on the same inputs.
-
-``Compensation`` blends from plain single scattering (0) to full compensation (1).
-
-A group carries only the lobes (``lobes.LOBES``) its materials use, each built by its own
-module in ``lobes/``, top layer first; every variant has the whole interface: every input of
-the running Blender's Principled BSDF, so Cycles' side renders whatever a material uses.
+A converted material keeps its Principled BSDF, which Cycles and every exporter read; the group
+sits beside it on EEVEE's own path (``engine_paths``), its inputs mirroring the Principled's
+(``twins``). A group carries only the lobes (``lobes.LOBES``) its materials use, each built by its
+own module in ``lobes/``, top layer first; every variant has the whole interface: the running
+Blender's Principled inputs in its panels, with its ranges and tooltips (``principled``).
 """
 
 import functools
+import hashlib
 
 from .. import luts
 from ..luts.subsurface import ANISOTROPY_MAX as SUBSURFACE_ANISOTROPY_MAX
-from . import compat, identity, lobes
+from . import compat, identity, lobes, principled
 from .layout import TreeBuilder
 from .lobes import anisotropy, coat, diffuse, emission, ggx, sheen, specular, subsurface, thin_film, transmission
 
@@ -35,8 +33,10 @@ GROUP_NAME = "Compensated PBR"
 # view's azimuth against the tangent; the rough diffuse lobe; 9: the random walks' albedo on the object;
 # 10: past the cubic's end, the walk's absorbed tail; the light through the object drawn facing away;
 # 11: a tinted glass's rough interior (what a solid keeps of a tinted light); 12: its first meeting inside
-# following the view's N.V
-GROUP_VERSION = 12
+# following the view's N.V; 13: EEVEE's alone (beside the Principled, not in its place), the Principled's panels,
+# ranges and tooltips. Groups of version 12 and before carry a Cycles output (legacy.py).
+GROUP_VERSION = 13
+LEGACY_VERSION = 12
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
 LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)
@@ -46,16 +46,13 @@ VARIANTS = {
     "ARTICLE": "Fast: 1 + F0 (1/E - 1), over-brightens coloured metals",
 }
 
-# the Principled input the group leaves out: a group node has no closure weight to pass on
-UNEXPOSED = ("Weight",)
-# interface socket type of each socket type (``socket.type``) a Principled input has
-SOCKET_TYPES = {"VALUE": "NodeSocketFloat", "RGBA": "NodeSocketColor", "VECTOR": "NodeSocketVector",
-                "BOOLEAN": "NodeSocketBool"}
+COMPENSATION_TOOLTIP = ("How much of the energy single scattering loses EEVEE draws back: 0, plain "
+                        "single-scattering GGX; 1, all of it, as Cycles' Multiscatter GGX")
 
 
-def exposed_inputs(principled):
-    """The names of ``principled``'s inputs a group node has."""
-    return [socket.name for socket in principled.inputs if socket.name not in UNEXPOSED]
+def exposed_inputs(node):
+    """The names of ``node``'s (a Principled BSDF's) inputs a group node has."""
+    return [socket.name for socket in node.inputs if socket.name not in principled.UNEXPOSED]
 
 
 def group_name(variant, carried):
@@ -91,12 +88,9 @@ def build(tree, image, table, variant="KULLA_CONTY", carried=lobes.ALL):
     if "alpha" in carried:
         transparent = b.node("ShaderNodeBsdfTransparent", "Transparent")
         eevee = b.node("ShaderNodeMixShader", "Alpha", [s.alpha, transparent.outputs[0], eevee]).outputs[0]
-    b.frame("Cycles: its own Principled BSDF, Multiscatter GGX")
-    cycles = _cycles_principled(b, inp, s)
     b.frame("Outputs")
     out = b.node("NodeGroupOutput", "Outputs")
     b.links.new(eevee, out.inputs["BSDF"])
-    b.links.new(cycles, out.inputs["Cycles BSDF"])
     b.arrange()
     tree[identity.VERSION] = GROUP_VERSION
     tree[identity.VARIANT] = variant
@@ -105,43 +99,34 @@ def build(tree, image, table, variant="KULLA_CONTY", carried=lobes.ALL):
 
 
 def _interface(tree):
-    """Give ``tree`` the group's interface: every input of the running Blender's Principled BSDF
-    (in its order, but ``UNEXPOSED``), Compensation, and the two outputs. Sockets already
-    there stay where they are, so links and animation on existing group nodes stay; a group
-    from an older add-on or Blender gains the inputs it lacks at the end."""
+    """Give ``tree`` the group's interface: Compensation, then every input of the running
+    Blender's Principled BSDF (but ``principled.UNEXPOSED``) in its order and panels, closed, with
+    its subtype, range and tooltip, and the BSDF output. An interface built so already is kept,
+    so that links into existing group nodes stay."""
     probe = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    wanted = [(s.name, "INPUT", SOCKET_TYPES[s.type], s) for s in probe.inputs if s.name not in UNEXPOSED]
-    wanted += [("Compensation", "INPUT", "NodeSocketFloat", None),
-               ("BSDF", "OUTPUT", "NodeSocketShader", None), ("Cycles BSDF", "OUTPUT", "NodeSocketShader", None)]
-    existing = {(item.name, item.in_out, item.socket_type): item
-                for item in tree.interface.items_tree if item.item_type == "SOCKET"}
-    for key in set(existing) - {spec[:3] for spec in wanted}:
-        tree.interface.remove(existing[key])
-    for name, in_out, socket_type, source in wanted:
-        if (name, in_out, socket_type) not in existing:
-            _new_socket(tree, name, in_out, socket_type, source)
+    wanted = principled.inputs(probe)
     tree.nodes.remove(probe)
-
-
-def _new_socket(tree, name, in_out, socket_type, source):
-    """An interface socket like the Principled's ``source`` input (or Compensation, or an
-    output, for None)."""
-    if name == "Compensation":
-        socket = compat.new_socket(tree, name, in_out, socket_type, "FACTOR")
-        socket.default_value, socket.min_value, socket.max_value = 1.0, 0.0, 1.0
-        socket.description = "0: plain single-scattering GGX, 1: full energy compensation"
-        return socket
-    if source is None:
-        return compat.new_socket(tree, name, in_out, socket_type)
-    subtype = source.bl_idname[len(socket_type):].upper() or None  # NodeSocketFloatFactor: FACTOR
-    socket = compat.new_socket(tree, name, in_out, socket_type, subtype)
-    socket.hide_value = source.hide_value
-    if not source.hide_value:
-        socket.default_value = source.default_value
-        rna = source.bl_rna.properties["default_value"]
-        if socket_type == "NodeSocketFloat":
-            socket.min_value, socket.max_value = rna.soft_min, rna.soft_max
-    return socket
+    digest = hashlib.sha256(repr(wanted).encode()).hexdigest()
+    if tree.get(identity.INTERFACE) == digest:
+        return
+    tree.interface.clear()
+    socket = compat.new_socket(tree, "Compensation", "INPUT", "NodeSocketFloat", "FACTOR")
+    socket.default_value, socket.min_value, socket.max_value = 1.0, 0.0, 1.0
+    socket.description = COMPENSATION_TOOLTIP
+    panels = {}
+    for item in wanted:  # the top level's inputs come first in the declaration, then each panel's
+        if item.panel and item.panel not in panels:
+            panels[item.panel] = tree.interface.new_panel(item.panel, default_closed=True)
+        socket = compat.new_socket(tree, item.name, "INPUT", item.socket_type,
+                                   None if item.subtype == "NONE" else item.subtype, panels.get(item.panel))
+        socket.hide_value = item.hide_value
+        socket.description = item.tooltip
+        if item.default is not None:
+            socket.default_value = item.default
+        if item.range is not None:
+            socket.min_value, socket.max_value = item.range
+    compat.new_socket(tree, "BSDF", "OUTPUT", "NodeSocketShader")
+    tree[identity.INTERFACE] = digest
 
 
 def _sanitized(build):
@@ -368,19 +353,3 @@ def _normal_or(b, normal, fallback, label):
     length = b.vmath("LENGTH", normal, label=f"{label} connected?")
     unset = b.math("LESS_THAN", length, 0.5, label=f"{label} unset")
     return b.mix("VECTOR", unset, normal, fallback, label=label)
-
-
-def _cycles_principled(b, inp, s):
-    resolved = {"Normal": s.N, "Coat Normal": s.coat_N, "Tangent": s.tangent}
-    method = lobes.subsurface_method_of(s.lobes)
-
-    def principled(distribution, label):
-        node = b.node("ShaderNodeBsdfPrincipled", label, distribution=distribution, subsurface_method=method)
-        for socket in node.inputs:
-            if socket.name in inp:
-                b.links.new(resolved.get(socket.name, inp[socket.name]), socket)
-        return node.outputs[0]
-
-    single = principled("GGX", "Principled, GGX (no compensation)")
-    multi = principled("MULTI_GGX", "Principled, Multiscatter GGX")
-    return b.node("ShaderNodeMixShader", "Compensation", [s.compensation, single, multi]).outputs[0]

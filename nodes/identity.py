@@ -9,14 +9,21 @@ VARIANT = "cpbr_variant"  # the compensation variant (KULLA_CONTY, ARTICLE)
 LOBES = "cpbr_lobes"  # the lobes the group holds (lobes.describe)
 TABLE_FORMAT = "cpbr_table_format"  # the LUT format it reads (luts.FORMAT_VERSION)
 FINGERPRINT = "cpbr_fingerprint"  # digest of its contents: differs once someone edits it
+INTERFACE = "cpbr_interface"  # digest of the interface it was given (group._interface)
 
-# on a converted node tree, user group copy or node
-RESTORE = "cpbr_restore"  # what convert changed, so that restore puts it back
-ENGINE_PATHS = "cpbr_engine_paths"  # the Material Outputs split into EEVEE and Cycles paths
-CYCLES_TWINS = "cpbr_cycles_twins"  # converted groups' copies for the Cycles path
-COPY_OF = "cpbr_copy_of"  # a user group's copy: the group it was copied from
-MARK = "cpbr_mark"  # a node the restore record refers to (marks.py)
+# on a converted node tree and its nodes: EEVEE's path beside the artist's nodes (engine_paths.py)
+EEVEE_PATH = "cpbr_eevee_path"  # what convert added to the tree, so that restore takes exactly that away
+EEVEE_TWINS = "cpbr_eevee_twins"  # a user group's interface sockets for EEVEE's path
+TWIN_OF = "cpbr_twin_of"  # on a Compensated PBR node: the Principled BSDF it mirrors (marks reference)
+MIRRORED = "cpbr_mirrored"  # on it: the Principled's distribution the mirror last took (twins.py)
+MARK = "cpbr_mark"  # a node a record refers to (marks.py)
 PARKED = "cpbr_parked"  # animation curves parked while their socket is gone
+
+# written by 0.1.0, which replaced each Principled BSDF by the group (legacy.py reads them)
+RESTORE = "cpbr_restore"  # on a group node: the Principled BSDF it replaced
+ENGINE_PATHS = "cpbr_engine_paths"  # on a tree: the Material Outputs split into EEVEE and Cycles paths
+CYCLES_TWINS = "cpbr_cycles_twins"  # on a user group: its interface sockets for the Cycles path
+COPY_OF = "cpbr_copy_of"  # on a user group's copy: the group it was copied from
 
 # on the LUT image
 LUT_FORMAT = "cpbr_lut"  # the table format version the image holds

@@ -3,7 +3,9 @@
 A group built by the add-on carries its version, its compensation variant, the lobes it
 holds and a fingerprint of its contents. A group whose contents no longer match its
 fingerprint was edited by someone: it is left alone and a fresh group is made beside it.
-Each node uses the group holding exactly the lobes its inputs call for (``specialise``).
+Each twin uses the group holding exactly the lobes its Principled calls for (``specialise``).
+Groups 0.1.0 built (version ``group.LEGACY_VERSION`` and before) are never rebuilt nor reused:
+the files they are in render with them as they did (``legacy``).
 """
 
 import hashlib
@@ -12,7 +14,7 @@ import json
 import bpy
 
 from .. import luts
-from . import animation, group, identity, lobes, lut_image
+from . import group, identity, lobes, lut_image
 
 
 def fingerprint(tree, animated=()):
@@ -47,9 +49,19 @@ def is_group_node(node):
 
 
 def group_nodes(material):
-    """The Compensated PBR group nodes in ``material``'s node tree."""
+    """The Compensated PBR group nodes in ``material``'s node tree (its twins; a 0.1.0 file's
+    nodes in place of its Principled BSDFs)."""
     tree = material.node_tree
     return [n for n in tree.nodes if is_group_node(n)] if tree is not None else []
+
+
+def is_legacy(tree):
+    """Whether ``tree`` is a group 0.1.0 built (with a Cycles output, in place of a Principled)."""
+    return tree[identity.VERSION] <= group.LEGACY_VERSION
+
+
+def _ours_of_this_release(tree):
+    return identity.is_local(tree) and not is_legacy(tree)
 
 
 def is_edited(tree):
@@ -70,12 +82,12 @@ def ensure_group(variant="KULLA_CONTY", wanted=lobes.ALL):
     image = lut_image.ensure_image()
     table = lut_image.shipped_table()
     if older_table:
-        for tree in [t for t in bpy.data.node_groups if identity.is_local(t) and not is_edited(t)
-                     and t[identity.VERSION] != group.GROUP_VERSION]:
+        for tree in [t for t in bpy.data.node_groups if _ours_of_this_release(t)
+                     and t[identity.VERSION] != group.GROUP_VERSION and not is_edited(t)]:
             _build(tree, image, table, tree.get(identity.VARIANT, "KULLA_CONTY"), carried(tree))
-    candidates = [tree for tree in bpy.data.node_groups
-                  if identity.is_local(tree) and tree.get(identity.VARIANT) == variant and carried(tree) == wanted
-                  and not is_edited(tree)]
+    candidates = [tree for tree in bpy.data.node_groups  # the cheap tests first: is_edited hashes the group
+                  if _ours_of_this_release(tree) and tree.get(identity.VARIANT) == variant
+                  and carried(tree) == wanted and not is_edited(tree)]
     current = [t for t in candidates if t[identity.VERSION] == group.GROUP_VERSION]
     if current:
         tree = current[0]
@@ -91,81 +103,18 @@ def ensure_group(variant="KULLA_CONTY", wanted=lobes.ALL):
     return tree
 
 
-def specialise(tree, node):
-    """Give ``node`` (a Compensated PBR node in ``tree``) the group holding exactly the lobes
-    its inputs use, as EEVEE recompiles its Principled when a weight becomes non-zero; links
-    and values stay, every variant having the same interface. A group edited by hand is kept.
-    Returns whether the node changed group."""
+def specialise(node, wanted):
+    """Give ``node`` (a twin) the group of its variant holding exactly the lobes ``wanted``, as
+    EEVEE recompiles its Principled when a weight becomes non-zero: every variant has the same
+    interface, so links and values stay. A group edited by hand is kept. Returns whether the
+    node changed group."""
     current = node.node_tree
-    wanted = lobes.used(tree, node)
     if current[identity.VERSION] == group.GROUP_VERSION and carried(current) == wanted:
         return False
-    if is_edited(current):  # after the cheap test: this handler runs on every edit
+    if is_edited(current):  # after the cheap test: this runs on every edit
         return False
-    _switch(tree, node, ensure_group(current[identity.VARIANT], wanted))
+    node.node_tree = ensure_group(current[identity.VARIANT], wanted)
     return True
-
-
-def _switch(tree, node, group_tree):
-    """``node.node_tree = group_tree``, keeping links, values and animation by socket name:
-    a group from an older add-on or Blender orders (and identifies) its sockets otherwise."""
-    inputs = {s.name: ([l.from_socket for l in s.links], _default(s)) for s in node.inputs}
-    outputs = {s.name: [l.to_socket for l in s.links] for s in node.outputs}
-    parked = animation.park(tree, node)
-    node.node_tree = group_tree
-    animation.unpark(node, parked)
-    for link in [l for s in (*node.inputs, *node.outputs) for l in s.links]:
-        tree.links.remove(link)  # links Blender kept by identifier may now reach other names
-    for socket in node.inputs:
-        sources, value = inputs.get(socket.name, ((), None))
-        if value is not None:
-            socket.default_value = value
-        for source in sources:
-            tree.links.new(source, socket)
-    for socket in node.outputs:
-        for target in outputs.get(socket.name, ()):
-            tree.links.new(socket, target)
-
-
-def _default(socket):
-    if socket.is_linked or not hasattr(socket, "default_value") or socket.hide_value:
-        return None
-    value = socket.default_value
-    return tuple(value) if hasattr(value, "__len__") else value
-
-
-def _group_nodes(trees):
-    return [(tree, node) for tree in trees for node in list(tree.nodes) if is_group_node(node)]
-
-
-def specialise_all(trees):
-    """``specialise`` every Compensated PBR node in ``trees``; the number that changed."""
-    return sum(specialise(tree, node) for tree, node in _group_nodes(trees))
-
-
-def upgrade_older(trees):
-    """Move every node of ``trees`` still on a group an older add-on built to the current
-    group for its lobes, as rebuilding that group in place would."""
-    return sum(specialise(tree, node) for tree, node in _group_nodes(trees)
-               if node.node_tree[identity.VERSION] != group.GROUP_VERSION)
-
-
-def add_node(tree, location, variant="KULLA_CONTY"):
-    """A Compensated PBR node in ``tree`` at ``location``, the only one selected and active
-    (the Add menu's entry; the first one in a file packs the LUT into it). It holds the lobes
-    a new Principled BSDF uses."""
-    for node in tree.nodes:
-        node.select = False
-    probe = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    wanted = lobes.used(tree, probe)
-    tree.nodes.remove(probe)
-    node = tree.nodes.new("ShaderNodeGroup")
-    node.node_tree = ensure_group(variant, wanted)
-    node.width = 240
-    node.location = location
-    node.select = True
-    tree.nodes.active = node
-    return node
 
 
 def _build(tree, image, table, variant, wanted):
@@ -176,6 +125,9 @@ def _build(tree, image, table, variant, wanted):
 def stale_reason(tree, image):
     """Why the add-on's group ``tree`` does not compute what this add-on's would with the
     file's LUT ``image``, or None."""
+    if is_legacy(tree):
+        return (f"built by 0.1.0 as group version {tree[identity.VERSION]} (converting its materials "
+                f"again moves them to version {group.GROUP_VERSION})")
     if tree[identity.VERSION] != group.GROUP_VERSION:
         return (f"built as group version {tree[identity.VERSION]}, this add-on builds version "
                 f"{group.GROUP_VERSION} (converting any material upgrades it)")

@@ -8,7 +8,8 @@ from .operators import COMPENSATED_PBR_OT_add_node, COMPENSATED_PBR_OT_convert_m
 
 
 def draw_add_shader(self, context):
-    if context.space_data.tree_type == "ShaderNodeTree":
+    space = context.space_data
+    if space.tree_type == "ShaderNodeTree" and isinstance(space.id, bpy.types.Material):
         self.layout.separator()
         self.layout.operator(COMPENSATED_PBR_OT_add_node.bl_idname, icon="NODE_MATERIAL")
 

@@ -1,11 +1,11 @@
-"""Operators: thin wrappers that call the functions in ``convert`` and ``library``, report
+"""Operators: thin wrappers that call the functions in ``convert`` and ``lut_image``, report
 what they did in plain words, and are undoable."""
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 from bpy.props import EnumProperty
 
-from . import convert, group, library, lut_image
+from . import convert, group, lut_image
 
 SCOPES = (
     ("ACTIVE", "Active Material", "The active object's active material"),
@@ -18,7 +18,7 @@ VARIANT_ITEMS = tuple((key, key.replace("_", "-").title(), text)
 
 
 class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
-    """Replace Principled BSDF nodes with the Compensated PBR group, keeping every value and link"""
+    """Give EEVEE an energy-compensated twin of each Principled BSDF, leaving your nodes as they are"""
 
     bl_idname = "compensated_pbr.convert_materials"
     bl_label = "Convert to Compensated PBR"
@@ -34,7 +34,7 @@ class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
 
 
 class COMPENSATED_PBR_OT_restore_materials(bpy.types.Operator):
-    """Put the original Principled BSDF nodes back, exactly as they were"""
+    """Take out what Convert added: EEVEE renders the Principled BSDF nodes itself again"""
 
     bl_idname = "compensated_pbr.restore_materials"
     bl_label = "Restore Principled BSDF"
@@ -49,10 +49,10 @@ class COMPENSATED_PBR_OT_restore_materials(bpy.types.Operator):
 
 
 class COMPENSATED_PBR_OT_add_node(bpy.types.Operator):
-    """Add the Compensated PBR node (creates the packed LUT image if the file has none)"""
+    """Add a Principled BSDF that EEVEE draws energy-compensated (converts the material)"""
 
     bl_idname = "compensated_pbr.add_node"
-    bl_label = "Compensated PBR"
+    bl_label = "Principled BSDF (Compensated PBR)"
     bl_options = {"REGISTER", "UNDO"}
 
     variant: EnumProperty(name="Variant", items=VARIANT_ITEMS, default="KULLA_CONTY")
@@ -60,12 +60,17 @@ class COMPENSATED_PBR_OT_add_node(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         space = context.space_data
-        return (space is not None and space.type == "NODE_EDITOR"
-                and space.tree_type == "ShaderNodeTree" and space.edit_tree is not None)
+        if space is None or space.type != "NODE_EDITOR" or space.tree_type != "ShaderNodeTree":
+            return False
+        material = space.id if isinstance(space.id, bpy.types.Material) else None
+        if material is None or space.edit_tree is None or space.edit_tree != material.node_tree:
+            cls.poll_message_set("Only in a material's own node tree")
+            return False
+        return True
 
     def execute(self, context):
-        library.add_node(context.space_data.edit_tree, context.space_data.cursor_location, self.variant)
-        self.report({"INFO"}, iface_("Added Compensated PBR node"))
+        convert.add_principled(context.space_data.id, context.space_data.cursor_location, self.variant)
+        self.report({"INFO"}, iface_("Added a Principled BSDF that EEVEE draws compensated"))
         return {"FINISHED"}
 
 

@@ -1,10 +1,10 @@
-"""Material Properties panel: convert and restore, the Compensation amount, which table,
-variant and lobes the material uses, and the LUT's health with a repair button."""
+"""Material Properties panel: convert and restore, the Compensation amount, the variant and lobes
+EEVEE draws each Principled BSDF with, and the LUT's health with a repair button."""
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
-from . import identity, library, lobes, lut_image
+from . import group, identity, library, lobes, lut_image
 
 
 class COMPENSATED_PBR_PT_material(bpy.types.Panel):
@@ -25,19 +25,17 @@ class COMPENSATED_PBR_PT_material(bpy.types.Panel):
         row.operator("compensated_pbr.restore_materials", text=iface_("Restore")).scope = "ACTIVE"
         nodes = library.group_nodes(material)
         if not nodes:
-            layout.label(text=iface_("No Compensated PBR node in this material"))
+            layout.label(text=iface_("EEVEE draws this material itself"))
             return
         for node in nodes:
             box = layout.box()
-            box.label(text=node.label or node.name, icon="NODE_MATERIAL")
+            box.label(text=node.get(identity.TWIN_OF, node.label or node.name), icon="NODE_MATERIAL")
             box.prop(node.inputs["Compensation"], "default_value", text=iface_("Compensation"))
             variant = node.node_tree.get(identity.VARIANT, "?")
-            box.label(text=iface_("Variant: {}").format(variant.replace("_", "-").title()))
+            box.label(text=iface_("Variant: {}").format(group.VARIANTS.get(variant, variant)))
             box.label(text=iface_("Lobes: {}").format(lobes.describe(library.carried(node.node_tree))))
-            box.label(text=iface_("Group version {}, table format {}").format(
-                node.node_tree.get(identity.VERSION), node.node_tree.get(identity.TABLE_FORMAT)))
-            if identity.RESTORE not in node:
-                box.label(text=iface_("Added by hand: Restore does not apply"), icon="INFO")
+            if library.is_legacy(node.node_tree):
+                box.label(text=iface_("Converted by 0.1.0: Convert again to upgrade"), icon="INFO")
         problem = lut_image.cached_problem(lut_image.find_image())
         if problem:
             alert = layout.box()

@@ -25,9 +25,6 @@ def measurable(materials):
             skipped.append((material.name, "its Principled BSDF is inside a node group: the furnace "
                                            "sweeps the roughness of a material's own Principled"))
             continue
-        if any(identity.RESTORE in node for node in library.group_nodes(material)):
-            chosen.append(material)
-            continue
         reason = convert.why_not_convertible(material)
         if reason:
             skipped.append((material.name, reason))

@@ -7,13 +7,12 @@ weight is linked or non-zero, a material gets a group variant holding only the l
 Every variant keeps the whole interface, so a node switches variant by ``node.node_tree``.
 """
 
-import json
 from dataclasses import dataclass
 
-from .. import animation, compat, identity
+from .. import animation, compat
 
-# the subsurface lobe of each Principled subsurface method (the group's Cycles Principled and
-# EEVEE's subsurface closure use the method, so it is part of the variant)
+# the subsurface lobe of each Principled subsurface method (EEVEE's subsurface closure uses the
+# method, so it is part of the variant)
 SUBSURFACE = {"RANDOM_WALK": "subsurface", "RANDOM_WALK_SKIN": "skin subsurface",
               "BURLEY": "Burley subsurface", "RANDOM_WALK_LEGACY": "legacy subsurface"}
 DEFAULT_METHOD = "RANDOM_WALK"
@@ -26,13 +25,13 @@ ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_M
 
 
 def used(tree, node):
-    """The lobes ``node`` (a Principled BSDF or a Compensated PBR node in ``tree``) uses: an
-    input linked or animated counts as used, and so does NaN."""
+    """The lobes ``node`` (a Principled BSDF in ``tree``) uses: an input linked or animated
+    counts as used, and so does NaN."""
     animated = animation.animated_inputs(tree, node)
 
     def value(name):
         socket = node.inputs.get(name)
-        if socket is None:  # a group of an older add-on lacks the input: its feature is off
+        if socket is None:  # an input this Blender's Principled lacks: its feature is off
             return 0.0
         return None if socket.is_linked or name in animated else socket.default_value
 
@@ -63,23 +62,12 @@ def used(tree, node):
         "rough diffuse": (dielectric and above("Diffuse Roughness", 0.0) and not above("Subsurface Weight", 0.0)
                           and compat.CYCLES_DIFFUSE_IS_EON),
         "thin film": dielectric and above("Thin Film Thickness", 0.0),
-        SUBSURFACE[subsurface_method(node)]: dielectric and above("Subsurface Weight", 0.0),
+        SUBSURFACE[node.subsurface_method]: dielectric and above("Subsurface Weight", 0.0),
         "coat": above("Coat Weight", 0.0),
         "emission": differs("Emission Color", 0.0) and differs("Emission Strength", 0.0),
         "alpha": below("Alpha", 1.0),
     }
     return frozenset(lobe for lobe, is_used in found.items() if is_used)
-
-
-def subsurface_method(node):
-    """The subsurface method ``node`` renders with: a Principled's own; for a converted node its
-    Principled's; else the one its group carries."""
-    if hasattr(node, "subsurface_method"):
-        return node.subsurface_method
-    if identity.RESTORE in node:
-        return json.loads(node[identity.RESTORE])["subsurface_method"]
-    tree = node.node_tree
-    return subsurface_method_of(parse(tree[identity.LOBES]) if tree and identity.LOBES in tree else ())
 
 
 def subsurface_method_of(lobes):

@@ -59,21 +59,24 @@ def test_convert_save_writes_a_converted_copy_and_leaves_the_source(cli, source_
     assert document["saved"] == target and document["skipped"] == []
     assert trees(source_file) == before  # nothing written over the source
     bpy.ops.wm.open_mainfile(filepath=target)
-    for material in bpy.data.materials:
-        kinds = {n.bl_idname for n in material.node_tree.nodes}
-        assert "ShaderNodeBsdfPrincipled" not in kinds and "ShaderNodeGroup" in kinds, material.name
+    for material in bpy.data.materials:  # each Principled with its twin beside it
+        assert "Principled BSDF (EEVEE)" in material.node_tree.nodes, material.name
     assert cli.main(["restore", "--save", str(tmp_path / "restored.blend")]) == 0
     assert trees(str(tmp_path / "restored.blend")) == before
 
 
-def test_convert_exits_1_naming_what_it_left(cli, capsys):
-    material = principled("Glass", (1, 1, 1), 0.0, 0.1)
-    material.node_tree.nodes["Principled BSDF"].keyframe_insert("width", frame=1)  # refused
+def test_convert_exits_1_naming_what_it_left(cli, capsys, tmp_path):
+    principled("Glass", (1, 1, 1), 0.0, 0.1)
+    library = str(tmp_path / "library.blend")
+    bpy.data.libraries.write(library, {bpy.data.materials["Glass"]})
+    bpy.ops.wm.read_homefile(use_empty=True)
+    with bpy.data.libraries.load(library, link=True) as (source, target):
+        target.materials = ["Glass"]  # linked from a library: refused
     principled("Gold", (1.0, 0.766, 0.336), 1.0, 0.5)
     assert cli.main(["convert"]) == 1
     out = capsys.readouterr().out
     assert "converted: Gold" in out
-    assert "left untouched: Glass: 'Principled BSDF' animates width, which Compensated PBR lacks" in out
+    assert "left untouched: Glass: linked from a library" in out
     assert "not saved (no --save)" in out
 
 

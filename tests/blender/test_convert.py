@@ -10,23 +10,42 @@ def convert(addon, empty_file):
     return importlib.import_module(addon.__name__ + ".nodes.convert")
 
 
-def snapshot(tree):
-    """Everything that defines a node tree: nodes, settings, values, links, locations."""
-    nodes = {}
+def snapshot(tree, leave_out=(), animated=(), sockets_left_out=()):
+    """Everything that defines a node tree: its nodes in their order (settings, values, place),
+    its links. ``leave_out``: nodes (by name) not to take, ``sockets_left_out``: (node name,
+    socket identifier) whose links not to take; ``animated``: names of nodes whose input values
+    animation sets (they hold whatever frame was last evaluated)."""
+    nodes = []
     for node in tree.nodes:
+        if node.name in leave_out:
+            continue
         values = []
         for socket in node.inputs:
-            if hasattr(socket, "default_value"):
+            if hasattr(socket, "default_value") and node.name not in animated:
                 value = socket.default_value
                 values.append(tuple(value) if hasattr(value, "__len__") else value)
         settings = {key: getattr(node, key) for key in
-                    ("distribution", "subsurface_method", "target", "label", "hide", "mute", "width")
-                    if hasattr(node, key)}
-        nodes[node.name] = (node.bl_idname, tuple(round(v, 3) for v in node.location),
-                            node.parent.name if node.parent else None, settings, values)
+                    ("distribution", "subsurface_method", "target", "label", "hide", "mute", "width",
+                     "is_active_output") if hasattr(node, key)}
+        nodes.append((node.name, node.bl_idname, tuple(round(v, 3) for v in node.location),
+                      node.parent.name if node.parent else None, settings, values, sorted(node.keys())))
     links = sorted((l.from_node.name, l.from_socket.identifier, l.to_node.name, l.to_socket.identifier)
-                   for l in tree.links)
+                   for l in tree.links if l.from_node.name not in leave_out and l.to_node.name not in leave_out
+                   and (l.from_node.name, l.from_socket.identifier) not in sockets_left_out
+                   and (l.to_node.name, l.to_socket.identifier) not in sockets_left_out)
     return nodes, links
+
+
+def added(tree):
+    """The names of the nodes convert added to ``tree``."""
+    import importlib
+
+    from conftest import ADDON
+    return {node.name for node in importlib.import_module(ADDON + ".nodes.engine_paths").added(tree)}
+
+
+def outputs(tree):
+    return {n.target: n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"}
 
 
 def textured_material(name="Textured"):
@@ -53,32 +72,31 @@ def textured_material(name="Textured"):
     return material
 
 
-def test_convert_keeps_values_links_and_location(convert):
+def test_convert_adds_eevee_s_twin_beside_the_artist_s_nodes_and_leaves_them_as_they_were(convert):
     material = textured_material()
+    tree = material.node_tree
+    before = snapshot(tree)
     report = convert.convert([material])
     assert report.converted == ["Textured"] and not report.skipped
-    tree = material.node_tree
-    node = tree.nodes["Principled BSDF"]
-    assert node.bl_idname == "ShaderNodeGroup" and node.node_tree.name == "Compensated PBR (metal, dielectric, coat)"
-    assert tuple(node.location) == (123.0, -45.0) and node.label == "Painted metal"
-    assert node.inputs["Metallic"].default_value == pytest.approx(0.7)
-    assert node.inputs["IOR"].default_value == pytest.approx(1.33)
-    assert node.inputs["Base Color"].links[0].from_node.bl_idname == "ShaderNodeTexNoise"
-    assert node.inputs["Roughness"].links[0].from_socket.identifier == "Fac"
-    assert node.inputs["Normal"].links[0].from_node.bl_idname == "ShaderNodeBump"
-    outputs = {n.target: n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"}
-    assert outputs["EEVEE"].inputs["Surface"].links[0].from_socket.name == "BSDF"
-    assert outputs["CYCLES"].inputs["Surface"].links[0].from_socket.name == "Cycles BSDF"
-
-
-def test_convert_then_restore_gives_back_the_identical_tree(convert):
-    material = textured_material()
-    before = snapshot(material.node_tree)
-    convert.convert([material])
-    assert snapshot(material.node_tree) != before
-    report = convert.restore([material])
-    assert report.restored == ["Textured"]
-    assert snapshot(material.node_tree) == before
+    ours = added(tree)
+    assert ours == {"Principled BSDF (EEVEE)", "Material Output.001"}
+    assert snapshot(tree, leave_out=ours) == before  # every node of the artist's as it was, in its order
+    principled, twin = tree.nodes["Principled BSDF"], tree.nodes["Principled BSDF (EEVEE)"]
+    assert twin.node_tree.name == "Compensated PBR (metal, dielectric, coat)"
+    assert twin["cpbr_twin_of"] == "Principled BSDF" and twin.label == "Painted metal (EEVEE)" and twin.hide
+    for name in ("Metallic", "IOR", "Coat Weight", "Sheen Tint", "Emission Strength"):
+        value = principled.inputs[name].default_value
+        assert tuple(twin.inputs[name].default_value) == tuple(value) if hasattr(value, "__len__") \
+            else twin.inputs[name].default_value == pytest.approx(value), name
+    for name, source in (("Base Color", "Color"), ("Roughness", "Fac"), ("Subsurface Radius", "Fac")):
+        assert [l.from_socket.identifier for l in twin.inputs[name].links] == [source], name
+    assert twin.inputs["Normal"].links[0].from_node.bl_idname == "ShaderNodeBump"
+    assert twin.inputs["Compensation"].default_value == 1.0  # Multiscatter GGX
+    found = outputs(tree)
+    assert set(found) == {"ALL", "EEVEE"}
+    assert found["ALL"].is_active_output and not found["EEVEE"].is_active_output  # exporters follow the artist's
+    assert found["ALL"].inputs["Surface"].links[0].from_node == principled
+    assert found["EEVEE"].inputs["Surface"].links[0].from_node == twin
 
 
 def test_thin_wall_leaves_the_material_untouched(convert):
@@ -104,7 +122,7 @@ def test_every_other_feature_converts_and_restores_losslessly(convert):
     principled.subsurface_method = "BURLEY"
     before = snapshot(material.node_tree)
     assert convert.convert([material]).converted == ["Everything"]
-    group = material.node_tree.nodes["Principled BSDF"].node_tree
+    group = material.node_tree.nodes["Principled BSDF (EEVEE)"].node_tree
     full = "Compensated PBR (sheen, metal, anisotropic, transmission, dielectric, thin film, Burley subsurface, coat)"
     # before 5.0 a data-block name holds 63 characters
     assert group.name == (full if bpy.app.version >= (5, 0, 0) else "Compensated PBR (sheen, metal, anisotropic, transmission, ...)")
@@ -112,15 +130,17 @@ def test_every_other_feature_converts_and_restores_losslessly(convert):
     assert snapshot(material.node_tree) == before
 
 
-def test_tinted_metals_and_the_other_distributions_convert(convert):
+def test_tinted_metals_and_the_other_distribution_convert(convert):
     material = textured_material("Tinted")
     material.node_tree.nodes["Principled BSDF"].inputs["Specular Tint"].default_value = (1, 0.5, 0.5, 1)
     assert convert.convert([material]).converted == ["Tinted"]
-    group = material.node_tree.nodes["Principled BSDF"].node_tree
+    group = material.node_tree.nodes["Principled BSDF (EEVEE)"].node_tree
     assert group.name == "Compensated PBR (metal, edge tint, dielectric, coat)"
     other = textured_material("Old")
     other.node_tree.nodes["Principled BSDF"].distribution = "GGX"
     assert convert.convert([other]).converted == ["Old"]
+    # Cycles renders a GGX Principled without compensation, and EEVEE's twin draws it so
+    assert other.node_tree.nodes["Principled BSDF (EEVEE)"].inputs["Compensation"].default_value == 0.0
 
 
 def test_operators_report_and_convert_the_scope(addon, convert):
@@ -129,9 +149,9 @@ def test_operators_report_and_convert_the_scope(addon, convert):
     bpy.ops.mesh.primitive_cube_add()
     bpy.context.active_object.data.materials.append(material)
     assert bpy.ops.compensated_pbr.convert_materials(scope="SELECTED") == {"FINISHED"}
-    assert material.node_tree.nodes["Principled BSDF"].bl_idname == "ShaderNodeGroup"
+    assert "Principled BSDF (EEVEE)" in material.node_tree.nodes
     assert bpy.ops.compensated_pbr.restore_materials(scope="ALL") == {"FINISHED"}
-    assert material.node_tree.nodes["Principled BSDF"].bl_idname == "ShaderNodeBsdfPrincipled"
+    assert "Principled BSDF (EEVEE)" not in material.node_tree.nodes
     summary = convert.convert([material]).summary("Converted")
     assert summary == "Converted 1 material(s)"
 
@@ -168,20 +188,22 @@ def test_each_scope_converts_exactly_its_materials(addon, convert):
     materials["Orphan"].use_fake_user = True
 
     def converted():
-        return sorted(name for name, m in materials.items()
-                      if m.node_tree.nodes["Principled BSDF"].bl_idname == "ShaderNodeGroup")
+        return sorted(name for name, m in materials.items() if "Principled BSDF (EEVEE)" in m.node_tree.nodes)
     for scope, expected in (("SELECTED", ["Selected"]), ("SCENE", ["In scene", "Selected"]),
                             ("ALL", sorted(names))):
         assert bpy.ops.compensated_pbr.convert_materials(scope=scope) == {"FINISHED"}
         assert converted() == expected, scope
         assert bpy.ops.compensated_pbr.restore_materials(scope="ALL") == {"FINISHED"}
         assert converted() == []
-    with bpy.context.temp_override(material=materials["In scene"]):
+    with bpy.context.temp_override(material=materials["In scene"]):  # the Properties editor's material
         assert bpy.ops.compensated_pbr.convert_materials(scope="ACTIVE") == {"FINISHED"}
     assert converted() == ["In scene"]
     with bpy.context.temp_override(material=materials["In scene"]):
         bpy.ops.compensated_pbr.restore_materials(scope="ACTIVE")
     assert converted() == []
+    # from a script: the active object's active material
+    assert bpy.ops.compensated_pbr.convert_materials(scope="ACTIVE") == {"FINISHED"}
+    assert converted() == ["Selected"]
 
 
 def layered_material(name, roughness=0.5, displacement=True):
@@ -239,19 +261,20 @@ def shader_source(socket):
     return link.from_node, link.from_socket.identifier
 
 
-def test_shader_chains_get_one_path_per_engine_and_restore_exactly(convert):
+def test_shader_chains_get_eevee_s_own_path_and_restore_exactly(convert):
     material = layered_material("Layered")
     tree = material.node_tree
     before = snapshot(tree)
     report = convert.convert([material])
     assert report.converted == ["Layered"] and not report.notes
-    outputs = {n.target: n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"}
-    assert set(outputs) == {"EEVEE", "CYCLES"}
-    for target, socket_name in (("EEVEE", "BSDF"), ("CYCLES", "Cycles BSDF")):
-        outer, _ = shader_source(outputs[target].inputs["Surface"])
+    assert snapshot(tree, leave_out=added(tree)) == before  # Cycles and the exporters read what they read
+    found = outputs(tree)
+    assert set(found) == {"ALL", "EEVEE"}
+    for target, shaders in (("ALL", "ShaderNodeBsdfPrincipled"), ("EEVEE", "ShaderNodeGroup")):
+        outer, _ = shader_source(found[target].inputs["Surface"])
         assert outer.bl_idname == "ShaderNodeMixShader" and outer.inputs["Fac"].default_value == pytest.approx(0.3)
-        grey, socket = shader_source(outer.inputs[2])
-        assert grey.name == "Grey" and next(s for s in grey.outputs if s.identifier == socket).name == socket_name
+        grey, _ = shader_source(outer.inputs[2])
+        assert grey.bl_idname == shaders and grey.name.startswith("Grey")
         add, _ = shader_source(outer.inputs[1])
         assert add.bl_idname == "ShaderNodeAddShader"
         assert shader_source(add.inputs[1])[0].bl_idname == "ShaderNodeEmission"  # shared
@@ -259,14 +282,14 @@ def test_shader_chains_get_one_path_per_engine_and_restore_exactly(convert):
         assert mix.inputs["Fac"].links[0].from_node.bl_idname == "ShaderNodeTexNoise"  # the texture kept
         assert mix.parent is not None and mix.parent.bl_idname == "NodeFrame"
         for index, name in ((1, "Gold"), (2, "Red")):
-            node, socket = shader_source(mix.inputs[index])
-            assert node.name == name and next(s for s in node.outputs if s.identifier == socket).name == socket_name
-        assert outputs[target].inputs["Displacement"].links[0].from_node.bl_idname == "ShaderNodeDisplacement"
+            node, _ = shader_source(mix.inputs[index])
+            assert node.bl_idname == shaders and node.name.startswith(name)
+        assert found[target].inputs["Displacement"].links[0].from_node.bl_idname == "ShaderNodeDisplacement"
     convert.restore([material])
-    assert snapshot(tree) == before and "cpbr_engine_paths" not in tree
+    assert snapshot(tree) == before and "cpbr_eevee_path" not in tree
 
 
-def test_a_shader_group_between_principled_and_output_is_copied_for_cycles(convert):
+def test_a_shader_group_between_principled_and_output_is_copied_for_eevee(convert):
     import bpy
     layer = bpy.data.node_groups.new("Two layers", "ShaderNodeTree")
     for name in ("Under", "Over"):
@@ -285,10 +308,9 @@ def test_a_shader_group_between_principled_and_output_is_copied_for_cycles(conve
     tree.links.new(group.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
     before = snapshot(tree)
     assert convert.convert([material]).converted == ["Grouped layers"]
-    cycles = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target == "CYCLES")
-    copy = cycles.inputs["Surface"].links[0].from_node
+    copy = outputs(tree)["EEVEE"].inputs["Surface"].links[0].from_node
     assert copy.bl_idname == "ShaderNodeGroup" and copy.node_tree == layer and copy != group
-    assert [l.from_socket.name for s in copy.inputs for l in s.links] == ["Cycles BSDF", "Cycles BSDF"]
-    assert [l.from_socket.name for s in group.inputs for l in s.links] == ["BSDF", "BSDF"]
+    assert [l.from_node.name for s in copy.inputs for l in s.links] == ["Gold (EEVEE)", "Red (EEVEE)"]
+    assert [l.from_node.name for s in group.inputs for l in s.links] == ["Gold", "Red"]
     convert.restore([material])
     assert snapshot(tree) == before

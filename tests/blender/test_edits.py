@@ -1,8 +1,8 @@
-"""What users do between convert and restore: rename and relabel nodes, move them into and out
-of frames, delete what convert added (or what they made), duplicate nodes by hand (Shift+D),
-copy the material (Material.copy, a single-user copy), append it into another file, undo and
-redo. Restore then gives back the original graph as the user left each node; where an edit
-made that impossible, a valid Principled material and a note saying what was not put back."""
+"""What artists do between convert and restore, on their own nodes and on what convert added:
+rename and relabel nodes, move them into and out of frames, delete what convert added,
+duplicate nodes by hand (Shift+D), copy the material (Material.copy, a single-user copy),
+append it into another file, undo and redo. Restore then gives back each tree exactly as the
+artist left their nodes, and nothing of what convert added."""
 
 import importlib
 import time
@@ -11,14 +11,20 @@ import bpy
 import pytest
 
 from conftest import ADDON
-from test_convert import layered_material, snapshot
-from test_graphs import UserEdits, renamed, restored_state, user_trees
+from test_convert import added, layered_material, outputs, snapshot
+from test_graphs import renamed, restored_state, user_trees
 from test_groups import group_material, studio_layer
 
 
 @pytest.fixture
 def convert(addon, empty_file):
     return importlib.import_module(ADDON + ".nodes.convert")
+
+
+def artist_states(material):
+    """restored_state of ``material``'s tree and of every user group, leaving out what convert
+    added: what restore must give back."""
+    return [restored_state(tree, added(tree)) for tree in user_trees(material)]
 
 
 def animated_layers(name="Layers"):
@@ -43,16 +49,6 @@ def animated_layers(name="Layers"):
     return material
 
 
-def added_nodes(tree, before):
-    """The nodes convert added to ``tree`` (``before``: its snapshot before convert)."""
-    return [node for node in tree.nodes if node.name not in before[0]]
-
-
-def principled_state(tree):
-    return sorted((n.name, tuple(round(v, 5) for v in n.inputs["Base Color"].default_value))
-                  for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")
-
-
 def duplicate_by_hand(tree, node):
     """Shift+D on ``node`` in a Node Editor showing ``tree``: Blender's own duplicate, which
     copies the node's custom properties too."""
@@ -69,53 +65,51 @@ def duplicate_by_hand(tree, node):
     return next(n for n in tree.nodes if n.select and n != node)
 
 
-def test_renaming_every_node_then_restoring_gives_back_the_original_tree(convert):
+def test_renaming_every_node_then_restoring_gives_back_the_trees_as_renamed(convert):
     material = animated_layers()
-    user = UserEdits(user_trees(material))
-    count = [len(tree.nodes) for tree in user.trees]
+    counts = [len(tree.nodes) for tree in user_trees(material)]
     assert convert.convert([material]).converted == ["Layers"]
-    user.converted()
-    for i, tree in enumerate(user.trees):
+    for i, tree in enumerate(user_trees(material)):
         for j, node in enumerate(list(tree.nodes)):
             node.name = f"Renamed {i}.{j}"
-    expected = user.expected()
+    convert.sync(user_trees(material))  # as the add-on does after the edit
+    expected = artist_states(material)
     report = convert.restore([material])
     assert report.restored == ["Layers"] and not report.notes, report.summary("Restored")
-    assert [len(tree.nodes) for tree in user.trees] == count  # a Cycles copy left behind would add one
-    assert [restored_state(tree) for tree in user.trees] == expected
-    assert all("cpbr_mark" not in node for tree in user.trees for node in tree.nodes)
+    assert [len(tree.nodes) for tree in user_trees(material)] == counts  # nothing of convert's left
+    assert [restored_state(tree) for tree in user_trees(material)] == expected
+    assert all(not node.keys() for tree in user_trees(material) for node in tree.nodes)
 
 
 def test_labels_and_frames_set_after_convert_stay_after_restore(convert):
     material = animated_layers()
     tree = material.node_tree
-    user = UserEdits(user_trees(material))
     convert.convert([material])
-    user.converted()
     frame = tree.nodes.new("NodeFrame")
     frame.location = (300.0, -200.0)
-    user.made[0].append(frame)
     for node in [n for n in tree.nodes if n.bl_idname != "NodeFrame"]:
         node.label = f"Tidied {node.name}"
         node.parent = frame
     tree.nodes["Mix Shader"].parent = None  # out of its frame and of the new one
-    expected = user.expected()
+    convert.sync([tree])
+    expected = artist_states(material)
     convert.restore([material])
-    assert [restored_state(t) for t in user.trees] == expected
+    assert [restored_state(t) for t in user_trees(material)] == expected
     assert tree.nodes["Gold"].parent == frame and tree.nodes["Gold"].label == "Tidied Gold"
 
 
-@pytest.mark.parametrize("deleted", ["the Cycles output", "a copy on Cycles' path", "everything convert added"])
+@pytest.mark.parametrize("deleted", ["the EEVEE output", "a copy on EEVEE's path", "a twin", "everything convert added"])
 def test_deleting_what_convert_added_still_restores_the_original_tree(convert, deleted):
     material = animated_layers()
     tree = material.node_tree
     before = restored_state(tree)
     convert.convert([material])
-    added = added_nodes(tree, before[0])
-    cycles = next(n for n in added if n.bl_idname == "ShaderNodeOutputMaterial")
-    copies = [n for n in added if n != cycles]
-    assert copies, "Cycles reads copies of the Mix and Add Shaders"
-    doomed = {"the Cycles output": [cycles], "a copy on Cycles' path": copies[:1]}.get(deleted, added)
+    ours = [tree.nodes[name] for name in sorted(added(tree))]
+    eevee = outputs(tree)["EEVEE"]
+    copies = [n for n in ours if n.bl_idname in ("ShaderNodeMixShader", "ShaderNodeAddShader")]
+    twins = [n for n in ours if "cpbr_twin_of" in n]
+    assert copies and twins, "EEVEE reads copies of the Mix and Add Shaders, fed by twins"
+    doomed = {"the EEVEE output": [eevee], "a copy on EEVEE's path": copies[:1], "a twin": twins[:1]}.get(deleted, ours)
     for node in doomed:
         tree.nodes.remove(node)
     report = convert.restore([material])
@@ -123,23 +117,37 @@ def test_deleting_what_convert_added_still_restores_the_original_tree(convert, d
     assert restored_state(tree) == before
 
 
-def test_deleting_the_user_s_output_or_a_source_restores_every_principled_and_says_what_was_lost(convert):
-    material = layered_material("Lost")
+def test_what_convert_added_and_the_artist_deleted_comes_back_with_the_next_edit(convert):
+    material = animated_layers()
     tree = material.node_tree
-    weight = tree.nodes.new("ShaderNodeValue")  # feeds an input the group lacks (not drawn)
-    tree.links.new(weight.outputs[0], next(s for s in tree.nodes["Red"].inputs if s.name == "Weight"))
-    before = principled_state(tree)
     convert.convert([material])
-    tree.nodes.remove(next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target == "EEVEE"))
-    tree.nodes.remove(weight)
+    converted = snapshot(tree)
+    tree.nodes.remove(outputs(tree)["EEVEE"])
+    tree.nodes.remove(tree.nodes["Red (EEVEE)"])
+    assert convert.sync([tree]) == 1
+    assert snapshot(tree)[1] == converted[1]  # every link as before: the path is whole again
+
+
+def test_restore_puts_back_the_artist_s_own_eevee_output_and_says_when_it_was_deleted(convert):
+    material = layered_material("Own output")
+    tree = material.node_tree
+    output = tree.nodes["Material Output"]
+    output.target = "EEVEE"  # EEVEE renders this one; Cycles an output of its own
+    cycles = tree.nodes.new("ShaderNodeOutputMaterial")
+    cycles.target = "CYCLES"
+    tree.links.new(tree.nodes["Grey"].outputs[0], cycles.inputs["Surface"])
+    before = restored_state(tree)
+    convert.convert([material])
+    assert set(outputs(tree)) == {"EEVEE", "CYCLES"}  # no output added: the artist's reads the path
+    assert output.inputs["Surface"].links[0].from_node.name in added(tree)
+    assert cycles.inputs["Surface"].links[0].from_node.name == "Grey"
+    convert.restore([material])
+    assert restored_state(tree) == before
+    convert.convert([material])
+    tree.nodes.remove(output)
     report = convert.restore([material])
-    assert report.restored == ["Lost"]
-    assert principled_state(tree) == before
-    assert not any(n.bl_idname == "ShaderNodeGroup" for n in tree.nodes)
-    assert not any(n.bl_idname == "ShaderNodeOutputMaterial" for n in tree.nodes)  # Cycles' went too
-    summary = report.summary("Restored")
-    assert "in 'Lost': the Material Output 'Material Output' was removed: its target (ALL) was not put back" in summary
-    assert "in 'Lost': the link into 'Red's Weight from a removed node" in summary
+    assert "in 'Own output': the Material Output 'Material Output' was removed" in report.summary("Restored")
+    assert not added(tree) and "cpbr_eevee_path" not in tree
 
 
 def test_a_node_convert_added_and_duplicated_by_hand_stays_and_its_original_goes(convert):
@@ -147,30 +155,32 @@ def test_a_node_convert_added_and_duplicated_by_hand_stays_and_its_original_goes
     tree = material.node_tree
     before = restored_state(tree)
     convert.convert([material])
-    copy = next(n for n in added_nodes(tree, before[0]) if n.bl_idname == "ShaderNodeMixShader")
+    copy = next(tree.nodes[name] for name in sorted(added(tree)) if tree.nodes[name].bl_idname == "ShaderNodeMixShader")
     duplicate = duplicate_by_hand(tree, copy)
     assert duplicate["cpbr_mark"] == copy["cpbr_mark"]  # Blender copied the mark
     duplicate.name = "Mine"
     convert.restore([material])
-    nodes, links = snapshot(tree)
-    assert "Mine" in nodes and "cpbr_mark" not in tree.nodes["Mine"]  # the user's, kept
-    del nodes["Mine"]
-    assert (nodes, [link for link in links if "Mine" not in (link[0], link[2])]) == before[0]
+    assert "Mine" in tree.nodes and "cpbr_mark" not in tree.nodes["Mine"]  # the artist's, kept
+    assert restored_state(tree, {"Mine"}) == before
 
 
-def test_a_converted_node_duplicated_by_hand_restores_to_a_second_principled(convert):
+def test_a_principled_duplicated_by_hand_gets_a_twin_and_stays_after_restore(convert):
     material = layered_material("Twice")
     tree = material.node_tree
     convert.convert([material])
     duplicate = duplicate_by_hand(tree, tree.nodes["Red"])
     duplicate.name = "Red again"
     duplicate.inputs["Roughness"].default_value = 0.9
+    tree.links.new(duplicate.outputs[0], tree.nodes["Mix Shader"].inputs[2])
+    convert.sync([tree])
+    twin = tree.nodes["Red again (EEVEE)"]
+    assert twin.inputs["Roughness"].default_value == pytest.approx(0.9)
+    expected = artist_states(material)
     report = convert.restore([material])
     assert report.restored == ["Twice"] and not report.notes
+    assert [restored_state(t) for t in user_trees(material)] == expected
     again = tree.nodes["Red again"]
-    assert again.bl_idname == "ShaderNodeBsdfPrincipled" and again.inputs["Roughness"].default_value == pytest.approx(0.9)
-    assert tuple(again.inputs["Base Color"].default_value) == pytest.approx((0.8, 0.05, 0.05, 1.0))
-    assert tree.nodes["Red"].bl_idname == "ShaderNodeBsdfPrincipled"
+    assert again.bl_idname == "ShaderNodeBsdfPrincipled" and not again.keys()
 
 
 @pytest.mark.parametrize("how", ["Material.copy", "single-user copy"])
@@ -195,7 +205,8 @@ def test_a_copy_of_a_converted_material_restores_on_its_own(convert, how):
     assert copy != material
     report = convert.restore([copy])
     assert report.restored == [copy.name]
-    assert f"'{copy.name}' shared its animation with other data: it now has its own copy" in report.notes
+    if how == "Material.copy":  # it shares the original's action, which holds the twins' curves
+        assert report.notes == [f"'{copy.name}' shared its animation with other data: it now has its own copy"]
     assert restored_state(copy.node_tree) == before
     assert restored_state(material.node_tree) == converted  # the original, animation included, untouched
     convert.restore([material])
@@ -273,7 +284,7 @@ def test_a_diamond_of_depth_20_converts_and_restores_in_under_a_second(convert):
     start = time.perf_counter()
     assert convert.convert([material]).converted == ["Diamond"]
     converted = time.perf_counter() - start
-    assert len(material.node_tree.nodes) == 2 * 20 + 3  # each Mix copied once for Cycles, one output added
+    assert len(material.node_tree.nodes) == 2 * 20 + 4  # each Mix copied once for EEVEE, a twin, an output
     start = time.perf_counter()
     convert.restore([material])
     restored = time.perf_counter() - start

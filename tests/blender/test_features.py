@@ -369,9 +369,10 @@ def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
     changed = [name for name in ignored if name in features]
     for obj in (obj for obj in scene.objects if obj.type == "MESH"):
         feature = obj.name.rsplit(" r", 1)[0]
-        for node in nodes.library.group_nodes(obj.material_slots[0].material) if feature in changed else ():
+        material = obj.material_slots[0].material
+        for node in nodes.convert.principled_nodes(material.node_tree) if feature in changed else ():
             for key, value in ignored[feature].items():
-                node.inputs[key].default_value = value
+                node.inputs[key].default_value = value  # its twin follows
     bpy.context.view_layer.update()
     without = furnace.render(scene, "EEVEE", 16)
     for name in changed:

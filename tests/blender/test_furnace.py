@@ -128,7 +128,9 @@ def test_selected_materials_the_converter_refuses_are_left_out(addon, user_scene
     scene, material = user_scene
     glass = material.copy()
     glass.name = "Glass"
-    glass.node_tree.nodes["Principled BSDF"].keyframe_insert("width", frame=1)  # refused
+    tree = glass.node_tree
+    tree.nodes.remove(tree.nodes["Principled BSDF"])  # nothing the converter converts
+    tree.links.new(tree.nodes.new("ShaderNodeBsdfGlass").outputs[0], tree.nodes["Material Output"].inputs["Surface"])
     bpy.context.active_object.data.materials.append(glass)
     bpy.ops.compensated_pbr.furnace_scene(source="SELECTED", steps=2)
     furnace = bpy.data.scenes["Compensated PBR Furnace"]

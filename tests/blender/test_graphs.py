@@ -1,9 +1,11 @@
 """Property-based: random material graphs (Principled BSDFs with random values and links,
 Mix and Add Shader chains, diamonds of shared sub-graphs up to 20 deep, reroutes, frames,
-keyframes, node groups nested and with shader inputs passed through) convert with Cycles'
-path the original graph; then a random sequence of the edits users make (renaming, relabelling,
-framing and unframing any node, deleting what convert added, copying the material) and restore
-gives back the original graph as the user left each of its nodes.
+keyframes, node groups nested and with shader inputs passed through) convert leaving every node
+of the artist's as it was, Cycles reading the original graph and EEVEE the same graph with each
+Principled drawn by its twin; then a random sequence of the edits artists make (renaming,
+relabelling, framing and unframing any node, deleting what convert added, changing or linking a
+Principled's input or a Mix Shader's factor, copying the material), after which EEVEE still reads the artist's graph, and
+restore gives back every tree exactly as the artist left it.
 
 CI draws ``GRAPH_EXAMPLES`` graphs (default 200; 50 on the older releases); the bench draws
 thousands. A graph that ever failed is kept below as a regular test.
@@ -20,7 +22,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from conftest import ADDON
-from test_convert import snapshot
+from test_convert import added, snapshot
 from test_robustness import input_paths
 
 EXAMPLES = int(os.environ.get("GRAPH_EXAMPLES", "200"))
@@ -47,7 +49,7 @@ shader_tree = st.recursive(
         st.tuples(st.just("group"), children, st.one_of(st.none(), children)),
         st.tuples(st.just("diamond"), st.integers(1, 20), children)),
     max_leaves=4)
-EDITS = ("rename", "relabel", "frame", "unframe", "delete added")
+EDITS = ("rename", "relabel", "frame", "unframe", "delete added", "change value", "link value", "change factor")
 edits = st.lists(st.tuples(st.sampled_from(EDITS), st.integers(0, 1 << 16)), max_size=5)
 
 
@@ -151,7 +153,7 @@ class Expressions:
 
     def of(self, socket, principled_of):
         """The expression feeding ``socket``. ``principled_of(node, socket)`` names the inputs
-        of the Principled BSDF a Compensated PBR node stands for on that output, or None."""
+        of the Principled BSDF a node stands for on that output (a twin's), or None."""
         memo = {}
 
         def visit(socket, outside):  # outside: the group nodes around socket's tree, innermost last
@@ -180,7 +182,7 @@ class Expressions:
             if node.bl_idname == "ShaderNodeGroup" and "cpbr_version" not in node.node_tree:
                 inside = next(n for n in node.node_tree.nodes
                               if n.bl_idname == "NodeGroupOutput" and n.is_active_output)
-                return self.make("group", link.from_socket.name.removesuffix(" (Cycles)"), visit(
+                return self.make("group", link.from_socket.name.removesuffix(" (EEVEE)"), visit(
                     by_identifier(inside.inputs, link.from_socket.identifier), outside + (node,)))
             return self.make(node.bl_idname, link.from_socket.identifier,
                              *(visit(s, outside) for s in node.inputs if s.enabled))
@@ -199,17 +201,31 @@ def by_identifier(sockets, identifier):
 
 def group_snapshots():
     """snapshot() of every user node group, with its interface and animation paths."""
-    return {group.name: (snapshot(group), interface(group), input_paths(group) if group.animation_data else [])
-            for group in bpy.data.node_groups if "cpbr_version" not in group}
+    return {group.name: restored_state(group) for group in bpy.data.node_groups if "cpbr_version" not in group}
 
 
-def interface(tree):
-    return [(i.item_type, i.name, getattr(i, "in_out", None)) for i in tree.interface.items_tree]
+def interface(tree, leave_out=()):
+    return [(i.item_type, i.name, getattr(i, "in_out", None)) for i in tree.interface.items_tree
+            if getattr(i, "identifier", None) not in leave_out]
 
 
-def cycles_surface(tree):
-    outputs = {n.target: n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"}
-    return (outputs.get("CYCLES") or outputs["ALL"]).inputs["Surface"]
+def rendered_surface(tree, engine):
+    """The Surface input ``engine`` ("EEVEE", "CYCLES") renders, as Blender picks its output: one
+    targeted at it over one targeted at All, then the active one, then the first (measured)."""
+    found = None
+    for node in (n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target in ("ALL", engine)):
+        if found is None or (node.target == engine and found.target == "ALL") \
+                or (node.target == found.target and node.is_active_output and not found.is_active_output):
+            found = node
+    return found.inputs["Surface"]
+
+
+def twin_stands_for(node, socket):
+    """A twin's BSDF stands for its Principled's inputs, read from the twin's own."""
+    if node.bl_idname == "ShaderNodeGroup" and "cpbr_twin_of" in node:
+        assert socket.name == "BSDF"
+        return SHADED
+    return None
 
 
 @pytest.fixture(scope="module")
@@ -218,78 +234,62 @@ def convert(addon):
     return importlib.import_module(ADDON + ".nodes.convert")
 
 
-class UserEdits:
-    """Edits a user makes to converted trees before restoring them, and what restore must then
-    give back: each tree as it was before convert, with each of its nodes as the user has left
-    it (name, label, frame, place), the frames the user added, and the animation following the
-    renamed nodes. ``trees``: the trees about to be converted."""
+class ArtistEdits:
+    """Edits an artist makes to converted trees before restoring them: to any node (their own
+    and those convert added), and to the Principled BSDFs' inputs. ``trees``: the trees."""
 
     def __init__(self, trees):
         self.trees = list(trees)
-        self.before = [restored_state(t) for t in self.trees]
-
-    def converted(self):
-        """Call after convert: the nodes of the original trees (a converted node bears its
-        Principled's name), and none made by an edit yet."""
-        self.nodes = [{name: tree.nodes[name] for name in nodes} for tree, ((nodes, _), _, _) in zip(self.trees, self.before)]
-        self.made = [[] for _ in self.trees]
-
-    def _candidates(self, which, frames=True):
-        found = []
-        for i, tree in enumerate(self.trees):
-            ours = {n.as_pointer() for n in [*self.nodes[i].values(), *self.made[i]]}
-            found += [(i, node) for node in sorted(tree.nodes, key=lambda n: n.name)
-                      if (which == "any" or (node.as_pointer() in ours) == (which == "user"))
-                      and (frames or node.bl_idname != "NodeFrame")]
-        return found
 
     def apply(self, kind, k):
         if kind == "delete added":
-            candidates = self._candidates("added")
+            candidates = [(tree, tree.nodes[name]) for tree in self.trees for name in sorted(added(tree))]
             if candidates:
-                i, node = candidates[k % len(candidates)]
-                self.trees[i].nodes.remove(node)
+                tree, node = candidates[k % len(candidates)]
+                tree.nodes.remove(node)
             return
-        candidates = self._candidates("any", frames=kind not in ("frame", "unframe"))
+        if kind == "change factor":
+            found = [node for tree in self.trees for node in sorted(tree.nodes, key=lambda n: n.name)
+                     if node.bl_idname == "ShaderNodeMixShader" and not node.inputs["Fac"].is_linked]
+            if found:
+                found[k % len(found)].inputs["Fac"].default_value = (k % 97) / 96.0
+            return
+        if kind in ("change value", "link value"):
+            found = [(tree, node) for tree in self.trees for node in sorted(tree.nodes, key=lambda n: n.name)
+                     if node.bl_idname == "ShaderNodeBsdfPrincipled"]
+            if not found:
+                return
+            tree, node = found[k % len(found)]
+            name = MODELLED[(k >> 4) % len(MODELLED)]
+            if kind == "link value":
+                source = tree.nodes.new("ShaderNodeRGB" if name in COLOURS else "ShaderNodeValue")
+                tree.links.new(source.outputs[0], node.inputs[name])
+            elif not node.inputs[name].is_linked:
+                node.inputs[name].default_value = (0.25, 0.5, 0.75, 1.0) if name in COLOURS else 0.625
+            return
+        candidates = [(tree, node) for tree in self.trees for node in sorted(tree.nodes, key=lambda n: n.name)
+                      if kind not in ("frame", "unframe") or node.bl_idname != "NodeFrame"]
         if not candidates:
             return
-        i, node = candidates[k % len(candidates)]
+        tree, node = candidates[k % len(candidates)]
         if kind == "rename":
             node.name = f"Edited {k}"
         elif kind == "relabel":
             node.label = f"Label {k}"
         elif kind == "frame":
-            frame = self.trees[i].nodes.new("NodeFrame")
+            frame = tree.nodes.new("NodeFrame")
             frame.name = f"Edit frame {k}"
-            self.made[i].append(frame)
             node.parent = frame
         else:
             node.parent = None
 
-    def expected(self):
-        """[restored_state()] restore must give, tree by tree."""
-        found = []
-        for tree, before, now, made in zip(self.trees, self.before, self.nodes, self.made):
-            (nodes, _), _, _ = before
-            (_, links), items, paths = renamed(before, {old: node.name for old, node in now.items()})
-            expected = {}
-            for old, (kind, _, _, node_settings, values) in nodes.items():
-                node = now[old]
-                expected[node.name] = (kind, tuple(round(v, 3) for v in node.location),
-                                       node.parent.name if node.parent else None,
-                                       dict(node_settings, label=node.label), values)
-            current = snapshot(tree)[0]
-            expected.update({frame.name: current[frame.name] for frame in made})
-            found.append(((expected, links), items, paths))
-        return found
-
 
 def renamed(state, names):
-    """``state`` (restored_state) with nodes renamed by ``names``, as a user's rename leaves it."""
+    """``state`` (restored_state) with nodes renamed by ``names``, as an artist's rename leaves it."""
     (nodes, links), items, paths = state
     name = lambda n: names.get(n, n)  # noqa: E731
-    nodes = {name(n): (kind, location, parent and name(parent), settings, values)
-             for n, (kind, location, parent, settings, values) in nodes.items()}
+    nodes = [(name(n), kind, location, parent and name(parent), settings, values, keys)
+             for n, kind, location, parent, settings, values, keys in nodes]
     links = sorted((name(a), x, name(b), y) for a, x, b, y in links)
     paths = sorted(re.sub(r'nodes\["([^"]*)"\]', lambda m: f'nodes["{name(m[1])}"]', p) for p in paths)
     return (nodes, links), items, paths
@@ -299,9 +299,25 @@ def user_trees(material):
     return [material.node_tree] + [g for g in bpy.data.node_groups if "cpbr_version" not in g]
 
 
-def restored_state(tree):
-    """snapshot(), interface and animation paths of ``tree``."""
-    return snapshot(tree), interface(tree), input_paths(tree) if tree.animation_data else []
+def restored_state(tree, leave_out=()):
+    """snapshot(), interface and animation paths of ``tree``, but for the nodes ``leave_out`` and
+    the interface sockets convert added (and the links into and out of them and of the groups'
+    it uses)."""
+    ours = set(json.loads(tree.get("cpbr_eevee_path", "{}")).get("interface", []))
+    sockets = {(node.name, identifier) for node in tree.nodes if node.bl_idname in ("NodeGroupInput", "NodeGroupOutput")
+               for identifier in ours}
+    for node in tree.nodes:
+        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None:
+            twins = json.loads(node.node_tree.get("cpbr_eevee_twins", '{"inputs": {}, "outputs": {}}'))
+            sockets |= {(node.name, identifier) for kind in twins.values() for identifier in kind.values()}
+    animated = {re.match(r'nodes\["([^"]*)"\]', p)[1] for p in input_paths(tree)} if tree.animation_data else set()
+    paths = [p for p in input_paths(tree) if re.match(r'nodes\["([^"]*)"\]', p)[1] not in leave_out] \
+        if tree.animation_data else []
+    return snapshot(tree, leave_out, animated, sockets), interface(tree, ours), paths
+
+
+def artist_states(material):
+    return [restored_state(tree, added(tree)) for tree in user_trees(material)]
 
 
 def check(convert, spec, changes=(), copy=False):
@@ -311,28 +327,31 @@ def check(convert, spec, changes=(), copy=False):
     try:
         build(material, spec)
         tree = material.node_tree
-        user = UserEdits(user_trees(material))
+        before = artist_states(material)
         expressions = Expressions()
-        original = expressions.of(cycles_surface(tree), lambda node, socket: None)
+        original = expressions.of(rendered_surface(tree, "CYCLES"), lambda node, socket: None)
         report = convert.convert([material])
         assert report.converted == ["Random graph"], report.summary("Converted")
-
-        def group_stands_for(node, socket):
-            if node.bl_idname == "ShaderNodeGroup" and "cpbr_restore" in node:
-                assert socket.name == "Cycles BSDF", "Cycles reads the EEVEE network"
-                state = json.loads(node["cpbr_restore"])
-                assert state["name"] == node.name
-                return SHADED
-            return None
-        assert expressions.of(cycles_surface(tree), group_stands_for) == original
-        user.converted()
+        assert artist_states(material) == before  # the artist's nodes, links, interfaces and animation
+        assert expressions.of(rendered_surface(tree, "CYCLES"), twin_stands_for) == original
+        assert expressions.of(rendered_surface(tree, "EEVEE"), twin_stands_for) == original
+        for twin in (n for t in user_trees(material) for n in t.nodes if "cpbr_twin_of" in n):
+            distribution = twin.id_data.nodes[twin["cpbr_twin_of"]].distribution
+            assert twin.inputs["Compensation"].default_value == (distribution == "MULTI_GGX")
+        edits = ArtistEdits(user_trees(material))
         for kind, k in changes:
-            user.apply(kind, k)
-        expected = user.expected()
+            edits.apply(kind, k)
+        convert.sync(user_trees(material))  # as the add-on does after every edit
+        now = Expressions()
+        assert now.of(rendered_surface(tree, "EEVEE"), twin_stands_for) == \
+            now.of(rendered_surface(tree, "CYCLES"), lambda node, socket: None)
+        expected = artist_states(material)
         materials = [material, material.copy()] if copy else [material]
         report = convert.restore(materials)
         assert report.restored == [m.name for m in materials], report.summary("Restored")
-        assert [restored_state(t) for t in user.trees] == expected
+        assert [restored_state(t) for t in user_trees(material)] == expected
+        assert not any(node.keys() for t in user_trees(material) for node in t.nodes)  # no marks, no records
+        assert not any(key.startswith("cpbr_") for t in user_trees(material) for key in t.keys())
         if copy:
             assert restored_state(materials[1].node_tree) == expected[0]
     finally:

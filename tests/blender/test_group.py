@@ -15,24 +15,40 @@ def lib(addon, empty_file):
     return import_module(addon.__name__ + ".nodes.library")
 
 
-def test_group_inputs_are_principled_inputs(addon, lib):
+def test_the_group_s_interface_is_the_running_principled_s_panels_ranges_subtypes_and_tooltips(addon, lib):
     import bpy
-    group = lib.ensure_group()
-    inputs = [s for s in group.interface.items_tree if s.item_type == "SOCKET" and s.in_out == "INPUT"]
-    outputs = [s.name for s in group.interface.items_tree if s.item_type == "SOCKET" and s.in_out == "OUTPUT"]
-    names = [s.name for s in inputs]
-    probe = bpy.data.node_groups.new("probe", "ShaderNodeTree").nodes.new("ShaderNodeBsdfPrincipled")
-    # every Principled input of this Blender, in its order, but the closure weight
-    assert names == [s.name for s in probe.inputs if s.name != "Weight"] + ["Compensation"]
-    assert {"Sheen Weight", "Subsurface Radius", "Transmission Weight", "Anisotropic", "Tangent",
-            "Thin Film Thickness"} <= set(names)
-    assert outputs == ["BSDF", "Cycles BSDF"]
-    by_name = {s.name: s for s in probe.inputs}  # inputs[name] skips unavailable ones
-    for socket in inputs[:-1]:
+    from declared import socket_range
+    principled = addon.nodes.principled
+    group = lib.ensure_group(wanted=SMALL)
+    items = [i for i in group.interface.items_tree if i.item_type == "SOCKET"]
+    assert [i.name for i in items if i.in_out == "OUTPUT"] == ["BSDF"]
+    inputs = [i for i in items if i.in_out == "INPUT"]
+    compensation = inputs.pop(0)
+    assert (compensation.name, compensation.default_value, compensation.min_value, compensation.max_value) == \
+        ("Compensation", 1.0, 0.0, 1.0) and compensation.description
+    panels = [i for i in group.interface.items_tree if i.item_type == "PANEL"]
+    assert panels and all(panel.default_closed for panel in panels)
+    probe_tree = bpy.data.node_groups.new("probe", "ShaderNodeTree")
+    probe = probe_tree.nodes.new("ShaderNodeBsdfPrincipled")
+    node = probe_tree.nodes.new("ShaderNodeGroup")
+    node.node_tree = group
+    theirs = [s for s in probe.inputs if s.name != "Weight"]  # a group node has no closure weight
+    assert [i.name for i in inputs] == [s.name for s in theirs]  # every input, in its order
+    ours = {s.name: s for s in node.inputs}
+    for item, socket in zip(inputs, theirs):
+        panel = item.parent.name if item.parent is not None and item.parent.item_type == "PANEL" else ""
+        assert panel == principled.PANEL_OF[socket.name], socket.name
+        assert ours[socket.name].bl_idname == socket.bl_idname, socket.name  # type and subtype, as drawn
+        assert item.hide_value == socket.hide_value, socket.name
+        assert item.description == principled.TOOLTIPS.get(socket.name, ""), socket.name
         if not socket.hide_value:
-            expected = by_name[socket.name].default_value
-            assert np.allclose(np.atleast_1d(socket.default_value), np.atleast_1d(expected)), socket.name
-    assert inputs[-1].default_value == 1.0
+            assert np.allclose(np.atleast_1d(item.default_value), np.atleast_1d(socket.default_value)), socket.name
+        if socket.type in ("VALUE", "VECTOR") and not socket.hide_value:
+            declared = socket_range(socket)  # what the running Blender declares
+            assert (item.min_value, item.max_value) == pytest.approx(declared), socket.name
+    assert {"Subsurface", "Specular", "Transmission", "Coat", "Sheen", "Emission", "Thin Film"} <= \
+        {panel.name for panel in panels}
+    assert len([t for t in principled.TOOLTIPS if t in {s.name for s in theirs}]) >= 20
     assert group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
 
 
@@ -72,27 +88,30 @@ def test_an_edited_group_is_left_alone(lib):
     assert len(bpy.data.node_groups) == 2
 
 
-def test_an_older_group_is_upgraded_in_place(addon, lib):
+def test_an_older_group_is_upgraded_in_place_and_one_0_1_0_built_is_left_alone(addon, lib, monkeypatch):
     import bpy
-    group = lib.ensure_group(wanted=SMALL)
-    group["cpbr_version"] = 0
-    group.nodes.remove(group.nodes[0])
-    group["cpbr_fingerprint"] = lib.fingerprint(group)  # an unedited group of an older add-on
+    legacy = lib.ensure_group(wanted=SMALL)
+    legacy["cpbr_version"] = addon.nodes.group.LEGACY_VERSION  # 0.1.0's, with a Cycles output
+    fresh = lib.ensure_group(wanted=SMALL)
+    assert fresh != legacy and legacy["cpbr_version"] == addon.nodes.group.LEGACY_VERSION
+    monkeypatch.setattr(addon.nodes.group, "GROUP_VERSION", addon.nodes.group.GROUP_VERSION + 1)
+    fresh.nodes.remove(fresh.nodes[0])
+    fresh["cpbr_fingerprint"] = lib.fingerprint(fresh)  # an unedited group of an older release
     material_tree = bpy.data.node_groups.new("user", "ShaderNodeTree")
     user = material_tree.nodes.new("ShaderNodeGroup")
-    user.node_tree = group
+    user.node_tree = fresh
     value = material_tree.nodes.new("ShaderNodeValue")
     material_tree.links.new(value.outputs[0], user.inputs["Roughness"])
     upgraded = lib.ensure_group(wanted=SMALL)
-    assert upgraded == group and group["cpbr_version"] == addon.nodes.group.GROUP_VERSION
-    fresh = bpy.data.node_groups.new("fresh", "ShaderNodeTree")  # what this add-on builds
-    addon.nodes.group.build(fresh, addon.nodes.lut_image.find_image(), addon.nodes.lut_image.shipped_table(),
+    assert upgraded == fresh and fresh["cpbr_version"] == addon.nodes.group.GROUP_VERSION
+    built = bpy.data.node_groups.new("built", "ShaderNodeTree")  # what this add-on builds
+    addon.nodes.group.build(built, addon.nodes.lut_image.find_image(), addon.nodes.lut_image.shipped_table(),
                             carried=SMALL)
-    assert lib.fingerprint(group) == lib.fingerprint(fresh)  # the removed node is back, all else too
-    bpy.data.node_groups.remove(fresh)
-    assert user.node_tree == group
-    assert user.inputs["Roughness"].links[0].from_node == value  # the user's links survive
-    assert len([g for g in bpy.data.node_groups if "cpbr_version" in g]) == 1
+    assert lib.fingerprint(fresh) == lib.fingerprint(built)  # the removed node is back, all else too
+    bpy.data.node_groups.remove(built)
+    assert user.node_tree == fresh
+    assert user.inputs["Roughness"].links[0].from_node == value  # links into it survive
+    assert legacy["cpbr_version"] == addon.nodes.group.LEGACY_VERSION  # never rebuilt
 
 
 def test_group_layout_reads_left_to_right(lib):
@@ -130,56 +149,32 @@ def test_damaged_lut_is_detected_and_repaired(addon, lib, damage, expected):
     assert all(n.image == repaired for n in group.nodes if n.bl_idname == "ShaderNodeTexImage")
 
 
-def upstream_inputs(socket):
-    """The group-input sockets (by name) that feed ``socket``, through any nodes."""
-    found, stack = set(), [socket]
-    while stack:
-        for link in stack.pop().links:
-            if link.from_node.bl_idname == "NodeGroupInput":
-                found.add(link.from_socket.name)
-            else:
-                stack += [s for s in link.from_node.inputs if s.is_linked]
-    return found
-
-
-@pytest.mark.parametrize("variant", ["KULLA_CONTY", "ARTICLE"])
-def test_cycles_branch_is_principled_on_every_input(addon, lib, variant):
-    import bpy
-    group = lib.ensure_group(variant)
-    probe_tree = bpy.data.node_groups.new("probe", "ShaderNodeTree")
-    names = addon.nodes.group.exposed_inputs(probe_tree.nodes.new("ShaderNodeBsdfPrincipled"))
-    bpy.data.node_groups.remove(probe_tree)
+def test_the_group_draws_for_eevee_alone(lib):
+    group = lib.ensure_group(wanted=SMALL)
+    assert not [n for n in group.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"]  # Cycles renders the artist's
     output = next(n for n in group.nodes if n.bl_idname == "NodeGroupOutput")
-    mix = output.inputs["Cycles BSDF"].links[0].from_node
-    assert mix.bl_idname == "ShaderNodeMixShader"
-    assert upstream_inputs(mix.inputs[0]) == {"Compensation"}
-    single, multi = (mix.inputs[i].links[0].from_node for i in (1, 2))
-    assert (single.bl_idname, single.distribution) == ("ShaderNodeBsdfPrincipled", "GGX")
-    assert (multi.bl_idname, multi.distribution) == ("ShaderNodeBsdfPrincipled", "MULTI_GGX")
-    for node in (single, multi):
-        by_name = {s.name: s for s in node.inputs}  # inputs[name] skips unavailable ones
-        for name in names:
-            assert upstream_inputs(by_name[name]) == {name}, (node.name, name)
-            if name not in ("Normal", "Coat Normal", "Tangent"):  # these fall back to the geometry's
-                assert by_name[name].links[0].from_node.bl_idname == "NodeGroupInput", name
-        assert [s.name for s in node.inputs if not s.is_linked] == ["Weight"]  # a closure weight
+    assert [s.name for s in output.inputs if s.is_linked] == ["BSDF"]
 
 
 @pytest.mark.parametrize("variant", ["KULLA_CONTY", "ARTICLE"])
-def test_add_node_places_one_selected_node_and_packs_the_lut(addon, lib, variant):
+def test_the_add_menu_places_one_selected_principled_and_converts_the_material(addon, empty_file, variant):
     import bpy
     from importlib import import_module
+    convert = import_module(addon.__name__ + ".nodes.convert")
     lut_image = import_module(addon.__name__ + ".nodes.lut_image")
     material = bpy.data.materials.new("Hand made")
     if material.node_tree is None:
         material.use_nodes = True
     tree = material.node_tree
-    assert lut_image.find_image() is None
-    node = lib.add_node(tree, (300.0, -120.0), variant)
-    # a new Principled BSDF's lobes: dielectric only
-    assert node.node_tree == lib.ensure_group(variant, frozenset({"dielectric"}))
-    assert node.node_tree["cpbr_variant"] == variant
+    tree.nodes.remove(tree.nodes["Principled BSDF"])
+    node = convert.add_principled(material, (300.0, -120.0), variant)
+    assert node.bl_idname == "ShaderNodeBsdfPrincipled"
     assert tuple(node.location) == (300.0, -120.0) and tree.nodes.active == node
     assert [n for n in tree.nodes if n.select] == [node]
+    assert "cpbr_eevee_path" in tree and lut_image.find_image() is None  # nothing to draw yet
+    tree.links.new(node.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    convert.sync([tree])  # as the add-on does once the artist links it
+    twin = tree.nodes[node.name + " (EEVEE)"]
+    assert twin.node_tree == import_module(addon.__name__ + ".nodes.library").ensure_group(
+        variant, frozenset({"dielectric"}))  # a new Principled BSDF's lobes
     assert lut_image.problem(lut_image.find_image()) is None
-    assert "cpbr_restore" not in node  # added by hand: nothing to restore

@@ -1,16 +1,15 @@
-"""Principled BSDFs inside node groups: converted inside the group for every material that
-uses it, shared groups copied only where a user does not take the change, and each user's
-Cycles path still the original graph."""
+"""Principled BSDFs inside node groups: converted inside the group, in place, for every
+material that uses it; the group's own outputs untouched, so that a material not converted reads
+it as before, and each converted user's EEVEE path the original graph with twins."""
 
 import importlib
-import json
 
 import bpy
 import pytest
 
 from conftest import ADDON
 from test_convert import snapshot
-from test_graphs import SHADED, cycles_surface, expression, group_snapshots
+from test_graphs import expression, group_snapshots, rendered_surface, twin_stands_for
 from test_robustness import input_paths
 
 GOLD = (1.0, 0.766, 0.336, 1.0)
@@ -91,34 +90,13 @@ def group_material(name, roughness, group=None, under=None):
     return material
 
 
-def velvet(group):
-    """A material the converter refuses (a Principled whose node width is animated) that also
-    uses ``group``."""
-    material = group_material("Velvet", 0.5, group)
-    tree = material.node_tree
-    sheen = tree.nodes.new("ShaderNodeBsdfPrincipled")
-    sheen.inputs["Sheen Weight"].default_value = 1.0
-    sheen.keyframe_insert("width", frame=1)
-    add = tree.nodes.new("ShaderNodeAddShader")
-    tree.links.new(tree.nodes["Group"].outputs[0], add.inputs[0])
-    tree.links.new(sheen.outputs[0], add.inputs[1])
-    tree.links.new(add.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
-    return material
+def original_expression(material, engine="CYCLES"):
+    return expression(rendered_surface(material.node_tree, engine), lambda node, socket: None)
 
 
-def original_expression(material):
-    return expression(cycles_surface(material.node_tree), lambda node, socket: None)
-
-
-def converted_expression(convert, material):
-    """The Cycles output's graph, each Compensated PBR node standing for its Principled (and
-    asserting Cycles reads its Cycles BSDF)."""
-    def stands_for(node, socket):
-        if node.bl_idname == "ShaderNodeGroup" and "cpbr_restore" in node:
-            assert socket.name == "Cycles BSDF", f"Cycles reads the EEVEE network of {node.name}"
-            return SHADED
-        return None
-    return expression(cycles_surface(material.node_tree), stands_for)
+def eevee_expression(material):
+    """The graph EEVEE renders, each twin standing for its Principled."""
+    return expression(rendered_surface(material.node_tree, "EEVEE"), twin_stands_for)
 
 
 def state(materials):
@@ -132,85 +110,64 @@ def test_a_library_group_converts_inside_for_every_material_and_restores(convert
     before = state(materials)
     report = convert.convert(materials)
     assert report.converted == ["Ring", "Coin", "Layered"] and not report.skipped and not report.notes
-    gold = bpy.data.node_groups["Studio gold"]  # converted in place: every user takes it
-    assert {n.name for n in gold.nodes if "cpbr_restore" in n} == {"Gold", "Red"}
-    assert [i.name for i in gold.interface.items_tree if i.in_out == "OUTPUT"] == ["Shader", "Shader (Cycles)"]
+    gold = bpy.data.node_groups["Studio gold"]  # converted in place: every user reads its EEVEE output
+    assert {n["cpbr_twin_of"] for n in gold.nodes if "cpbr_twin_of" in n} == {"Gold", "Red"}
+    assert [i.name for i in gold.interface.items_tree if i.in_out == "OUTPUT"] == ["Shader", "Shader (EEVEE)"]
     layer = bpy.data.node_groups["Studio layer"]
     assert [i.name for i in layer.interface.items_tree if i.in_out == "INPUT"] == \
-        ["Under", "Roughness", "Under (Cycles)"]
+        ["Under", "Roughness", "Under (EEVEE)"]
     for material, original in zip(materials, originals):
-        assert converted_expression(convert, material) == original, material.name
+        assert original_expression(material) == original, material.name  # Cycles as before
+        assert eevee_expression(material) == original, material.name
     layered = materials[2].node_tree.nodes["Group"]
-    assert layered.inputs["Under (Cycles)"].links[0].from_socket.name == "Cycles BSDF"
+    assert layered.inputs["Under (EEVEE)"].links[0].from_node.name == "Principled BSDF (EEVEE)"
     assert sorted(g.name for g in bpy.data.node_groups if "cpbr_version" not in g) == ["Studio gold", "Studio layer"]
     report = convert.restore(materials)
-    assert report.restored == ["Ring", "Coin", "Layered"]
+    assert report.restored == ["Ring", "Coin", "Layered"] and not report.notes
     assert state(materials) == before
 
 
-def test_a_group_shared_with_a_refused_material_is_copied_for_the_converted_ones(convert):
-    gold = studio_gold()
-    materials = [group_material("Ring", 0.3), group_material("Coin", 0.8), velvet(gold)]
-    before = state(materials)
-    report = convert.convert(materials)
-    assert report.converted == ["Ring", "Coin"]
-    assert report.skipped == [("Velvet", "'Principled BSDF' animates width, which Compensated PBR lacks")]
-    assert report.notes == ["group 'Studio gold' is also used by what this run does not change: "
-                            "converted a copy, 'Studio gold (Compensated PBR)'"]
-    copy = bpy.data.node_groups["Studio gold (Compensated PBR)"]
-    assert [m.node_tree.nodes["Group"].node_tree for m in materials] == [copy, copy, gold]
-    assert snapshot(materials[2].node_tree) == before[0]["Velvet"]
-    assert group_snapshots()["Studio gold"] == before[1]["Studio gold"]  # the refused one's group as it was
-    convert.restore(materials)
-    assert "Studio gold (Compensated PBR)" not in bpy.data.node_groups  # users read the original again
-    assert state(materials) == before
-
-
-def test_converting_or_restoring_some_users_of_a_group_leaves_the_others_as_they_were(convert):
+def test_a_material_not_converted_reads_a_converted_group_as_before(convert):
     ring, coin = group_material("Ring", 0.3), group_material("Coin", 0.8)
-    originals = {m.name: original_expression(m) for m in (ring, coin)}
+    originals = {m.name: (original_expression(m), original_expression(m, "EEVEE")) for m in (ring, coin)}
     before = state([ring, coin])
-    convert.convert([ring])  # Coin is not in this run: it keeps the original group
-    assert ring.node_tree.nodes["Group"].node_tree.name == "Studio gold (Compensated PBR)"
+    convert.convert([ring])
+    assert ring.node_tree.nodes["Group"].node_tree.name == "Studio gold"  # in place, no copy
     assert snapshot(coin.node_tree) == before[0]["Coin"]
-    convert.convert([coin])  # now Coin is the group's only user: converted in place
-    assert coin.node_tree.nodes["Group"].node_tree.name == "Studio gold"
-    for material in (ring, coin):
-        assert converted_expression(convert, material) == originals[material.name]
-    convert.restore([coin])
-    assert converted_expression(convert, ring) == originals["Ring"]
-    convert.restore([ring])  # the copy computes what the original does again: it goes
+    assert (original_expression(coin), original_expression(coin, "EEVEE")) == originals["Coin"]
+    assert eevee_expression(ring) == originals["Ring"][0]
+    convert.restore([ring])  # its only converted user restored: the group is restored too
     assert state([ring, coin]) == before
 
 
-def test_restoring_one_of_two_materials_sharing_a_converted_group(convert):
+def test_restoring_one_of_two_materials_sharing_a_converted_group_keeps_it_for_the_other(convert):
     ring, coin = group_material("Ring", 0.3), group_material("Coin", 0.8)
     originals = {m.name: original_expression(m) for m in (ring, coin)}
     before = state([ring, coin])
     convert.convert([ring, coin])
     report = convert.restore([ring])
-    assert report.notes == ["group 'Studio gold' is also used by what this run does not change: "
-                            "restored a copy, 'Studio gold (Principled)'"]
-    assert original_expression(ring) == originals["Ring"]
-    assert converted_expression(convert, coin) == originals["Coin"]  # Coin still converted, Cycles exact
+    assert report.restored == ["Ring"] and not report.notes
+    assert snapshot(ring.node_tree) == before[0]["Ring"]
+    assert eevee_expression(coin) == originals["Coin"]  # Coin still converted
     convert.restore([coin])
     assert state([ring, coin]) == before
 
 
-def test_a_group_with_a_refused_principled_refuses_every_material_using_it(convert):
+def test_a_group_with_a_principled_the_group_does_not_model_refuses_every_material_using_it(convert):
     fabric = bpy.data.node_groups.new("Fabric", "ShaderNodeTree")
     fabric.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
-    sheen = fabric.nodes.new("ShaderNodeBsdfPrincipled")
-    sheen.keyframe_insert("width", frame=1)
-    fabric.links.new(sheen.outputs[0], fabric.nodes.new("NodeGroupOutput").inputs[0])
+    thin = fabric.nodes.new("ShaderNodeBsdfPrincipled")
+    if "Thin Wall" not in thin.inputs:
+        pytest.skip("Thin Wall is an input of 5.3's Principled, not of 5.0's or older")
+    thin.inputs["Thin Wall"].default_value = True
+    fabric.links.new(thin.outputs[0], fabric.nodes.new("NodeGroupOutput").inputs[0])
     fabric.interface.new_socket("Roughness", in_out="INPUT", socket_type="NodeSocketFloat")
     material = group_material("Cushion", 0.5, fabric)
-    gold = material.node_tree.nodes.new("ShaderNodeBsdfPrincipled")  # its own Principled: not half-converted
+    material.node_tree.nodes.new("ShaderNodeBsdfPrincipled")  # its own Principled: not half-converted
     before = state([material])
     report = convert.convert([material])
-    assert report.skipped == [("Cushion", "in group 'Fabric': 'Principled BSDF' animates width, "
-                                          "which Compensated PBR lacks")]
-    assert gold.bl_idname == "ShaderNodeBsdfPrincipled" and state([material]) == before
+    assert report.skipped == [("Cushion", "in group 'Fabric': 'Principled BSDF' uses Thin Wall")]
+    assert state([material]) == before
 
 
 def test_a_group_linked_from_a_library_is_reported_and_left_alone(convert, tmp_path):
@@ -227,7 +184,7 @@ def test_a_group_linked_from_a_library_is_reported_and_left_alone(convert, tmp_p
     assert snapshot(material.node_tree) == before and not report.converted
 
 
-def test_animation_inside_a_group_follows_and_a_copied_group_gets_its_own(convert):
+def test_animation_inside_a_group_plays_on_its_twins(convert):
     gold = studio_gold()
     coat = gold.nodes["Gold"].inputs["Coat Weight"]
     for frame, value in ((1, 0.1), (10, 0.9)):
@@ -235,42 +192,41 @@ def test_animation_inside_a_group_follows_and_a_copied_group_gets_its_own(conver
         coat.keyframe_insert("default_value", frame=frame)
     driver = gold.nodes["Red"].inputs["IOR"].driver_add("default_value").driver
     driver.expression = "1.25 + frame * 0.01"
-    materials = [group_material("Ring", 0.3), velvet(gold)]
+    materials = [group_material("Ring", 0.3), group_material("Coin", 0.8)]
     for material in materials:
         bpy.ops.mesh.primitive_cube_add()  # in the scene, so that the animation is evaluated
         bpy.context.active_object.data.materials.append(material)
     paths = input_paths(gold)
-    convert.convert(materials)
-    copy = bpy.data.node_groups["Studio gold (Compensated PBR)"]
-    assert copy.animation_data.action != gold.animation_data.action
-    assert input_paths(gold) == paths  # the original's curves still on its Principled
-    assert all("Gold" in p or "Red" in p for p in input_paths(copy))
-    node = copy.nodes["Gold"]
-    assert node.bl_idname == "ShaderNodeGroup"
+    convert.convert(materials[:1])
+    copies = sorted(set(input_paths(gold)) - set(paths))
+    assert copies == ['nodes["Gold (EEVEE)"].inputs[%d].default_value' % index(gold.nodes["Gold (EEVEE)"], "Coat Weight"),
+                      'nodes["Red (EEVEE)"].inputs[%d].default_value' % index(gold.nodes["Red (EEVEE)"], "IOR")]
     values = []
     for frame in (1, 10):
         bpy.context.scene.frame_set(frame)
-        values.append((node.inputs["Coat Weight"].default_value, copy.nodes["Red"].inputs["IOR"].default_value))
+        values.append((gold.nodes["Gold (EEVEE)"].inputs["Coat Weight"].default_value,
+                       gold.nodes["Red (EEVEE)"].inputs["IOR"].default_value))
     assert values == [pytest.approx((0.1, 1.26)), pytest.approx((0.9, 1.35))]
     convert.restore(materials)
-    assert "Studio gold (Compensated PBR)" not in bpy.data.node_groups
     assert input_paths(gold) == paths
 
 
-def test_converting_a_converted_material_again_splits_it_once(convert):
+def index(node, name):
+    return next(i for i, socket in enumerate(node.inputs) if socket.name == name)
+
+
+def test_converting_a_converted_material_again_after_edits_gives_one_eevee_path(convert):
     material = group_material("Ring", 0.3)
-    original = original_expression(material)
     convert.convert([material])
     tree = material.node_tree
-    extra = tree.nodes.new("ShaderNodeBsdfPrincipled")  # added after conversion
+    extra = tree.nodes.new("ShaderNodeBsdfPrincipled")  # added after conversion, in the artist's chain
     add = tree.nodes.new("ShaderNodeAddShader")
-    eevee = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target == "EEVEE")
-    tree.links.new(eevee.inputs["Surface"].links[0].from_socket, add.inputs[0])
+    output = tree.nodes["Material Output"]
+    tree.links.new(output.inputs["Surface"].links[0].from_socket, add.inputs[0])
     tree.links.new(extra.outputs[0], add.inputs[1])
-    tree.links.new(add.outputs[0], eevee.inputs["Surface"])
+    tree.links.new(add.outputs[0], output.inputs["Surface"])
     convert.convert([material])
-    outputs = [n.target for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"]
-    assert sorted(outputs) == ["CYCLES", "EEVEE"]
-    expression_now = converted_expression(convert, material)
-    assert expression_now[0] == "ShaderNodeAddShader" and expression_now[2] == original
-    assert json.loads(tree["cpbr_engine_paths"])["outputs"][0]["target"] == "ALL"
+    targets = sorted(n.target for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial")
+    assert targets == ["ALL", "EEVEE"]
+    assert eevee_expression(material) == original_expression(material)
+    assert eevee_expression(material)[0] == "ShaderNodeAddShader"

@@ -467,7 +467,7 @@ def test_three_scenes_built_as_artists_build_them_convert_and_the_match_reads_wh
         assert (thermos is not None and {"ShaderNodeNormalMap", "ShaderNodeTexImage"} <= {
             n.bl_idname for n in thermos.node_tree.nodes}) == (name == "product")  # the importer's graph
         assert bpy.ops.compensated_pbr.convert_materials(scope="ALL") == {"FINISHED"}
-        assert principled() == 0 and sum(len(library.group_nodes(m)) for m in materials) == shaders
+        assert principled() == shaders and sum(len(library.group_nodes(m)) for m in materials) == shaders  # a twin each
         found = {c.label: c.value for c in settings.choices(scene)}
         assert (found["world.sun_threshold"] > 0.0) == sun, name
         assert found["eevee.use_shadows"] and found["eevee.use_raytracing"]

@@ -126,12 +126,13 @@ def test_several_principled_in_frames_with_reroutes_round_trip(convert):
     before = snapshot(tree)
     report = convert.convert([material])
     assert report.converted == ["Busy"]
-    assert tree.nodes["Principled BSDF"].parent == frame
-    assert tree.nodes["Principled BSDF.001"].inputs["Base Color"].links[0].from_node == reroute
-    cycles = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target == "CYCLES")
-    mix_copy = cycles.inputs["Surface"].links[0].from_node  # Cycles reads a copy of the Mix...
+    assert tree.nodes["Principled BSDF (EEVEE)"].parent == frame  # beside its Principled, in its frame
+    assert tree.nodes["Principled BSDF.001 (EEVEE)"].inputs["Base Color"].links[0].from_node == reroute
+    eevee = next(n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial" and n.target == "EEVEE")
+    mix_copy = eevee.inputs["Surface"].links[0].from_node  # EEVEE reads a copy of the Mix...
     assert mix_copy.bl_idname == "ShaderNodeMixShader" and mix_copy != mix
-    assert {link.from_socket.name for s in mix_copy.inputs[1:] for link in s.links} == {"Cycles BSDF"}
+    assert {link.from_node.name for s in mix_copy.inputs[1:] for link in s.links} == \
+        {"Principled BSDF (EEVEE)", "Principled BSDF.001 (EEVEE)"}  # ...fed by the twins
     convert.restore([material])
     assert snapshot(tree) == before
 
@@ -144,7 +145,7 @@ def input_paths(tree):
 
 
 @pytest.mark.parametrize("where", ["action", "nla"])
-def test_keyframes_and_drivers_follow_the_inputs_and_come_back(convert, where):
+def test_keyframes_and_drivers_play_on_the_twin_and_go_with_it(convert, where):
     material = textured_material("Animated")
     bpy.ops.mesh.primitive_cube_add()  # in the scene, so that its animation is evaluated
     bpy.context.active_object.data.materials.append(material)
@@ -167,30 +168,40 @@ def test_keyframes_and_drivers_follow_the_inputs_and_come_back(convert, where):
     before, paths = snapshot(tree), input_paths(tree)
     report = convert.convert([material])
     assert report.converted == ["Animated"]
-    node = tree.nodes["Principled BSDF"]
-    assert node.bl_idname == "ShaderNodeGroup"
-    index = {name: i for i, name in enumerate(s.name for s in node.inputs)}
-    assert input_paths(tree) == sorted(f'nodes["Principled BSDF"].inputs[{index[name]}].default_value'
-                                       for name in ("Coat Weight", "IOR"))
+    twin = tree.nodes["Principled BSDF (EEVEE)"]
+    index = {name: i for i, name in enumerate(s.name for s in twin.inputs)}
+    assert input_paths(tree) == sorted(paths + [f'nodes["Principled BSDF (EEVEE)"].inputs[{index[name]}].default_value'
+                                                for name in ("Coat Weight", "IOR")])
     for frame, coat_value in ((10, 0.9), (1, 0.1)):
         bpy.context.scene.frame_set(frame)
-        assert node.inputs["Coat Weight"].default_value == pytest.approx(coat_value)
-        assert node.inputs["IOR"].default_value == pytest.approx(1.25 + frame / 100)
+        assert twin.inputs["Coat Weight"].default_value == pytest.approx(coat_value)
+        assert twin.inputs["IOR"].default_value == pytest.approx(1.25 + frame / 100)
     convert.restore([material])
     assert input_paths(tree) == paths
     bpy.context.scene.frame_set(2)
     bpy.context.scene.frame_set(1)
     assert snapshot(tree) == before
+    assert "Compensated PBR (EEVEE)" not in channel_groups(tree)  # the copies' channel group went with them
 
 
-def test_animation_the_group_cannot_take_is_refused(convert):
-    # every Principled input is on the group; a node property (here its width) is not
+def channel_groups(tree):
+    """The names of the channel groups of ``tree``'s actions (of its slot's channel bags, 4.4 on)."""
+    found = []
+    for action, slot in importlib.import_module(ADDON + ".nodes.compat").animation_actions(tree.animation_data):
+        if getattr(action, "layers", None):
+            bags = [strip.channelbag(slot) for layer in action.layers for strip in layer.strips]
+            found += [group.name for bag in bags if bag is not None for group in bag.groups]
+        else:
+            found += [group.name for group in action.groups]
+    return found
+
+
+def test_a_principled_animated_beyond_its_inputs_converts(convert):
+    # a node property (here its width) is not mirrored: the twin draws the material, whatever its width
     material = textured_material("Animated width")
     material.node_tree.nodes["Principled BSDF"].keyframe_insert("width", frame=1)
-    before = snapshot(material.node_tree)
     report = convert.convert([material])
-    assert report.skipped == [("Animated width", "'Principled BSDF' animates width, which Compensated PBR lacks")]
-    assert snapshot(material.node_tree) == before
+    assert report.converted == ["Animated width"]
 
 
 def test_a_material_without_a_node_tree_is_reported(convert):
@@ -210,7 +221,9 @@ def test_enable_and_disable_fifty_times(addon):
     draws = [f.__name__ for f in bpy.types.TOPBAR_MT_render.draw._draw_funcs]
     assert draws.count("draw_render_menu") == 1
     handlers = [h.__name__ for h in (*bpy.app.handlers.render_pre, *bpy.app.handlers.depsgraph_update_post)]
-    assert handlers.count("check_lut_before_render") == 1 and handlers.count("specialise_edited") == 1
+    assert handlers.count("check_lut_before_render") == 1 and handlers.count("sync_edited") == 1
+    for kind in ("save_pre", "load_post"):
+        assert [h.__name__ for h in getattr(bpy.app.handlers, kind)].count("sync_every_tree") == 1, kind
 
 
 @pytest.mark.skipif(bpy.app.version < (5, 0, 0), reason=(

@@ -1,5 +1,5 @@
-"""Group variants: each Compensated PBR node uses the group holding only the lobes its inputs
-call for, shared between materials, and moves to another when they change."""
+"""Group variants: each twin uses the group holding only the lobes its Principled's inputs call
+for, shared between materials, and moves to another when they change."""
 
 import contextlib
 import importlib
@@ -107,83 +107,75 @@ def test_linked_animated_and_driven_inputs_count_as_used(nodes):
     driver.driver.expression = "1.0"
     assert nodes.lobes.used(tree, principled) == {"metal", "dielectric", "coat", "alpha"}
     nodes.convert.convert([m])
-    node = nodes.library.group_nodes(m)[0]
-    assert nodes.library.carried(node.node_tree) == {"metal", "dielectric", "coat", "alpha"}
-    assert nodes.lobes.used(tree, node) == nodes.library.carried(node.node_tree)  # curves moved along
+    twin = nodes.library.group_nodes(m)[0]
+    assert nodes.library.carried(twin.node_tree) == {"metal", "dielectric", "coat", "alpha"}
+    paths = {(c.data_path, c.driver is not None) for c in nodes.animation.curves(tree)}
+    index = {s.name: i for i, s in enumerate(twin.inputs)}
+    assert {(f'nodes["{twin.name}"].inputs[{index["Metallic"]}].default_value', False),
+            (f'nodes["{twin.name}"].inputs[{index["Alpha"]}].default_value', True)} <= paths  # copies
 
 
-def test_a_node_moves_to_the_group_its_inputs_call_for_keeping_links_and_values(nodes):
+def test_a_twin_moves_to_the_group_its_principled_calls_for_keeping_links_and_values(nodes):
     m = material("Edited", {"Roughness": 0.35}, on_object=True)
     nodes.convert.convert([m])
-    node = nodes.library.group_nodes(m)[0]
-    assert nodes.library.carried(node.node_tree) == {"dielectric"}
+    twin = nodes.library.group_nodes(m)[0]
+    assert nodes.library.carried(twin.node_tree) == {"dielectric"}
     tree = m.node_tree
+    principled = tree.nodes["Principled BSDF"]
     texture = tree.nodes.new("ShaderNodeTexNoise")
-    tree.links.new(texture.outputs["Fac"], node.inputs["Metallic"])
-    node.inputs["Coat Weight"].default_value = 0.5
+    tree.links.new(texture.outputs["Fac"], principled.inputs["Metallic"])
+    principled.inputs["Coat Weight"].default_value = 0.5
     bpy.context.view_layer.update()  # what any edit in Blender's UI triggers
-    assert nodes.library.carried(node.node_tree) == {"metal", "dielectric", "coat"}
-    assert node.inputs["Metallic"].links[0].from_node == texture
-    assert node.inputs["Roughness"].default_value == pytest.approx(0.35)
-    assert node.inputs["Coat Weight"].default_value == pytest.approx(0.5)
-    assert node.outputs["BSDF"].links and node.outputs["Cycles BSDF"].links
-    tree.links.remove(node.inputs["Metallic"].links[0])
-    node.inputs["Coat Weight"].default_value = 0.0
+    assert nodes.library.carried(twin.node_tree) == {"metal", "dielectric", "coat"}
+    assert twin.inputs["Metallic"].links[0].from_node == texture
+    assert twin.inputs["Roughness"].default_value == pytest.approx(0.35)
+    assert twin.inputs["Coat Weight"].default_value == pytest.approx(0.5)
+    assert twin.outputs["BSDF"].links
+    tree.links.remove(principled.inputs["Metallic"].links[0])
+    principled.inputs["Coat Weight"].default_value = 0.0
     bpy.context.view_layer.update()
-    assert nodes.library.carried(node.node_tree) == {"dielectric"}
+    assert nodes.library.carried(twin.node_tree) == {"dielectric"}
     ours = [g for g in bpy.data.node_groups if "cpbr_version" in g]
     assert len(ours) == 2  # the dielectric group again, not a new one
-    nodes.convert.restore([m])
-    restored = tree.nodes["Principled BSDF"]
-    assert restored.bl_idname == "ShaderNodeBsdfPrincipled"
-    assert restored.inputs["Roughness"].default_value == pytest.approx(0.35)
 
 
 def test_a_group_edited_by_hand_is_not_switched(nodes):
     m = material("Hand tuned", {}, on_object=True)
     nodes.convert.convert([m])
-    node = nodes.library.group_nodes(m)[0]
-    edited = node.node_tree
+    twin = nodes.library.group_nodes(m)[0]
+    edited = twin.node_tree
     math = next(n for n in edited.nodes if n.bl_idname == "ShaderNodeMath")
     math.inputs[1].default_value += 0.25
-    node.inputs["Coat Weight"].default_value = 0.5
+    m.node_tree.nodes["Principled BSDF"].inputs["Coat Weight"].default_value = 0.5
     bpy.context.view_layer.update()
-    assert node.node_tree == edited
+    assert twin.node_tree == edited
 
 
-def test_groups_of_an_older_add_on_are_left_for_the_variants_when_converting(nodes):
+def test_groups_0_1_0_built_are_left_as_they_are_when_converting(nodes):
     old = nodes.library.ensure_group()
     old["cpbr_version"] = 2
     del old["cpbr_lobes"]
     old.name = "Compensated PBR"
     old["cpbr_fingerprint"] = nodes.library.fingerprint(old)
-    users = []
-    for name, inputs in (("old gold", GOLD), ("old white", {})):
-        m = material(name, {})
-        tree = m.node_tree
-        node = tree.nodes.new("ShaderNodeGroup")
-        node.node_tree = old
-        for key, value in inputs.items():
-            node.inputs[key].default_value = value
-        users.append(node)
+    m = material("old gold", {})
+    node = m.node_tree.nodes.new("ShaderNodeGroup")  # added by hand in 0.1.0
+    node.node_tree = old
     nodes.convert.convert([material("new", {})])
-    assert [nodes.library.carried(n.node_tree) for n in users] == [{"metal"}, {"dielectric"}]
-    assert all(n.node_tree["cpbr_version"] == nodes.group.GROUP_VERSION for n in users)
-    assert old.users == 0
+    assert node.node_tree == old and old["cpbr_version"] == 2 and not nodes.library.is_edited(old)
 
 
 @contextlib.contextmanager
 def variants_held(nodes):
-    """Keep each node on the group a test gives it: the switching handler off meanwhile."""
-    bpy.app.handlers.depsgraph_update_post.remove(nodes.handlers.specialise_edited)
+    """Keep each twin on the group a test gives it: the add-on's edit handler off meanwhile."""
+    bpy.app.handlers.depsgraph_update_post.remove(nodes.handlers.sync_edited)
     try:
         yield
     finally:
-        bpy.app.handlers.depsgraph_update_post.append(nodes.handlers.specialise_edited)
+        bpy.app.handlers.depsgraph_update_post.append(nodes.handlers.sync_edited)
 
 
 def test_a_variant_renders_what_the_whole_group_renders(nodes):
-    """EEVEE, same scene twice: each node on its variant, then on the group with every lobe but
+    """EEVEE, same scene twice: each twin on its variant, then on the group with every lobe but
     glass and subsurface (their Principled's closures, even at weight 0, make EEVEE 4.2, not 4.5
     and later, render the rest otherwise: measured 0.59 apart, so no group holds them unused)
     and anisotropy and thin film (their factors are 1 at anisotropy 0 and thickness 0 to float
@@ -213,56 +205,32 @@ def test_a_variant_renders_what_the_whole_group_renders(nodes):
 
 def test_the_subsurface_method_is_part_of_the_variant(nodes):
     m = material("Burley", {"Subsurface Weight": 1.0}, on_object=True)
-    m.node_tree.nodes["Principled BSDF"].subsurface_method = "BURLEY"
+    principled = m.node_tree.nodes["Principled BSDF"]
+    principled.subsurface_method = "BURLEY"
     nodes.convert.convert([m])
-    node = nodes.library.group_nodes(m)[0]
-    group = node.node_tree
+    twin = nodes.library.group_nodes(m)[0]
+    group = twin.node_tree
     assert nodes.library.carried(group) == {"dielectric", "Burley subsurface"}
     assert group.name == "Compensated PBR (dielectric, Burley subsurface)"
-    principled = [n for n in group.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"]
-    assert len(principled) == 3  # Cycles' two, and EEVEE's diffuse and subsurface
-    assert {n.subsurface_method for n in principled} == {"BURLEY"}
-    node.inputs["Subsurface Weight"].default_value = 0.0
+    inside = [n for n in group.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"]
+    assert [n.subsurface_method for n in inside] == ["BURLEY"]  # EEVEE's diffuse and subsurface
+    principled.inputs["Subsurface Weight"].default_value = 0.0
     bpy.context.view_layer.update()
-    assert nodes.library.carried(node.node_tree) == {"dielectric"}
-    node.inputs["Subsurface Weight"].default_value = 0.5  # the method comes back from the Principled kept
+    assert nodes.library.carried(twin.node_tree) == {"dielectric"}
+    principled.inputs["Subsurface Weight"].default_value = 0.5  # the Principled's method still
     bpy.context.view_layer.update()
-    assert node.node_tree == group
-    nodes.convert.restore([m])
-    assert m.node_tree.nodes["Principled BSDF"].subsurface_method == "BURLEY"
+    assert twin.node_tree == group
 
 
-def old_interface_group(nodes):
-    """A dielectric group as version 3 built it: its 15 inputs in that version's order."""
-    current = nodes.library.ensure_group(wanted=frozenset({"dielectric"}))
-    old = current.copy()
-    old.interface.clear()
-    compat = importlib.import_module(ADDON + ".nodes.compat")
-    for name in ("Base Color", "Metallic", "Roughness", "IOR", "Alpha", "Normal", "Specular IOR Level",
-                 "Specular Tint", "Coat Weight", "Coat Roughness", "Coat IOR", "Coat Tint", "Coat Normal",
-                 "Emission Color", "Emission Strength", "Compensation"):
-        item = next(i for i in current.interface.items_tree if i.item_type == "SOCKET" and i.name == name)
-        socket = compat.new_socket(old, name, "INPUT", item.socket_type)
-        if hasattr(item, "default_value"):
-            socket.default_value = item.default_value
-    for name in ("BSDF", "Cycles BSDF"):
-        compat.new_socket(old, name, "OUTPUT", "NodeSocketShader")
-    old["cpbr_version"] = 3
-    old["cpbr_fingerprint"] = nodes.library.fingerprint(old)
-    return old
-
-
-def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(nodes):
-    """A file from an older add-on: its groups address the older table's layout, so the first
-    group this add-on makes there (the Add menu's, a switched variant's) repacks the table and
-    rebuilds them; a group edited by hand is left as it is."""
+def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(nodes, monkeypatch):
+    """A file from an older release: its groups address the older table's layout, so the first
+    group this add-on makes there repacks the table and rebuilds them; a group edited by hand
+    is left as it is."""
     m = material("Old glass", {"Transmission Weight": 1.0}, on_object=True)
     nodes.convert.convert([m])
     old = nodes.library.group_nodes(m)[0].node_tree
     edited = nodes.library.ensure_group(wanted=frozenset({"metal"}))
-    for tree in (old, edited):
-        tree["cpbr_version"] = 5
-        tree["cpbr_fingerprint"] = nodes.library.fingerprint(tree)
+    monkeypatch.setattr(nodes.group, "GROUP_VERSION", nodes.group.GROUP_VERSION + 1)
     edited.nodes.new("ShaderNodeMath")  # edited since
     image = nodes.lut_image.find_image()
     image["cpbr_lut"] = 3
@@ -270,36 +238,32 @@ def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(node
     assert image["cpbr_lut"] == importlib.import_module(ADDON + ".luts").FORMAT_VERSION
     assert old["cpbr_version"] == nodes.group.GROUP_VERSION and not nodes.library.is_edited(old)
     assert nodes.library.group_nodes(m)[0].node_tree == old
-    assert edited["cpbr_version"] == 5
+    assert edited["cpbr_version"] == nodes.group.GROUP_VERSION - 1
     assert len([t for t in bpy.data.node_groups if "cpbr_version" in t]) == 3
 
 
-def test_a_node_leaving_an_older_group_keeps_links_values_and_keyframes_by_name(nodes):
-    old = old_interface_group(nodes)
-    m = material("Old file", {}, on_object=True)
+def test_a_twin_on_an_older_group_moves_to_this_release_s_keeping_links_values_and_keyframes(nodes, monkeypatch):
+    m = material("Older", {"Metallic": 0.25}, on_object=True)
     tree = m.node_tree
     principled = tree.nodes["Principled BSDF"]
-    output = tree.nodes["Material Output"]
-    node = tree.nodes.new("ShaderNodeGroup")
-    node.node_tree = old
-    tree.nodes.remove(principled)
     texture = tree.nodes.new("ShaderNodeTexNoise")
-    tree.links.new(texture.outputs["Fac"], node.inputs["Roughness"])
-    tree.links.new(node.outputs["BSDF"], output.inputs["Surface"])
-    node.inputs["Metallic"].default_value = 0.25
-    node.inputs["Coat Weight"].default_value = 0.0
-    node.inputs["Coat Weight"].keyframe_insert("default_value", frame=1)
-    node.inputs["Coat Weight"].default_value = 0.5
-    node.inputs["Coat Weight"].keyframe_insert("default_value", frame=10)
-    nodes.convert.convert([material("new", {})])  # converting upgrades every older group's nodes
-    assert node.node_tree["cpbr_version"] == nodes.group.GROUP_VERSION
-    assert nodes.library.carried(node.node_tree) == {"metal", "dielectric", "coat"}
-    assert node.inputs["Roughness"].links[0].from_node == texture
-    assert node.inputs["Metallic"].default_value == pytest.approx(0.25)
-    assert output.inputs["Surface"].links[0].from_socket == node.outputs["BSDF"]
-    index = next(i for i, s in enumerate(node.inputs) if s.name == "Coat Weight")
-    assert index != 8  # the old group's position: the path had to move
-    paths = {c.data_path for c in nodes.animation.curves(tree)}
-    assert paths == {f'nodes["{node.name}"].inputs[{index}].default_value'}
+    tree.links.new(texture.outputs["Fac"], principled.inputs["Roughness"])
+    coat = principled.inputs["Coat Weight"]
+    for frame, value in ((1, 0.0), (10, 0.5)):
+        coat.default_value = value
+        coat.keyframe_insert("default_value", frame=frame)
+    nodes.convert.convert([m])
+    twin = nodes.library.group_nodes(m)[0]
+    older = twin.node_tree
+    older.nodes.remove(next(n for n in older.nodes if n.bl_idname == "ShaderNodeMath"))
+    older["cpbr_fingerprint"] = nodes.library.fingerprint(older)
+    older.name = "Compensated PBR (older)"
+    monkeypatch.setattr(nodes.group, "GROUP_VERSION", nodes.group.GROUP_VERSION + 1)
+    nodes.library.ensure_group(wanted=frozenset({"metal"}))  # a current group exists beside it: not in place
+    principled.inputs["Metallic"].default_value = 0.3
+    bpy.context.view_layer.update()
+    assert twin.node_tree["cpbr_version"] == nodes.group.GROUP_VERSION
+    assert twin.inputs["Roughness"].links[0].from_node == texture
+    assert twin.inputs["Metallic"].default_value == pytest.approx(0.3)
     bpy.context.scene.frame_set(10)
-    assert node.inputs["Coat Weight"].default_value == pytest.approx(0.5)
+    assert twin.inputs["Coat Weight"].default_value == pytest.approx(0.5)
