@@ -16,9 +16,10 @@ ADDON = "bl_ext.user_default.compensated_pbr"
 def pytest_configure(config):
     config.addinivalue_line("markers", "newest: a measurement of EEVEE itself, run on the newest release "
                                        "only (.ci/run leaves it out on the older ones, which it measured once)")
-    config.addinivalue_line("markers", "endpoints: renders and bakes of about a minute or more in CI's lanes, run "
-                                       "on the oldest and the newest release (.ci/run leaves it out on those between, "
-                                       "which nodes/compat.py does not tell apart from them)")
+    config.addinivalue_line("markers", "endpoints: renders and bakes, run on the oldest and the newest release "
+                                       "(.ci/run leaves them out on those between, each of whose nodes/compat.py "
+                                       "branches is the oldest's or the newest's; there the coverage scene renders "
+                                       "every feature, and every test that renders nothing runs)")
 
 
 @pytest.fixture(scope="session")

@@ -6,6 +6,7 @@ import os
 
 import bpy
 import numpy as np
+import pytest
 
 from conftest import ADDON, ROOT, run_blender_without_addon
 
@@ -38,6 +39,7 @@ def test_disable_and_enable_twice_leaves_nothing_behind(addon):
             assert draw_functions(getattr(bpy.types, menu)).count(draw) == 1, menu
 
 
+@pytest.mark.endpoints
 def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
     furnace = importlib.import_module(ADDON + ".scenes.furnace")
     compat = importlib.import_module(ADDON + ".nodes.compat")

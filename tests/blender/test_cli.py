@@ -106,6 +106,7 @@ def test_check_names_an_edited_group(cli, source_file, capsys):
     assert f"problem: group '{tree.name}': edited by hand" in capsys.readouterr().out
 
 
+@pytest.mark.endpoints
 def test_furnace_of_the_files_materials_is_judged_by_its_threshold(cli, source_file, tmp_path, capsys):
     cli.main(["convert", "--save", source_file])
     bpy.ops.wm.open_mainfile(filepath=source_file)

@@ -31,7 +31,12 @@ def convert(addon, empty_file):
 
 def usd_blocks(text, kind):
     """{name: text} of every ``def <kind> "name"`` block of a .usda file, in whatever order the
-    exporter wrote them (it follows the depsgraph's, which differs between exports)."""
+    exporter wrote them (it follows the depsgraph's, which differs between exports). Blender
+    5.0's MaterialX writer numbers its nodes' names after the groups linked in the tree, a twin's
+    too ("bnode_2_Principled_BSDF" for "bnode__Principled_BSDF", the network otherwise the same;
+    5.3's does not, measured): on 5.0 the numbers are left out."""
+    if (5, 0, 0) <= bpy.app.version < (5, 3, 0):
+        text = re.sub(r"bnode_\d+_", "bnode__", text)
     found = {}
     for match in re.finditer(rf'def {kind} "([^"]+)"', text):
         start = text.index("{", match.end())

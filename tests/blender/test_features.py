@@ -239,6 +239,7 @@ THIN_WALKS = [("RANDOM_WALK", 0.0, 8.0, 0.075), ("RANDOM_WALK", 0.45, 4.0, 0.035
               ("RANDOM_WALK_SKIN", 0.0, 8.0, 0.035)]
 
 
+@pytest.mark.endpoints
 def test_a_walk_through_a_thin_object_reads_cycles_albedo(addon):
     """Past the cubic's end the light the object absorbs falls as Cycles' walk's does: colours
     (0.2, 0.5, 0.8), no specular, over each disc with EEVEE's floor divided out, the node within
@@ -314,6 +315,7 @@ def test_glass_lands_on_cycles_glass(coverage):
     assert found["Glass beside diffuse"][0] <= 0.005 and found["Glass beside diffuse"][1] >= 0.015
 
 
+@pytest.mark.endpoints
 def test_a_glass_of_ior_below_1_keeps_its_total_internal_reflection(addon):
     """Light leaving the denser side (IOR 0.75): a smooth glass reflects all of it beyond the
     critical angle, which the table (holding IOR 1 / 0.75) misses: the ring read 94% dark before
@@ -326,6 +328,7 @@ def test_a_glass_of_ior_below_1_keeps_its_total_internal_reflection(addon):
     assert ours.max() <= 0.02 and builtin.max() >= 0.1
 
 
+@pytest.mark.endpoints
 def test_a_rough_coloured_anisotropic_metal_is_compensated_at_cycles_roughness(addon):
     """Cycles compensates a stretched lobe as an isotropic one of r' = (alpha_x alpha_y)^(1/4),
     below r once alpha_x clamps at 1 (r > 0.56 at anisotropy 1): a copper at roughness 0.9
@@ -359,6 +362,7 @@ def test_a_rough_diffuse_reflects_cycles_oren_nayar_albedo(addon):
     assert ours.max() <= 0.01 and builtin.max() >= 0.1
 
 
+@pytest.mark.endpoints
 def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
     """The node draws what it draws without thin film or diffuse roughness, as EEVEE's built-in
     does; Cycles gets them through its own Principled."""

@@ -66,6 +66,7 @@ def test_only_the_needed_effects(addon):
     bpy.data.scenes.remove(scene)
 
 
+@pytest.mark.endpoints
 def test_selected_materials_are_measured_on_copies_and_written(addon, user_scene, tmp_path):
     scene, material = user_scene
     tree_before = snapshot(material.node_tree)
@@ -139,6 +140,7 @@ def test_selected_materials_the_converter_refuses_are_left_out(addon, user_scene
     assert not any(label.startswith("Glass") for label in labels)
 
 
+@pytest.mark.endpoints
 def test_readout_errors_and_flags_follow_their_expected_values(addon, empty_file, tmp_path):
     report = importlib.import_module(ADDON + ".scenes.report")
     assert bpy.ops.compensated_pbr.furnace_scene(steps=2, render="BOTH", cycles_samples=16,

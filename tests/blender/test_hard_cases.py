@@ -106,6 +106,7 @@ def renders(addon):
     return out
 
 
+@pytest.mark.endpoints
 @pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
 def test_every_pixel_is_finite_and_non_negative(renders, engine):
     pixels, _ = renders[engine]
@@ -114,6 +115,7 @@ def test_every_pixel_is_finite_and_non_negative(renders, engine):
     assert abs(pixels[0, 0, 0] - 0.5) > 0.01  # the corner shows the back wall, not the world
 
 
+@pytest.mark.endpoints
 @pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
 def test_in_range_materials_reflect_no_more_than_they_receive(renders, engine):
     _, means = renders[engine]

@@ -35,12 +35,14 @@ def copies():
     return sorted((m for m in bpy.data.materials if m.name.endswith(f" ({RELEASE})")), key=lambda m: m.name)
 
 
-def renders():
+def renders(engines=("eevee", "cycles")):
     compat = importlib.import_module(ADDON + ".nodes.compat")
     pixels = importlib.import_module(ADDON + ".pixels")
     scene = bpy.data.scenes["Converted"]
     found = {}
     for name, engine in (("eevee", compat.EEVEE_ENGINE), ("cycles", "CYCLES")):
+        if name not in engines:
+            continue
         scene.render.engine = engine
         found[name] = pixels.render_pixels(scene)
     return found
@@ -57,6 +59,7 @@ def original_of(material):
     return bpy.data.materials[material.name.removesuffix(f" ({RELEASE})")]
 
 
+@pytest.mark.endpoints
 def test_a_file_converted_by_the_previous_release_renders_restores_and_converts_again(legacy_file):
     convert = legacy_file
     legacy = importlib.import_module(ADDON + ".nodes.legacy")
@@ -79,7 +82,7 @@ def test_a_file_converted_by_the_previous_release_renders_restores_and_converts_
         assert not any("cpbr_restore" in keys for *_, keys in snapshot(material.node_tree)[0]), material.name
         assert by_name(material.node_tree) == by_name(original_of(material).node_tree), material.name
         assert not any(key.startswith("cpbr_") for key in material.node_tree.keys())
-    restored = renders()
+    restored = renders(("cycles",))
     # Cycles rendered the Principled all along (the same scene twice can differ by 6e-4 where these
     # image-textured spheres are, measured on 4.2.23)
     assert np.abs(restored["cycles"] - first["cycles"]).max() < 1e-3

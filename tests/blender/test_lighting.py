@@ -747,6 +747,7 @@ def test_the_bake_s_surfels_follow_the_probe_spacing_within_a_budget_and_thin_ou
         volume.refit(bpy.context.scene, probe, room, [])
 
 
+@pytest.mark.endpoints
 def test_match_bakes_a_bounce_volume_for_objects_on_a_floor_and_restore_removes_it(lighting, coarse_match):
     """The volume only when asked and where objects light one another, fitted, baked, listed with
     its reason; a second match leaves it; restore removes it and its data; Cycles never moves."""

@@ -308,6 +308,7 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
         "1/25 of Cycles' time", "0.64 of Cycles' time", "2.7 times Cycles' time"]
 
 
+@pytest.mark.endpoints
 def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo, tmp_path, coarse_match):
     import os
     folder = bpy.utils.system_resource("DATAFILES", path="studiolights/world")

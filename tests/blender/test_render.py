@@ -21,6 +21,8 @@ RED = {"Base Color": (0.8, 0.05, 0.05, 1.0), "Metallic": 0.0}
 GREY = {"Base Color": (0.5, 0.5, 0.5, 1.0), "Metallic": 0.0}
 WHITE = {"Base Color": (1.0, 1.0, 1.0, 1.0), "Metallic": 0.0}
 
+pytestmark = pytest.mark.endpoints  # every test here renders
+
 
 def tilted_normal(tree, principled):
     """Normal = normalize(geometry normal + (0.15, 0, 0)): a linked Normal input."""

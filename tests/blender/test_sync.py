@@ -199,6 +199,7 @@ def test_saving_and_opening_bring_eevee_s_path_in_step_with_edits_the_add_on_did
     assert twin(bpy.data.materials["Textured"]).inputs["Metallic"].default_value == pytest.approx(0.5)
 
 
+@pytest.mark.endpoints
 def test_eevee_renders_an_edited_converted_material_as_one_converted_after_the_edits(convert):
     """Roughness, a coat, the Distribution and the Subsurface Method changed on a converted
     Principled: EEVEE renders it pixel for pixel as the same material converted afterwards

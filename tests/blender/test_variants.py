@@ -174,6 +174,7 @@ def variants_held(nodes):
         bpy.app.handlers.depsgraph_update_post.append(nodes.handlers.sync_edited)
 
 
+@pytest.mark.endpoints
 def test_a_variant_renders_what_the_whole_group_renders(nodes):
     """EEVEE, same scene twice: each twin on its variant, then on the group with every lobe but
     glass and subsurface (their Principled's closures, even at weight 0, make EEVEE 4.2, not 4.5
