@@ -2,7 +2,10 @@
 
 
 def register():
-    from . import cli, lighting, nodes, scenes
+    import bpy
+    from . import cli, lighting, nodes, preferences, scenes
+    for cls in preferences.CLASSES:
+        bpy.utils.register_class(cls)
     nodes.register()
     lighting.register()
     scenes.register()
@@ -10,8 +13,11 @@ def register():
 
 
 def unregister():
-    from . import cli, lighting, nodes, scenes
+    import bpy
+    from . import cli, lighting, nodes, preferences, scenes
     cli.unregister()
     scenes.unregister()
     lighting.unregister()
     nodes.unregister()
+    for cls in reversed(preferences.CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -1,20 +1,34 @@
 """``blender -b FILE.blend -c compensated_pbr SUBCOMMAND ...``: the add-on's commands for
 pipelines, acting on the open file.
 
-Exit codes: 0 success, 1 a check failed, 2 a usage error or unreadable input (one line on
-stderr). Progress goes to stderr, results to stdout; ``--report PATH`` writes one JSON
-document with everything a machine needs.
+Exit codes: 0 success, 1 a check failed, 2 a usage error or unreadable input, 3 an internal error
+(each error one line on stderr; an internal error's traceback goes into the report). Progress goes
+to stderr, results to stdout; ``--report PATH`` writes one JSON document with everything a
+machine needs. Every option writing a file (``--save``, ``--out``, ``--report``) makes the folders
+it needs.
 """
 
 import argparse
 import json
 import os
 import sys
+import traceback
 
 import bpy
 
-SUCCESS, CHECK_FAILED, USAGE = 0, 1, 2
+SUCCESS, CHECK_FAILED, USAGE, INTERNAL = 0, 1, 2, 3
 COMMAND = "compensated_pbr"
+EXIT_CODES = "Exit codes: 0 success, 1 a check failed, 2 a usage error or unreadable input, 3 an internal error."
+
+
+class _HelpWithDefaults(argparse.HelpFormatter):
+    """Each option's help ends with its default, where it has one."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.option_strings and action.default not in (None, False, argparse.SUPPRESS) and "default" not in text:
+            text += " (default: %(default)s)"
+        return text
 
 
 class UsageError(Exception):
@@ -33,25 +47,36 @@ def main(argv):
     except (UsageError, OSError) as exc:
         print(f"{COMMAND} {args.command}: {exc}", file=sys.stderr)
         status, result = USAGE, {"error": str(exc)}
+    except Exception as exc:  # a fault of the add-on's, not of the input: said in one line, kept whole in the report
+        print(f"{COMMAND} {args.command}: internal error: {type(exc).__name__}: {exc}"
+              + ("" if args.report else " (--report PATH keeps the traceback)"), file=sys.stderr)
+        status, result = INTERNAL, {"error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()}
     if args.report:
         from .scenes.files import atomic_write
         document = {"command": args.command, "status": status, "file": bpy.data.filepath,
                     "blender": bpy.app.version_string, **result}
-        atomic_write(os.path.abspath(args.report), json.dumps(document, indent=1))
+        atomic_write(_output_path(args.report), json.dumps(document, indent=1))
     return status
+
+
+def _output_path(path):
+    """``path`` made absolute (Blender's // is the .blend's folder), its folder made if missing."""
+    path = os.path.abspath(bpy.path.abspath(path))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    return path
 
 
 def _parser():
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--report", metavar="PATH", help="also write the result as one JSON document")
+    common.add_argument("--report", metavar="PATH", help="also write the result as one JSON document "
+                                                         "(its folders made if missing)")
     parser = argparse.ArgumentParser(
-        prog=f"blender -b FILE.blend -c {COMMAND}",
-        description="Compensated PBR for pipelines. Exit codes: 0 success, 1 a check failed, "
-                    "2 a usage error or unreadable input.")
+        prog=f"blender -b FILE.blend -c {COMMAND}", description=f"Compensated PBR for pipelines. {EXIT_CODES}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="SUBCOMMAND")
 
     def command(name, run, text):
-        sub = commands.add_parser(name, parents=[common], help=text, description=text)
+        sub = commands.add_parser(name, parents=[common], help=text, description=f"{text} {EXIT_CODES}",
+                                  formatter_class=_HelpWithDefaults)
         sub.set_defaults(run=run)
         return sub
 
@@ -61,35 +86,40 @@ def _parser():
         sub = command(name, run, f"{verb}; exit 1 where a material is left untouched." if name == "convert"
                       else f"{verb}.")
         sub.add_argument("--scope", choices=("ALL", "SCENE"), default="ALL",
-                         help="every local material (default) or those of the active scene")
+                         help="every local material, or those of the active scene")
         if name == "convert":
             from .nodes import group
-            sub.add_argument("--variant", choices=tuple(group.VARIANTS), default="KULLA_CONTY")
+            sub.add_argument("--variant", choices=tuple(group.VARIANTS), default="KULLA_CONTY",
+                             help="; ".join(f"{key}: {text}" for key, text in group.VARIANTS.items()))
         sub.add_argument("--save", metavar="PATH",
-                         help="write the result to PATH (the open file is overwritten only when "
-                              "PATH is that file); without it nothing is written")
+                         help="write the result to PATH, its folders made if missing (the open file is "
+                              "overwritten only when PATH is that file); without it nothing is written")
     command("check", _check, "Check the packed LUT and every Compensated PBR group; exit 1 "
                              "naming each problem.")
     sub = command("furnace", _furnace, "Furnace test of the presets or the file's materials; with "
                                        "--fail-above, exit 1 where the node is further off.")
-    sub.add_argument("--materials", choices=("presets", "file"), default="presets")
-    sub.add_argument("--world", choices=("white", "grey", "scene"), default="white")
-    sub.add_argument("--engine", choices=("EEVEE", "CYCLES", "BOTH"), default="BOTH")
+    sub.add_argument("--materials", choices=("presets", "file"), default="presets",
+                     help="the presets (white metal, gold, copper, white, grey and red dielectric, a coated "
+                          "red), or the file's own materials, measured on copies")
+    sub.add_argument("--world", choices=("white", "grey", "scene"), default="white",
+                     help="a uniform world of 1 or 0.5, or the active scene's own world as it is")
+    sub.add_argument("--engine", choices=("EEVEE", "CYCLES", "BOTH"), default="BOTH",
+                     help="which engines render the grid")
     sub.add_argument("--steps", type=int, default=6, choices=range(2, 12), metavar="2..11",
-                     help="roughness steps from 0 to 1 (default 6)")
-    sub.add_argument("--eevee-samples", type=int, default=4)
-    sub.add_argument("--cycles-samples", type=int, default=64)
-    sub.add_argument("--out", metavar="DIR", help="where furnace.csv/json/png go "
+                     help="roughness steps from 0 to 1")
+    sub.add_argument("--eevee-samples", type=int, default=4, help="EEVEE's render samples")
+    sub.add_argument("--cycles-samples", type=int, default=64, help="Cycles' render samples")
+    sub.add_argument("--out", metavar="DIR", help="where furnace.csv/json/png go, made if missing "
                                                   "(default: a furnace/ folder next to the .blend)")
     _fail_above(sub, "a Compensated PBR sphere's largest per-channel error against its expected "
                      "value (the world's value for white presets in a uniform world, else Cycles' "
                      "Multiscatter GGX)")
     sub = command("lookdev", _lookdev, "EEVEE against Cycles from the active camera; with "
                                        "--fail-above, exit 1 where they differ more.")
-    sub.add_argument("--out", metavar="DIR", help="where the images and lookdev.json go "
+    sub.add_argument("--out", metavar="DIR", help="where the images and lookdev.json go, made if missing "
                                                   "(default: a lookdev/ folder next to the .blend)")
-    sub.add_argument("--samples", type=int, default=128, help="Cycles samples (default 128)")
-    sub.add_argument("--eevee-samples", type=int, default=16)
+    sub.add_argument("--samples", type=int, default=128, help="Cycles' render samples")
+    sub.add_argument("--eevee-samples", type=int, default=16, help="EEVEE's render samples")
     sub.add_argument("--match-lighting", action="store_true",
                      help="set EEVEE's lighting up from the scene first (on the comparison's copy)")
     sub.add_argument("--split", action="store_true",
@@ -122,9 +152,7 @@ def _save(path):
     if not path:
         print("not saved (no --save)")
         return None
-    path = os.path.abspath(bpy.path.abspath(path))
-    if not os.path.isdir(os.path.dirname(path)):
-        raise UsageError(f"cannot save to {path}: the folder does not exist")
+    path = _output_path(path)
     try:
         bpy.ops.wm.save_as_mainfile(filepath=path, copy=path != os.path.abspath(bpy.data.filepath or "."))
     except RuntimeError as exc:
@@ -184,8 +212,9 @@ def _check(args):
 
 
 def _furnace(args):
+    from . import preferences
     from .nodes import identity
-    from .scenes import furnace_job, operators, report
+    from .scenes import furnace_job, report
     materials, skipped = None, []
     if args.materials == "file":
         materials, skipped = furnace_job.measurable(
@@ -199,7 +228,7 @@ def _furnace(args):
     if args.world == "scene" and world is None:
         raise UsageError("--world scene: the scene has no world")
     engines = ["EEVEE", "CYCLES"] if args.engine == "BOTH" else [args.engine]
-    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else operators.default_directory("furnace")
+    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else preferences.default_directory("furnace")
     scene, grid, keys = furnace_job.build(materials, args.steps, args.world.upper(), world)
     _progress(f"rendering {len(keys) * args.steps} spheres in {' and '.join(engines)}")
     rows, paths = furnace_job.render_and_read(
@@ -248,12 +277,13 @@ def _noise_and_blocks(values, block):
 
 
 def _lookdev(args):
+    from . import preferences
     from .lighting import world
-    from .scenes import lookdev, operators
+    from .scenes import lookdev
     scene = bpy.context.scene
     if scene.camera is None:
         raise UsageError(f"scene '{scene.name}' has no active camera to compare from")
-    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else operators.default_directory("lookdev")
+    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else preferences.default_directory("lookdev")
     _progress(f"rendering '{scene.name}' in EEVEE ({args.eevee_samples} samples) and Cycles "
               f"({args.samples} samples)")
     try:

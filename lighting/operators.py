@@ -22,6 +22,16 @@ class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
                     "(EEVEE's only light from other objects off screen; the bake takes a while)",
         default=True)
 
+    @classmethod
+    def poll(cls, context):
+        if context.scene is None or context.scene.world is None:
+            cls.poll_message_set("The scene has no world to match EEVEE's lighting to")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        return context.window_manager.invoke_props_dialog(self)
+
     def execute(self, context):
         try:
             rows = settings.match(context.scene, bounce=self.bounce)
@@ -31,6 +41,9 @@ class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
         changed = [row for row in rows if row[1] != row[2]]
         for label, old, new, why in rows:
             self.report({"INFO"}, f"{label}: {old} -> {new} ({why})" if old != new else f"{label}: {new} ({why})")
+        if not changed:
+            self.report({"WARNING"}, iface_("Nothing changed: EEVEE's lighting already matches"))
+            return {"CANCELLED"}
         self.report({"INFO"}, iface_("Matched Cycles lighting: {} setting(s) changed").format(len(changed)))
         return {"FINISHED"}
 
@@ -45,7 +58,10 @@ class COMPENSATED_PBR_OT_restore_lighting(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return context.scene is not None and settings.is_matched(context.scene)
+        if context.scene is None or not settings.is_matched(context.scene):
+            cls.poll_message_set("Match Cycles Lighting has not changed this scene's lighting")
+            return False
+        return True
 
     def execute(self, context):
         try:

@@ -45,6 +45,7 @@ VARIANTS = {
     "KULLA_CONTY": "Kulla-Conty multi-bounce Fresnel (matches Cycles)",
     "ARTICLE": "Fast: 1 + F0 (1/E - 1), over-brightens coloured metals",
 }
+VARIANT_LABELS = {"KULLA_CONTY": "Kulla-Conty", "ARTICLE": "Fast"}  # as the interface names them
 
 COMPENSATION_TOOLTIP = ("How much of the energy single scattering loses EEVEE draws back: 0, plain "
                         "single-scattering GGX; 1, all of it, as Cycles' Multiscatter GGX")

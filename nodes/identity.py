@@ -31,12 +31,12 @@ LUT_CUSTOM = "cpbr_custom"  # the image holds a table the user loaded, not the s
 LUT_SHA256 = "cpbr_sha256"  # digest of the packed file
 LUT_PIXELS_SHA256 = "cpbr_pixels_sha256"  # digest of its decoded pixels
 
-# on what the measuring scenes make, and on the window manager
+# on what the measuring scenes make, and on the scenes they measure
 FURNACE = "cpbr_furnace"  # a furnace scene's material, world or scene: removed with it
 OWNER = "cpbr_owner"  # a scene the furnace job made
 WORLD = "cpbr_world"  # the furnace job's uniform world
 READOUT = "cpbr_readout"  # the furnace readout the panel shows
-LOOKDEV = "cpbr_lookdev"  # the last lookdev comparison's summary the panel shows
+LOOKDEV = "cpbr_lookdev"  # on a scene: its last lookdev comparison's summary, which the panel shows
 
 # on a scene whose lighting Match Cycles Lighting set up
 MATCHED_LIGHTING = "cpbr_matched_lighting"  # the world and the settings' values from before, for restore

@@ -1,5 +1,5 @@
-"""Menu entries: the node in the Shader Editor's Add menu, convert/restore in the
-Material Properties' specials menu."""
+"""Menu entries: a Principled EEVEE draws compensated in the Shader Editor's Add menu, convert
+and restore in its Node menu and in the Material Properties' specials menu."""
 
 import bpy
 
@@ -14,6 +14,14 @@ def draw_add_shader(self, context):
         self.layout.operator(COMPENSATED_PBR_OT_add_node.bl_idname, icon="NODE_MATERIAL")
 
 
+def draw_node_menu(self, context):
+    space = context.space_data
+    if space.tree_type == "ShaderNodeTree" and isinstance(space.id, bpy.types.Material):
+        self.layout.separator()
+        self.layout.operator(COMPENSATED_PBR_OT_convert_materials.bl_idname).scope = "ACTIVE"
+        self.layout.operator(COMPENSATED_PBR_OT_restore_materials.bl_idname).scope = "ACTIVE"
+
+
 def draw_material_specials(self, context):
     self.layout.separator()
     op = self.layout.operator(COMPENSATED_PBR_OT_convert_materials.bl_idname)
@@ -24,6 +32,7 @@ def draw_material_specials(self, context):
 
 MENUS = (
     (bpy.types.NODE_MT_category_shader_shader, draw_add_shader),
+    (bpy.types.NODE_MT_node, draw_node_menu),
     (bpy.types.MATERIAL_MT_context_menu, draw_material_specials),
 )
 

@@ -5,7 +5,8 @@ import bpy
 from bpy.app.translations import pgettext_iface as iface_
 from bpy.props import EnumProperty
 
-from . import convert, group, lut_image
+from .. import preferences
+from . import convert, lut_image
 
 SCOPES = (
     ("ACTIVE", "Active Material", "The active object's active material"),
@@ -13,8 +14,18 @@ SCOPES = (
     ("SCENE", "Scene", "Materials used in the active scene"),
     ("ALL", "All Materials", "Every local material in the file"),
 )
-VARIANT_ITEMS = tuple((key, key.replace("_", "-").title(), text)
-                      for key, text in group.VARIANTS.items())
+VARIANT_ITEMS = preferences.VARIANT_ITEMS
+
+
+def report_run(operator, report, verb):
+    """Say what a convert or restore ``report`` did: CANCELLED with a warning when nothing changed,
+    a warning naming what was left when something was, else INFO."""
+    done = report.converted if verb == "Converted" else report.restored
+    if not done:
+        operator.report({"WARNING"}, iface_("Nothing changed: {}").format(report.summary(verb)))
+        return {"CANCELLED"}
+    operator.report({"WARNING"} if report.skipped else {"INFO"}, iface_(report.summary(verb)))
+    return {"FINISHED"}
 
 
 class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
@@ -28,9 +39,9 @@ class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
     variant: EnumProperty(name="Variant", items=VARIANT_ITEMS, default="KULLA_CONTY")
 
     def execute(self, context):
-        report = convert.convert(convert.materials_in_scope(context, self.scope), self.variant)
-        self.report({"INFO"}, iface_(report.summary("Converted")))
-        return {"FINISHED"}
+        preferences.fill(self, {"variant": "variant"})
+        return report_run(self, convert.convert(convert.materials_in_scope(context, self.scope), self.variant),
+                          "Converted")
 
 
 class COMPENSATED_PBR_OT_restore_materials(bpy.types.Operator):
@@ -43,9 +54,7 @@ class COMPENSATED_PBR_OT_restore_materials(bpy.types.Operator):
     scope: EnumProperty(name="Scope", items=SCOPES, default="SELECTED")
 
     def execute(self, context):
-        report = convert.restore(convert.materials_in_scope(context, self.scope))
-        self.report({"INFO"}, iface_(report.summary("Restored")))
-        return {"FINISHED"}
+        return report_run(self, convert.restore(convert.materials_in_scope(context, self.scope)), "Restored")
 
 
 class COMPENSATED_PBR_OT_add_node(bpy.types.Operator):
@@ -69,6 +78,7 @@ class COMPENSATED_PBR_OT_add_node(bpy.types.Operator):
         return True
 
     def execute(self, context):
+        preferences.fill(self, {"variant": "variant"})
         convert.add_principled(context.space_data.id, context.space_data.cursor_location, self.variant)
         self.report({"INFO"}, iface_("Added a Principled BSDF that EEVEE draws compensated"))
         return {"FINISHED"}
@@ -80,6 +90,13 @@ class COMPENSATED_PBR_OT_repair_lut(bpy.types.Operator):
     bl_idname = "compensated_pbr.repair_lut"
     bl_label = "Repair LUT"
     bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        if lut_image.cached_problem(lut_image.find_image()) is None:
+            cls.poll_message_set("The file's LUT is as the add-on packed it")
+            return False
+        return True
 
     def execute(self, context):
         image = lut_image.repair()

@@ -32,7 +32,7 @@ class COMPENSATED_PBR_PT_material(bpy.types.Panel):
             box.label(text=node.get(identity.TWIN_OF, node.label or node.name), icon="NODE_MATERIAL")
             box.prop(node.inputs["Compensation"], "default_value", text=iface_("Compensation"))
             variant = node.node_tree.get(identity.VARIANT, "?")
-            box.label(text=iface_("Variant: {}").format(group.VARIANTS.get(variant, variant)))
+            box.label(text=iface_("Variant: {}").format(group.VARIANT_LABELS.get(variant, variant)))
             box.label(text=iface_("Lobes: {}").format(lobes.describe(library.carried(node.node_tree))))
             if library.is_legacy(node.node_tree):
                 box.label(text=iface_("Converted by 0.1.0: Convert again to upgrade"), icon="INFO")

@@ -1,23 +1,14 @@
 """The furnace-scene and lookdev operators."""
 
 import json
-import os
-import tempfile
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 from bpy.props import EnumProperty, IntProperty, StringProperty
 
+from .. import preferences
 from ..nodes import identity
 from . import furnace_job
-
-
-def default_directory(kind):
-    """Where a ``kind`` ("furnace" or "lookdev") writes when no folder is given: a folder of
-    that name next to the .blend when it is saved, else in Blender's temporary directory."""
-    if bpy.data.filepath:
-        return os.path.join(os.path.dirname(bpy.data.filepath), kind)
-    return os.path.join(bpy.app.tempdir or tempfile.gettempdir(), f"compensated_pbr_{kind}")
 
 
 class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
@@ -25,7 +16,7 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
     (plain GGX, built-in Multiscatter GGX, Compensated PBR), roughness 0 to 1 across"""
 
     bl_idname = "compensated_pbr.furnace_scene"
-    bl_label = "Furnace Test Scene"
+    bl_label = "Furnace Test"
     bl_options = {"REGISTER", "UNDO"}
 
     source: EnumProperty(name="Materials", items=(
@@ -46,9 +37,16 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
     eevee_samples: IntProperty(name="EEVEE Samples", default=4, min=1, max=64)
     cycles_samples: IntProperty(name="Cycles Samples", default=64, min=1, max=4096)
     directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="",
-                              description="Where the render, CSV and JSON go (default: next to the .blend)")
+                              description="Where the render, CSV and JSON go (default: the preferences' "
+                                          "folder, or next to the .blend)")
+    PREFERENCES = {"eevee_samples": "furnace_eevee_samples", "cycles_samples": "furnace_cycles_samples"}
+
+    def invoke(self, context, event):
+        preferences.fill(self, self.PREFERENCES)
+        return context.window_manager.invoke_props_dialog(self)
 
     def execute(self, context):
+        preferences.fill(self, self.PREFERENCES)
         materials, skipped = None, []
         if self.source == "SELECTED":
             materials, skipped = furnace_job.measurable(dict.fromkeys(
@@ -68,7 +66,7 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
         message += "".join(iface_("; left out {} ({})").format(name, why) for name, why in skipped)
         if self.render != "NONE":
             engines = ["EEVEE", "CYCLES"] if self.render == "BOTH" else [self.render]
-            directory = bpy.path.abspath(self.directory) if self.directory else default_directory("furnace")
+            directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("furnace")
             wm = context.window_manager
             wm.progress_begin(0, len(engines))
             try:
@@ -90,7 +88,7 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
 
     bl_idname = "compensated_pbr.lookdev_compare"
     bl_label = "Lookdev Comparison with Cycles"
-    bl_options = {"REGISTER"}
+    bl_options = {"REGISTER", "UNDO"}
 
     eevee_samples: IntProperty(name="EEVEE Samples", default=16, min=1, max=4096)
     cycles_samples: IntProperty(name="Cycles Samples", default=128, min=1, max=65536)
@@ -110,16 +108,31 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
         name="Accuracy Against Time", default=False,
         description="Also render EEVEE as set, with matched lighting, and matched at 4 times the samples, "
                     "each timed, and compare each with the same Cycles render")
-    directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="")
+    directory: StringProperty(name="Output Folder", subtype="DIR_PATH", default="",
+                              description="Where the images and lookdev.json go (default: the preferences' "
+                                          "folder, or next to the .blend)")
+    PREFERENCES = {"eevee_samples": "lookdev_eevee_samples", "cycles_samples": "lookdev_cycles_samples"}
+
+    @classmethod
+    def poll(cls, context):
+        if context.scene is None or context.scene.camera is None:
+            cls.poll_message_set("The scene has no camera to compare from")
+            return False
+        return True
+
+    def invoke(self, context, event):
+        preferences.fill(self, self.PREFERENCES)
+        return context.window_manager.invoke_props_dialog(self)
 
     def execute(self, context):
         from ..lighting import world
+        preferences.fill(self, self.PREFERENCES)
         from . import lookdev
         scene = context.scene
         if scene.camera is None:
             self.report({"ERROR"}, iface_("The scene has no camera to compare from"))
             return {"CANCELLED"}
-        directory = bpy.path.abspath(self.directory) if self.directory else default_directory("lookdev")
+        directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("lookdev")
         try:
             stats = lookdev.compare(scene, directory, self.eevee_samples, self.cycles_samples,
                                     self.with_uncompensated, self.match_lighting, self.split, self.ladder)
@@ -127,7 +140,7 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
             self.report({"ERROR"}, iface_("Lighting not matched, nothing rendered: {}").format(error))
             return {"CANCELLED"}
         shown = lookdev.summary(stats)
-        context.window_manager[identity.LOOKDEV] = json.dumps(shown)
+        scene[identity.LOOKDEV] = json.dumps(shown)  # with the scene it measured
         self.report({"INFO"}, "; ".join(f"{label}: mean {mean:.1%}" + ("" if noise is None else f" (Cycles' noise {noise:.1%})")
                                         for (label, mean), (_, noise) in zip(shown["overall"], shown["noise"]))
                     + "".join(f" | {name}: {words}" for name, words in shown["paths"][:1])

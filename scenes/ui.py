@@ -1,4 +1,6 @@
-"""The furnace entry in the Render menu and, in a furnace scene, its readout as a table."""
+"""The add-on's submenu of the Render menu, and its panel in the Render Properties: the furnace
+test, the lookdev comparison and matched lighting, with the scene's last lookdev figures and, in a
+furnace scene, its readout as a table."""
 
 import json
 
@@ -10,30 +12,36 @@ from ..nodes import identity
 from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_lookdev_compare
 
 
+def draw_entries(layout):
+    """The add-on's four measuring entries, as the submenu and the panel both show them."""
+    layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
+    layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
+    layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
+    layout.operator(COMPENSATED_PBR_OT_restore_lighting.bl_idname, icon="LOOP_BACK")
+
+
+class COMPENSATED_PBR_MT_render(bpy.types.Menu):
+    bl_label = "Compensated PBR"
+
+    def draw(self, context):
+        draw_entries(self.layout)
+
+
 def draw_render_menu(self, context):
     self.layout.separator()
-    op = self.layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname,
-                              text=iface_("Compensated PBR Furnace Test"), icon="SHADING_RENDERED")
-    op.render = "BOTH"
-    self.layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
-    self.layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
-    self.layout.operator(COMPENSATED_PBR_OT_restore_lighting.bl_idname, icon="LOOP_BACK")
+    self.layout.menu(COMPENSATED_PBR_MT_render.__name__)
 
 
-class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
-    bl_label = "Compensated PBR Furnace"
+class COMPENSATED_PBR_PT_render(bpy.types.Panel):
+    bl_label = "Compensated PBR"
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
     bl_context = "render"
 
     def draw(self, context):
         layout = self.layout
-        layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
-        layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
-        row = layout.row(align=True)
-        row.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
-        row.operator(COMPENSATED_PBR_OT_restore_lighting.bl_idname, icon="LOOP_BACK")
-        lookdev = context.window_manager.get(identity.LOOKDEV)
+        draw_entries(layout.column(align=True))
+        lookdev = context.scene.get(identity.LOOKDEV)
         if lookdev:
             data = json.loads(lookdev)
             layout.label(text=iface_("Lookdev, mean difference from Cycles"))
@@ -77,5 +85,5 @@ class COMPENSATED_PBR_PT_furnace(bpy.types.Panel):
             grid.label(text=f"{100 * error:.1f}%", icon="ERROR" if flagged else "CHECKMARK")
 
 
-CLASSES = (COMPENSATED_PBR_PT_furnace,)
+CLASSES = (COMPENSATED_PBR_MT_render, COMPENSATED_PBR_PT_render)
 MENUS = ((bpy.types.TOPBAR_MT_render, draw_render_menu),)

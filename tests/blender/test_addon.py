@@ -14,8 +14,9 @@ OPERATORS = ("COMPENSATED_PBR_OT_convert_materials", "COMPENSATED_PBR_OT_restore
              "COMPENSATED_PBR_OT_add_node", "COMPENSATED_PBR_OT_repair_lut", "COMPENSATED_PBR_OT_load_lut",
              "COMPENSATED_PBR_OT_furnace_scene", "COMPENSATED_PBR_OT_lookdev_compare",
              "COMPENSATED_PBR_OT_match_cycles_lighting", "COMPENSATED_PBR_OT_restore_lighting")
-PANELS = ("COMPENSATED_PBR_PT_material", "COMPENSATED_PBR_PT_furnace")
+PANELS = ("COMPENSATED_PBR_PT_material", "COMPENSATED_PBR_PT_render", "COMPENSATED_PBR_MT_render")
 MENU_ENTRIES = {"NODE_MT_category_shader_shader": "draw_add_shader",
+                "NODE_MT_node": "draw_node_menu",
                 "MATERIAL_MT_context_menu": "draw_material_specials",
                 "TOPBAR_MT_render": "draw_render_menu"}
 
@@ -85,7 +86,7 @@ def test_converted_file_renders_the_same_without_the_addon(addon, tmp_path):
 def test_the_zip_carries_the_extension_and_no_dev_files():
     import zipfile
     names = zipfile.ZipFile(os.environ["CPBR_EXTENSION_ZIP"]).namelist()
-    assert {"blender_manifest.toml", "__init__.py", "LICENSE", "luts/ggx_ess.exr", "nodes/group.py"} <= set(names)
+    assert {"blender_manifest.toml", "__init__.py", "LICENSE", "CHANGELOG.md", "luts/ggx_ess.exr", "nodes/group.py"} <= set(names)
     dev_only = ("tests/", "tools/", "docs/", "bench/", ".venv/", "dist/", ".ci/", "out/", ".git")
     # the rebake command writes the table into the extension's own folder: not for users
     assert not [n for n in names if n.startswith(dev_only) or n in ("dev", "README.md", "luts/__main__.py")]

@@ -153,10 +153,31 @@ def test_usage_errors_exit_2_with_a_message(cli, capsys):
     assert "invalid choice: 'bogus'" in capsys.readouterr().err
     assert cli.main([]) == 2
     assert cli.main(["furnace", "--steps", "1"]) == 2
-    assert cli.main(["convert", "--save", "/no/such/folder/x.blend"]) == 2
-    assert "the folder does not exist" in capsys.readouterr().err
     assert cli.main(["furnace", "--materials", "file"]) == 2  # an empty file
     assert "no material the furnace can show" in capsys.readouterr().err
+
+
+def test_every_option_writing_a_file_makes_the_folders_it_needs(cli, source_file, tmp_path):
+    saved, report = tmp_path / "new" / "deeper" / "asset.blend", tmp_path / "reports" / "a" / "convert.json"
+    assert cli.main(["convert", "--save", str(saved), "--report", str(report)]) == 0
+    assert saved.is_file() and json.loads(report.read_text())["saved"] == str(saved)
+
+
+def test_an_internal_error_exits_3_in_one_line_with_the_traceback_in_the_report(cli, source_file, tmp_path,
+                                                                                 capsys, monkeypatch):
+    convert = importlib.import_module(ADDON + ".nodes.convert")
+
+    def broken(*_args):  # a fault of the add-on's own, not of the file or the arguments
+        raise KeyError("a twin's socket")
+    monkeypatch.setattr(convert, "convert", broken)
+    report = tmp_path / "convert.json"
+    assert cli.main(["convert", "--report", str(report)]) == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["compensated_pbr convert: internal error: KeyError: \"a twin's socket\""]
+    document = json.loads(report.read_text())
+    assert document["status"] == 3 and "Traceback" in document["traceback"] and "broken" in document["traceback"]
+    assert cli.main(["convert"]) == 3
+    assert "(--report PATH keeps the traceback)" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("subcommand", SUBCOMMANDS)
@@ -164,7 +185,12 @@ def test_each_subcommand_has_help(cli, subcommand, capsys):
     assert cli.main([subcommand, "--help"]) == 0
     out = capsys.readouterr().out
     assert out.startswith(f"usage: blender -b FILE.blend -c compensated_pbr {subcommand}")
-    assert "--report PATH" in out
+    assert "--report PATH" in out and "3 an internal error" in " ".join(out.split())
+    sub = cli._parser()._subparsers._group_actions[0].choices[subcommand]
+    for action in (a for a in sub._actions if a.dest != "help"):  # every option: what it does, its default
+        assert action.help, f"{subcommand} {action.option_strings[0]} has no help"
+        if action.default not in (None, False):
+            assert f"(default: {action.default})" in " ".join(out.split()), (subcommand, action.dest)
 
 
 def test_the_command_is_registered_once_across_disable_and_enable(addon, capfd):

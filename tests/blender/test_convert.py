@@ -156,6 +156,27 @@ def test_operators_report_and_convert_the_scope(addon, convert):
     assert summary == "Converted 1 material(s)"
 
 
+def test_the_operators_say_when_nothing_changed_and_take_the_preferred_variant(addon, convert, capfd):
+    import bpy
+    import importlib
+    preferences = importlib.import_module(addon.__name__ + ".preferences").get()
+    assert bpy.ops.compensated_pbr.convert_materials(scope="SELECTED") == {"CANCELLED"}  # nothing selected
+    assert bpy.ops.compensated_pbr.restore_materials(scope="ALL") == {"CANCELLED"}
+    out = capfd.readouterr().out
+    assert "Nothing changed: Converted 0 material(s)" in out and "Nothing changed: Restored 0 material(s)" in out
+    material = textured_material()
+    bpy.ops.mesh.primitive_cube_add()
+    bpy.context.active_object.data.materials.append(material)
+    preferences.variant = "ARTICLE"
+    try:
+        assert bpy.ops.compensated_pbr.convert_materials(scope="ACTIVE") == {"FINISHED"}
+        assert material.node_tree.nodes["Principled BSDF (EEVEE)"].node_tree["cpbr_variant"] == "ARTICLE"
+        assert bpy.ops.compensated_pbr.convert_materials(scope="ACTIVE", variant="KULLA_CONTY") == {"FINISHED"}
+        assert material.node_tree.nodes["Principled BSDF (EEVEE)"].node_tree["cpbr_variant"] == "KULLA_CONTY"
+    finally:
+        preferences.variant = "KULLA_CONTY"
+
+
 def test_linked_materials_are_skipped(convert, tmp_path):
     import bpy
     textured_material("Library material")

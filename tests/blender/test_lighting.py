@@ -364,7 +364,9 @@ def test_bad_worlds_are_refused_and_nothing_changes(lighting, case, tmp_path):
         lighting.match(scene)
     assert str(error.value) == expected
     assert eevee_state(scene) == before
-    with pytest.raises(RuntimeError, match="Nothing changed: " + re.escape(expected)):
+    refusal = "The scene has no world to match EEVEE's lighting to" if case == "no world" \
+        else "Nothing changed: " + expected  # without a world the operator is greyed out, saying why
+    with pytest.raises(RuntimeError, match=re.escape(refusal)):
         bpy.ops.compensated_pbr.match_cycles_lighting()
     assert eevee_state(scene) == before
 
@@ -457,7 +459,7 @@ def test_restore_puts_every_matched_setting_back_and_cycles_never_moves(lighting
     matched = eevee_state(scene)
     assert matched != before and bpy.ops.compensated_pbr.restore_lighting.poll()
     record = scene[identity().MATCHED_LIGHTING]
-    assert bpy.ops.compensated_pbr.match_cycles_lighting() == {"FINISHED"}  # again: nothing changes,
+    assert bpy.ops.compensated_pbr.match_cycles_lighting() == {"CANCELLED"}  # again: nothing changes,
     assert eevee_state(scene) == matched and scene[identity().MATCHED_LIGHTING] == record  # nor the record
     world.sun_angle = 0.5  # the user edits a matched setting, and matching again sets it back:
     assert bpy.ops.compensated_pbr.match_cycles_lighting() == {"FINISHED"}  # the record still holds 0.2

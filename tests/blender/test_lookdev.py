@@ -2,6 +2,7 @@
 
 import importlib
 import json
+import os
 import re
 
 import bpy
@@ -134,15 +135,24 @@ def test_no_camera_is_refused(addon, empty_file):
         bpy.ops.compensated_pbr.lookdev_compare()
 
 
-def test_the_default_folders_sit_next_to_the_blend_whatever_its_path_holds(addon, empty_file, tmp_path):
-    """A path with "furnace" in it keeps it: only the folder's own name says which."""
-    operators = importlib.import_module(ADDON + ".scenes.operators")
-    assert operators.default_directory("lookdev").startswith(bpy.app.tempdir)  # not saved yet
+def test_the_default_folders_sit_next_to_the_blend_or_in_the_preferences_or_the_user_folder(addon, empty_file,
+                                                                                              tmp_path):
+    """A path with "furnace" in it keeps it: only the folder's own name says which. An unsaved
+    file writes into the add-on's user folder, not Blender's temporary one (deleted on quit)."""
+    preferences = importlib.import_module(ADDON + ".preferences")
+    unsaved = preferences.default_directory("lookdev")
+    assert not unsaved.startswith(bpy.app.tempdir) and os.path.isdir(unsaved) and unsaved.endswith("lookdev")
+    assert unsaved.startswith(bpy.utils.extension_path_user(ADDON))
     shot = tmp_path / "furnace_tests" / "shot.blend"
     shot.parent.mkdir()
     bpy.ops.wm.save_as_mainfile(filepath=str(shot))
-    assert operators.default_directory("lookdev") == str(tmp_path / "furnace_tests" / "lookdev")
-    assert operators.default_directory("furnace") == str(tmp_path / "furnace_tests" / "furnace")
+    assert preferences.default_directory("lookdev") == str(tmp_path / "furnace_tests" / "lookdev")
+    assert preferences.default_directory("furnace") == str(tmp_path / "furnace_tests" / "furnace")
+    preferences.get().directory = str(tmp_path / "renders")
+    try:
+        assert preferences.default_directory("furnace") == str(tmp_path / "renders" / "furnace")
+    finally:
+        preferences.get().directory = ""
     bpy.ops.wm.read_homefile(use_empty=True)
 
 
@@ -300,7 +310,7 @@ def test_the_ladder_times_each_eevee_set_up_against_one_cycles_render(addon, zoo
     assert tuple(drawn_rgb[axes.pixel(ladder["cycles_seconds"], 0.0)]) == plot.CYCLES
     assert axes.pixel(0.0, 0.0) == (plot.SIZE[0] - plot.MARGIN["bottom"], plot.MARGIN["left"])
     assert [plot.nice_step(span) for span in (0.31, 38.5, 120.0)] == pytest.approx([0.1, 10.0, 50.0])
-    panel = json.loads(bpy.context.window_manager["cpbr_lookdev"])
+    panel = json.loads(bpy.context.scene["cpbr_lookdev"])
     assert len(panel["ladder"]) == 4 and panel["ladder"][1].startswith("matched: ")
     assert panel["ladder"][1].endswith("Cycles' time") and "% at " in panel["ladder"][1]
     lookdev = importlib.import_module(ADDON + ".scenes.lookdev")
@@ -335,7 +345,7 @@ def test_lookdev_on_matched_lighting_with_the_split_leaves_the_scene(addon, zoo,
     assert set(document["renders"]["split"]["lamps_and_world"]["materials"]) == {"Zoo A", "Zoo B"}
     assert "paths_words" in document["renders"]["split"]["lamps_and_world"]["overall"]
     assert any(label == "world.sun_angle" for label, *_ in document["meta"]["matched_lighting"])
-    panel = json.loads(bpy.context.window_manager["cpbr_lookdev"])
+    panel = json.loads(bpy.context.scene["cpbr_lookdev"])
     assert panel["labels"] == ["eevee", "lamps and world share", "between objects share"]
     assert panel["paths"][0][0] == "overall" and "light" in panel["paths"][0][1]
 
