@@ -141,6 +141,16 @@ def _progress(text):
     print(f"{COMMAND}: {text}", file=sys.stderr, flush=True)
 
 
+def _run(job):
+    """Every step of ``job`` (``jobs``), each said on stderr; its result."""
+    while True:
+        try:
+            done, total, what = next(job)
+        except StopIteration as stop:
+            return stop.value
+        _progress(f"{what} ({done + 1}/{total})")
+
+
 def _materials(scope):
     from .nodes import convert
     return convert.materials_in_scope(bpy.context, scope)
@@ -229,11 +239,8 @@ def _furnace(args):
         raise UsageError("--world scene: the scene has no world")
     engines = ["EEVEE", "CYCLES"] if args.engine == "BOTH" else [args.engine]
     directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else preferences.default_directory("furnace")
-    scene, grid, keys = furnace_job.build(materials, args.steps, args.world.upper(), world)
-    _progress(f"rendering {len(keys) * args.steps} spheres in {' and '.join(engines)}")
-    rows, paths = furnace_job.render_and_read(
-        scene, grid, keys, engines, args.eevee_samples, args.cycles_samples, directory,
-        progress=lambda step, total: step < total and _progress(f"{engines[step]} ({step + 1}/{total})"))
+    _, _, _, rows, paths = _run(furnace_job.job(materials, args.steps, args.world.upper(), world, engines,
+                                                args.eevee_samples, args.cycles_samples, directory))
     for (material, mode), engine_errors in _worst(rows, engines).items():
         shown = ", ".join(f"{e} {'-' if v is None else f'{v:.2%}'}" for e, v in engine_errors.items())
         print(f"{material} | {mode}: max error {shown}")

@@ -3,10 +3,11 @@
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 
+from .. import jobs
 from . import settings, world
 
 
-class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
+class COMPENSATED_PBR_OT_match_cycles_lighting(jobs.Steps, bpy.types.Operator):
     """Set EEVEE's world and scene lighting up from this scene's own world and objects, so that
     EEVEE lights the scene as Cycles does (sun extraction, world probe, clamp, shadows, ray
     tracing, jittered shadows for lamps with a size, a baked probe volume for the light between
@@ -29,15 +30,13 @@ class COMPENSATED_PBR_OT_match_cycles_lighting(bpy.types.Operator):
             return False
         return True
 
-    def invoke(self, context, event):
-        return context.window_manager.invoke_props_dialog(self)
+    failures = (world.LightingError,)
+    failure_message = "Nothing changed: {}"
 
     def execute(self, context):
-        try:
-            rows = settings.match(context.scene, bounce=self.bounce)
-        except world.LightingError as error:
-            self.report({"ERROR"}, iface_("Nothing changed: {}").format(error))
-            return {"CANCELLED"}
+        return self.start(context, settings.matching(context.scene, bounce=self.bounce))
+
+    def finish(self, context, rows):
         changed = [row for row in rows if row[1] != row[2]]
         for label, old, new, why in rows:
             self.report({"INFO"}, f"{label}: {old} -> {new} ({why})" if old != new else f"{label}: {new} ({why})")

@@ -11,6 +11,7 @@ import json
 import bpy
 import numpy as np
 
+from .. import jobs
 from ..nodes import identity
 from . import analysis, lamps as world_lamps, volume
 from .world import LightingError, world_radiance
@@ -212,12 +213,23 @@ def match(scene, bounce=True):
     Volume for that light (``volume``); returns [(label, old, new, reason)] for every choice,
     old == new where it was already so. What it changes or adds is recorded on the scene, each
     setting's value from before the first match kept, for ``restore``."""
+    return jobs.run(matching(scene, bounce))
+
+
+def matching(scene, bounce=True):
+    """``match`` as a job (``jobs``): reading the world, setting EEVEE up, baking the volume.
+    Closed before EEVEE is set up, nothing has changed; closed before the bake on a scene not
+    matched before, it restores what it set (a scene matched before is matched again to the end)."""
+    matched_before = is_matched(scene)
+    total = 2 + (bounce and not matched_before)
+    yield 0, total, "reading the world"
     read = world_radiance(scene.world)  # Cycles' output: the same with or without the stand-ins
     light = analysed(scene.world, read)
     record = _record(scene)
     if record["world"] not in (None, scene.world.name):
         raise LightingError(f"the scene's lighting was matched with world '{record['world']}': "
                             "restore it first (Restore Lighting), then match again")
+    yield 1, total, "setting EEVEE up"
     if record["lamps"]:  # the world as it was, for the stand-ins to be made again
         world_lamps.remove(record["lamps"], scene.world)
         record["lamps"] = None
@@ -229,11 +241,23 @@ def match(scene, bounce=True):
             setattr(choice.owner, choice.name, choice.value)
         rows.append((choice.label, old, getattr(choice.owner, choice.name), choice.reason))
     rows.append(_match_lamps(scene, record, light))
+    _write_record(scene, record)
     if bounce:
+        if not matched_before:
+            try:
+                yield 2, total, "baking the bounce volume"
+            except GeneratorExit:
+                if is_matched(scene):
+                    restore(scene)
+                raise
         rows.append(_match_volume(scene, record, _bake_sun(scene.world, read[0])))
+        _write_record(scene, record)
+    return rows
+
+
+def _write_record(scene, record):
     if record["settings"] or record["volume"] or record["lamps"]:
         scene[identity.MATCHED_LIGHTING] = json.dumps(dict(record, world=scene.world.name))
-    return rows
 
 
 STAND_INS = "world lamps"

@@ -5,6 +5,7 @@ import os
 
 import bpy
 
+from .. import jobs
 from ..nodes import convert, identity, library, user_groups
 from . import furnace, measure, picture, readout, report
 
@@ -65,18 +66,37 @@ def _copy_builder(material, mode):
     return build
 
 
-def remove_previous():
+def remove_previous(keep):
+    """Remove this operator's earlier furnace scenes, never a user's, nor ``keep``."""
     for scene in list(bpy.data.scenes):
-        if scene.get(identity.OWNER) == OWNER:
+        if scene.get(identity.OWNER) == OWNER and scene != keep:
             furnace.remove_scene(scene)
 
 
+def job(materials=None, steps=6, world="WHITE", scene_world=None, engines=(), eevee_samples=4,
+        cycles_samples=64, directory=None):
+    """A new furnace scene, rendered in ``engines`` and read into ``directory``, as a job
+    (``jobs``): returns (scene, grid, keys, rows, paths), rows and paths None without engines.
+    The operator's earlier furnace scene goes once the new one is whole; closed before, the job
+    removes what it built and the file is as it was."""
+    total = 1 + len(engines)
+    yield 0, total, "building the scene"
+    with jobs.new_data_kept_if_whole() as whole:
+        scene, grid, keys = build(materials, steps, world, scene_world)
+        rows = paths = None
+        if engines:
+            result = yield from measure.render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples, 1, total)
+            rows, paths = read(scene, grid, keys, result, eevee_samples, cycles_samples, directory)
+        remove_previous(keep=scene)
+        scene.name = SCENE_NAME
+        whole()
+    return scene, grid, keys, rows, paths
+
+
 def build(materials=None, steps=6, world="WHITE", scene_world=None):
-    """A new furnace scene (replacing this operator's earlier one, never a user's), lit by
-    a uniform ``world`` or, for 'SCENE', by ``scene_world`` as it is."""
+    """A new furnace scene, lit by a uniform ``world`` or, for 'SCENE', by ``scene_world`` as it is."""
     if world == "SCENE" and scene_world is None:
         raise ValueError("the scene has no world to light the furnace with")
-    remove_previous()
     keys, rows = material_rows(materials) if materials else \
         measure.preset_rows(list(furnace.PRESETS), list(furnace.MODES))
     roughness = [i / (steps - 1) for i in range(steps)]
@@ -89,11 +109,10 @@ def build(materials=None, steps=6, world="WHITE", scene_world=None):
     return scene, grid, keys
 
 
-def render_and_read(scene, grid, keys, engines, eevee_samples, cycles_samples, directory,
-                    progress=lambda step, total: None):
-    """Render ``scene`` in each engine, read every sphere, write PNG, CSV and JSON into
+def read(scene, grid, keys, result, eevee_samples, cycles_samples, directory):
+    """Read every sphere of ``result`` (``scene``'s Measurement), write PNG, CSV and JSON into
     ``directory``; returns (rows, paths)."""
-    result = measure.render_all(scene, grid, keys, engines, eevee_samples, cycles_samples, progress)
+    engines = list(result.pixels)
     pixels, means, seconds = result.pixels, result.means, result.seconds
     world = scene.get(identity.WORLD)
 

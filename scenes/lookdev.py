@@ -25,7 +25,7 @@ import time
 import bpy
 import numpy as np
 
-from .. import pixels
+from .. import jobs, pixels
 from ..lighting import analysis, settings, world as world_reading
 from ..luts import exr
 from ..nodes import compat, identity, library
@@ -185,8 +185,18 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
     the lamps and the world on each surface alone (the rest is the light between objects:
     bounce, shadows, reflections of objects). ``ladder`` renders EEVEE set-ups from cheap to
     dear (``_ladder``), each timed, against the same Cycles reference. Returns the statistics."""
+    return jobs.run(comparison(scene, directory, eevee_samples, cycles_samples, with_uncompensated,
+                               match_lighting, split, ladder))
+
+
+def comparison(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompensated=False,
+               match_lighting=False, split=False, ladder=False):
+    """``compare`` as a job (``jobs``): one step a render (or a match, or a bake). Closed
+    before its end it has written nothing, and the scene, its world, objects and materials are
+    as they were."""
     if scene.camera is None:
         raise ValueError(f"scene '{scene.name}' has no camera")
+    steps = jobs.Counter(3 + match_lighting + with_uncompensated + 3 * split + 1 + LADDER_STEPS * ladder)
     matched = []
     images, passes = {}, {}
 
@@ -194,13 +204,16 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
         images[key], passes[key] = rendered
     with _copy_of(scene, own_world=match_lighting) as temp:
         if match_lighting:
+            yield steps.next("matching Cycles' lighting")
             matched = settings.match(temp)
         start = time.perf_counter()
-        for key, rendered in _cycles_halves(temp, cycles_samples, "cycles").items():
+        for key, rendered in (yield from _cycles_halves(temp, cycles_samples, "cycles", steps)).items():
             keep(key, rendered)
         cycles_seconds = time.perf_counter() - start
+        yield steps.next("rendering EEVEE")
         keep("eevee", render_engine(temp, "EEVEE", eevee_samples))
         if with_uncompensated:
+            yield steps.next("rendering EEVEE uncompensated")
             nodes = [node for material in bpy.data.materials if material.library is None
                      for node in library.group_nodes(material)]
             saved = [node.inputs["Compensation"].default_value for node in nodes]
@@ -212,20 +225,22 @@ def compare(scene, directory, eevee_samples=16, cycles_samples=128, with_uncompe
                 for node, value in zip(nodes, saved):
                     node.inputs["Compensation"].default_value = value
         if split:
-            for key, rendered in _isolated_renders(temp, eevee_samples, cycles_samples).items():
+            for key, rendered in (yield from _isolated_renders(temp, eevee_samples, cycles_samples, steps)).items():
                 keep(key, rendered)
+        yield steps.next("reading which material each pixel shows")
         ids, names = material_index(temp)
     # after the copy's lighting is restored: the copy shares the scene's lamps, whose jitter its
     # match turned on, and the ladder's first rung is the scene as set
-    rungs = _ladder(scene, eevee_samples) if ladder else None
+    rungs = (yield from _ladder(scene, eevee_samples, steps)) if ladder else None
     return _write(directory, images, ids, names, matched, passes,
                   None if rungs is None else dict(rungs, cycles_seconds=cycles_seconds, cycles_samples=cycles_samples))
 
 
 LADDER_MORE_SAMPLES = 4  # the dearest rung: matched lighting at 4 times the EEVEE samples
+LADDER_STEPS = 5  # its rungs' renders, its match and its bake
 
 
-def _ladder(scene, eevee_samples):
+def _ladder(scene, eevee_samples, steps):
     """EEVEE set-ups from cheap to dear, each on a copy of ``scene`` and of its world: the
     scene's own settings ("as set"), Match Cycles Lighting's, with its bounce volume where the
     scene has one, and those at more samples. Each
@@ -236,28 +251,30 @@ def _ladder(scene, eevee_samples):
     rungs, note, volume = [], None, None
     with _copy_of(scene, own_world=True) as copy:
         def timed(label, samples, bake_seconds=None):
+            yield steps.next(f"timing EEVEE {label}")
             render_engine(copy, "EEVEE", 1)
             start = time.perf_counter()
             image, _ = render_engine(copy, "EEVEE", samples)
             rungs.append((label, samples, time.perf_counter() - start, bake_seconds, image))
-        timed("as set", eevee_samples)
+        yield from timed("as set", eevee_samples)
         try:
             settings.match(copy, bounce=False)
         except world_reading.LightingError as error:
             note = f"lighting not matched: {error}"
         else:
-            timed("matched", eevee_samples)
+            yield from timed("matched", eevee_samples)
+            yield steps.next("baking the bounce volume")
             start = time.perf_counter()
             _, _, fitted, why = settings.match(copy)[-1]
             bake_seconds = time.perf_counter() - start
             bounce = fitted != "none"
             if bounce:
-                timed("matched, bounce volume", eevee_samples, bake_seconds)
+                yield from timed("matched, bounce volume", eevee_samples, bake_seconds)
                 volume = f"{fitted}: {why}"
             else:
                 note = f"no bounce volume: {why}"
             more = LADDER_MORE_SAMPLES * eevee_samples
-            timed(f"matched{', bounce volume' if bounce else ''}, {more} samples", more)
+            yield from timed(f"matched{', bounce volume' if bounce else ''}, {more} samples", more)
     return {"rungs": rungs, "note": note, "bounce_volume": volume}
 
 
@@ -317,7 +334,7 @@ def _rounded(value):
     return None if value is None else round(value, 5)
 
 
-def _isolated_renders(scene, eevee_samples, cycles_samples):
+def _isolated_renders(scene, eevee_samples, cycles_samples, steps):
     """Both engines with every object seen by the camera only (furnace-style ray visibility):
     each surface lit by the lamps and the world alone. Lamps keep theirs (a lamp's ray
     visibility switches its light off). EEVEE's screen-space effects (ray tracing, fast GI) see
@@ -335,8 +352,9 @@ def _isolated_renders(scene, eevee_samples, cycles_samples):
                 setattr(obj, key, False)
             obj.hide_render = obj.hide_render or obj.type == "LIGHT_PROBE"
         compat.disable_eevee_effects(scene.eevee)
-        return dict(_cycles_halves(scene, cycles_samples, "cycles_isolated"),
-                    eevee_isolated=render_engine(scene, "EEVEE", eevee_samples))
+        halves = yield from _cycles_halves(scene, cycles_samples, "cycles_isolated", steps)
+        yield steps.next("rendering EEVEE, each surface alone")
+        return dict(halves, eevee_isolated=render_engine(scene, "EEVEE", eevee_samples))
     finally:
         for obj, values in zip(objects, saved):
             for key, value in zip(VISIBILITY + ("hide_render",), values):
@@ -345,11 +363,12 @@ def _isolated_renders(scene, eevee_samples, cycles_samples):
             setattr(scene.eevee, name, value)
 
 
-def _cycles_halves(scene, samples, key):
+def _cycles_halves(scene, samples, key, steps):
     """Cycles at half of ``samples`` twice, seeds 0 and 1: {key: their mean, key + "_a", key + "_b"},
     each an (image, passes) pair."""
     halves = []
     for seed in (0, 1):
+        yield steps.next(f"rendering Cycles, half {seed + 1} of 2" + (", each surface alone" if "isolated" in key else ""))
         scene.cycles.seed = seed
         halves.append(render_engine(scene, "CYCLES", max(1, samples // 2)))
     (image_a, passes_a), (image_b, passes_b) = halves

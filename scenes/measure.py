@@ -2,6 +2,7 @@
 
 import time
 
+from .. import jobs
 from ..pixels import render_pixels
 from . import furnace, readout
 
@@ -49,17 +50,21 @@ def _principled(preset, mode):
     return lambda r: furnace.principled_material(f"{preset} {mode} r{r:.2f}", inputs, r, mode)
 
 
-def render_all(scene, grid, keys, engines, eevee_samples, cycles_samples,
-               progress=lambda step, total: None):
+def render_all(scene, grid, keys, engines, eevee_samples, cycles_samples):
     """Render ``scene`` in each engine and read every sphere back: a Measurement."""
+    return jobs.run(render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples))
+
+
+def render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples, done=0, total=None):
+    """``render_all`` as a job (``jobs``), its steps counted from ``done`` of ``total``."""
+    total = len(engines) if total is None else total
     pixels, means, seconds = {}, {}, {}
     for step, engine in enumerate(engines):
-        progress(step, len(engines))
+        yield done + step, total, f"rendering in {'Cycles' if engine == 'CYCLES' else engine}"
         start = time.perf_counter()
         pixels[engine] = furnace.render(scene, engine, eevee_samples if engine == "EEVEE" else cycles_samples)
         seconds[engine] = time.perf_counter() - start
         means[engine] = readout.sphere_means(pixels[engine], grid)
-    progress(len(engines), len(engines))
     return Measurement(keys, list(grid.roughness), grid, pixels, means, seconds)
 
 

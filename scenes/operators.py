@@ -1,17 +1,19 @@
 """The furnace-scene and lookdev operators."""
 
 import json
+import os
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_
 from bpy.props import EnumProperty, IntProperty, StringProperty
 
-from .. import preferences
+from .. import jobs, preferences
+from ..lighting.world import LightingError
 from ..nodes import identity
-from . import furnace_job
+from . import furnace_job, picture
 
 
-class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
+class COMPENSATED_PBR_OT_furnace_scene(jobs.Steps, bpy.types.Operator):
     """Build a white-furnace scene: spheres lit only by a uniform world, one row per material
     (plain GGX, built-in Multiscatter GGX, Compensated PBR), roughness 0 to 1 across"""
 
@@ -43,46 +45,42 @@ class COMPENSATED_PBR_OT_furnace_scene(bpy.types.Operator):
 
     def invoke(self, context, event):
         preferences.fill(self, self.PREFERENCES)
-        return context.window_manager.invoke_props_dialog(self)
+        return super().invoke(context, event)
 
     def execute(self, context):
         preferences.fill(self, self.PREFERENCES)
-        materials, skipped = None, []
+        materials, self._skipped = None, []
         if self.source == "SELECTED":
-            materials, skipped = furnace_job.measurable(dict.fromkeys(
+            materials, self._skipped = furnace_job.measurable(dict.fromkeys(
                 slot.material for obj in context.selected_objects
                 for slot in getattr(obj, "material_slots", ()) if slot.material is not None))
             if not materials:
                 self.report({"ERROR"}, iface_("No selected object has a material the furnace can show") +
-                            "".join(f"; {name}: {why}" for name, why in skipped))
+                            "".join(f"; {name}: {why}" for name, why in self._skipped))
                 return {"CANCELLED"}
         if self.world == "SCENE" and context.scene.world is None:
             self.report({"ERROR"}, iface_("The scene has no world to light the furnace with"))
             return {"CANCELLED"}
-        scene, grid, keys = furnace_job.build(materials, self.steps, self.world, context.scene.world)
+        self._engines = [] if self.render == "NONE" else ["EEVEE", "CYCLES"] if self.render == "BOTH" else [self.render]
+        directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("furnace")
+        return self.start(context, furnace_job.job(materials, self.steps, self.world, context.scene.world,
+                                                   self._engines, self.eevee_samples, self.cycles_samples, directory))
+
+    def finish(self, context, result):
+        scene, _, keys, rows, paths = result
         if context.window is not None:
             context.window.scene = scene
         message = iface_("Built '{}' with {} spheres").format(scene.name, len(keys) * self.steps)
-        message += "".join(iface_("; left out {} ({})").format(name, why) for name, why in skipped)
-        if self.render != "NONE":
-            engines = ["EEVEE", "CYCLES"] if self.render == "BOTH" else [self.render]
-            directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("furnace")
-            wm = context.window_manager
-            wm.progress_begin(0, len(engines))
-            try:
-                rows, paths = furnace_job.render_and_read(
-                    scene, grid, keys, engines, self.eevee_samples, self.cycles_samples, directory,
-                    progress=lambda step, total: wm.progress_update(step))
-            finally:
-                wm.progress_end()
+        message += "".join(iface_("; left out {} ({})").format(name, why) for name, why in self._skipped)
+        if rows is not None:
             flagged = sum(1 for row in rows if row["flagged"])
             message += iface_("; rendered {}, {} readings beyond tolerance; wrote {}").format(
-                " and ".join(engines), flagged, paths["csv"])
+                " and ".join(self._engines), flagged, paths["csv"])
         self.report({"INFO"}, message)
         return {"FINISHED"}
 
 
-class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
+class COMPENSATED_PBR_OT_lookdev_compare(jobs.Steps, bpy.types.Operator):
     """Render the active camera's view in EEVEE and in Cycles (the scene and its settings stay
     as they are) and write both images, a difference heatmap, a contact sheet and statistics"""
 
@@ -122,30 +120,35 @@ class COMPENSATED_PBR_OT_lookdev_compare(bpy.types.Operator):
 
     def invoke(self, context, event):
         preferences.fill(self, self.PREFERENCES)
-        return context.window_manager.invoke_props_dialog(self)
+        return super().invoke(context, event)
+
+    failures = (LightingError,)
+    failure_message = "Lighting not matched, nothing rendered: {}"
 
     def execute(self, context):
-        from ..lighting import world
         preferences.fill(self, self.PREFERENCES)
         from . import lookdev
         scene = context.scene
         if scene.camera is None:
             self.report({"ERROR"}, iface_("The scene has no camera to compare from"))
             return {"CANCELLED"}
-        directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("lookdev")
-        try:
-            stats = lookdev.compare(scene, directory, self.eevee_samples, self.cycles_samples,
-                                    self.with_uncompensated, self.match_lighting, self.split, self.ladder)
-        except world.LightingError as error:
-            self.report({"ERROR"}, iface_("Lighting not matched, nothing rendered: {}").format(error))
-            return {"CANCELLED"}
+        self._scene = scene
+        self._directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("lookdev")
+        return self.start(context, lookdev.comparison(scene, self._directory, self.eevee_samples, self.cycles_samples,
+                                                      self.with_uncompensated, self.match_lighting, self.split,
+                                                      self.ladder))
+
+    def finish(self, context, stats):
+        from . import lookdev
         shown = lookdev.summary(stats)
-        scene[identity.LOOKDEV] = json.dumps(shown)  # with the scene it measured
+        self._scene[identity.LOOKDEV] = json.dumps(shown)  # with the scene it measured
         self.report({"INFO"}, "; ".join(f"{label}: mean {mean:.1%}" + ("" if noise is None else f" (Cycles' noise {noise:.1%})")
                                         for (label, mean), (_, noise) in zip(shown["overall"], shown["noise"]))
                     + "".join(f" | {name}: {words}" for name, words in shown["paths"][:1])
                     + "".join(f" | {line}" for line in shown["ladder"])
-                    + iface_("; wrote {}").format(directory))
+                    + iface_("; wrote {}").format(self._directory))
+        if not bpy.app.background and context.window is not None:
+            picture.show(context, os.path.join(self._directory, "contact_sheet.png"))
         return {"FINISHED"}
 
 

@@ -75,3 +75,17 @@ def write_png(path, rgb8):
             image.save()
     finally:
         bpy.data.images.remove(image)
+
+
+def show(context, path):
+    """Load the picture at ``path`` (again, if it was loaded before) and show it in an Image
+    Editor: one of the window's, or else a new window's."""
+    image = bpy.data.images.load(path, check_existing=True)
+    image.reload()
+    area = next((a for a in context.window.screen.areas if a.type == "IMAGE_EDITOR"), None)
+    if area is None:
+        with context.temp_override(window=context.window):
+            bpy.ops.wm.window_new()
+        area = context.window_manager.windows[-1].screen.areas[0]
+        area.type = "IMAGE_EDITOR"
+    area.spaces.active.image = image

@@ -14,7 +14,7 @@ from .operators import COMPENSATED_PBR_OT_furnace_scene, COMPENSATED_PBR_OT_look
 
 def draw_entries(layout):
     """The add-on's four measuring entries, as the submenu and the panel both show them."""
-    layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED")
+    layout.operator(COMPENSATED_PBR_OT_furnace_scene.bl_idname, icon="SHADING_RENDERED").render = "BOTH"
     layout.operator(COMPENSATED_PBR_OT_lookdev_compare.bl_idname, icon="IMAGE_REFERENCE")
     layout.operator(COMPENSATED_PBR_OT_match_cycles_lighting.bl_idname, icon="LIGHT_SUN")
     layout.operator(COMPENSATED_PBR_OT_restore_lighting.bl_idname, icon="LOOP_BACK")

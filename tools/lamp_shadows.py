@@ -50,7 +50,7 @@ def main():
     parser.add_argument("--cycles-samples", type=int, default=128)
     parser.add_argument("--eevee-samples", type=int, default=16)
     args = parser.parse_args()
-    lookdev = common.addon_module("scenes.lookdev")
+    lookdev, jobs = common.addon_module("scenes.lookdev"), common.addon_module("jobs")
     print(f"Blender {bpy.app.version_string}; per 8 x 8 block against Cycles ({args.cycles_samples} samples), "
           f"signed in brackets; EEVEE {args.eevee_samples} samples")
     for kind in args.lamps:
@@ -65,7 +65,7 @@ def main():
         order, drawn = sorted(names), ids > 0
 
         def cycles():
-            rendered = lookdev._cycles_halves(scene, args.cycles_samples, "cycles")
+            rendered = jobs.run(lookdev._cycles_halves(scene, args.cycles_samples, "cycles", jobs.Counter(2)))
             noise = lookdev.noise_floor(rendered["cycles_a"][0], rendered["cycles_b"][0], drawn)["block_noise"]
             return rendered["cycles"][0], noise
 

@@ -217,7 +217,8 @@ def test_each_surface_alone_is_still_lit_by_the_lamps(addon, empty_file):
     lamp.data.energy, lamp.data.use_shadow = 500.0, False
     bpy.ops.object.camera_add(location=(0, -5, 0), rotation=(np.pi / 2, 0, 0))
     scene.camera = bpy.context.active_object
-    renders = lookdev._isolated_renders(scene, eevee_samples=1, cycles_samples=2)
+    jobs = importlib.import_module(ADDON + ".jobs")
+    renders = jobs.run(lookdev._isolated_renders(scene, 1, 2, jobs.Counter(3)))
     for key in ("eevee_isolated", "cycles_isolated"):
         assert lookdev.luminance(renders[key][0]).max() > 0.1, key
     assert lamp.visible_diffuse and lamp.visible_glossy
@@ -252,7 +253,8 @@ def test_each_surface_alone_does_not_reflect_the_floor_in_eevee_s_screen_space_r
             sphere &= np.roll(sphere, shift, axis=axis)
     rows = np.nonzero(sphere.any(axis=1))[0]
     sphere[:(rows[0] + rows[-1]) // 2] = False  # its lower half, which faces the floor
-    renders = lookdev._isolated_renders(scene, eevee_samples=16, cycles_samples=2)  # EEVEE's rays gather
+    jobs = importlib.import_module(ADDON + ".jobs")
+    renders = jobs.run(lookdev._isolated_renders(scene, 16, 2, jobs.Counter(3)))  # EEVEE's rays gather
     for key in ("eevee_isolated", "cycles_isolated"):                                 # over its samples
         assert lookdev.luminance(renders[key][0])[sphere].mean() < 0.02, key  # 5.3.0: 0.37 with ray tracing
     assert scene.eevee.use_raytracing  # put back
