@@ -221,15 +221,15 @@ def matching(scene, bounce=True):
     Closed before EEVEE is set up, nothing has changed; closed before the bake on a scene not
     matched before, it restores what it set (a scene matched before is matched again to the end)."""
     matched_before = is_matched(scene)
-    total = 2 + (bounce and not matched_before)
-    yield 0, total, "reading the world"
+    steps = jobs.Counter(2 + (bounce and not matched_before))
+    yield steps.next("reading the world")
     read = world_radiance(scene.world)  # Cycles' output: the same with or without the stand-ins
     light = analysed(scene.world, read)
     record = _record(scene)
     if record["world"] not in (None, scene.world.name):
         raise LightingError(f"the scene's lighting was matched with world '{record['world']}': "
                             "restore it first (Restore Lighting), then match again")
-    yield 1, total, "setting EEVEE up"
+    yield steps.next("setting EEVEE up")
     if record["lamps"]:  # the world as it was, for the stand-ins to be made again
         world_lamps.remove(record["lamps"], scene.world)
         record["lamps"] = None
@@ -245,7 +245,7 @@ def matching(scene, bounce=True):
     if bounce:
         if not matched_before:
             try:
-                yield 2, total, "baking the bounce volume"
+                yield steps.next("baking the bounce volume")
             except GeneratorExit:
                 if is_matched(scene):
                     restore(scene)

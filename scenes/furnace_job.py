@@ -79,13 +79,13 @@ def job(materials=None, steps=6, world="WHITE", scene_world=None, engines=(), ee
     (``jobs``): returns (scene, grid, keys, rows, paths), rows and paths None without engines.
     The operator's earlier furnace scene goes once the new one is whole; closed before, the job
     removes what it built and the file is as it was."""
-    total = 1 + len(engines)
-    yield 0, total, "building the scene"
+    progress = jobs.Counter(1 + len(engines))
+    yield progress.next("building the scene")
     with jobs.new_data_kept_if_whole() as whole:
         scene, grid, keys = build(materials, steps, world, scene_world)
         rows = paths = None
         if engines:
-            result = yield from measure.render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples, 1, total)
+            result = yield from measure.render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples, progress)
             rows, paths = read(scene, grid, keys, result, eevee_samples, cycles_samples, directory)
         remove_previous(keep=scene)
         scene.name = SCENE_NAME

@@ -55,12 +55,12 @@ def render_all(scene, grid, keys, engines, eevee_samples, cycles_samples):
     return jobs.run(render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples))
 
 
-def render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples, done=0, total=None):
-    """``render_all`` as a job (``jobs``), its steps counted from ``done`` of ``total``."""
-    total = len(engines) if total is None else total
+def render_steps(scene, grid, keys, engines, eevee_samples, cycles_samples, steps=None):
+    """``render_all`` as a job (``jobs``), one step an engine, counted on ``steps`` (a ``jobs.Counter``)."""
+    steps = jobs.Counter(len(engines)) if steps is None else steps
     pixels, means, seconds = {}, {}, {}
-    for step, engine in enumerate(engines):
-        yield done + step, total, f"rendering in {'Cycles' if engine == 'CYCLES' else engine}"
+    for engine in engines:
+        yield steps.next(f"rendering in {'Cycles' if engine == 'CYCLES' else engine}")
         start = time.perf_counter()
         pixels[engine] = furnace.render(scene, engine, eevee_samples if engine == "EEVEE" else cycles_samples)
         seconds[engine] = time.perf_counter() - start
