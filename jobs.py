@@ -83,8 +83,10 @@ class Steps:
 
     def modal(self, context, event):
         if event.type == "ESC":
-            self._job.close()
-            self._end(context)
+            try:
+                self._job.close()
+            finally:
+                self._end(context)
             self.report({"WARNING"}, iface_("{} cancelled: everything is as it was").format(iface_(self.bl_label)))
             return {"CANCELLED"}
         if event.type != "TIMER":
