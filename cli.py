@@ -143,12 +143,8 @@ def _progress(text):
 
 def _run(job):
     """Every step of ``job`` (``jobs``), each said on stderr; its result."""
-    while True:
-        try:
-            done, total, what = next(job)
-        except StopIteration as stop:
-            return stop.value
-        _progress(f"{what} ({done + 1}/{total})")
+    from . import jobs
+    return jobs.run(job, lambda done, total, what: _progress(f"{what} ({done + 1}/{total})"))
 
 
 def _materials(scope):
@@ -238,7 +234,7 @@ def _furnace(args):
     if args.world == "scene" and world is None:
         raise UsageError("--world scene: the scene has no world")
     engines = ["EEVEE", "CYCLES"] if args.engine == "BOTH" else [args.engine]
-    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else preferences.default_directory("furnace")
+    directory = preferences.directory("furnace", args.out)
     _, _, _, rows, paths = _run(furnace_job.job(materials, args.steps, args.world.upper(), world, engines,
                                                 args.eevee_samples, args.cycles_samples, directory))
     for (material, mode), engine_errors in _worst(rows, engines).items():
@@ -290,7 +286,7 @@ def _lookdev(args):
     scene = bpy.context.scene
     if scene.camera is None:
         raise UsageError(f"scene '{scene.name}' has no active camera to compare from")
-    directory = os.path.abspath(bpy.path.abspath(args.out)) if args.out else preferences.default_directory("lookdev")
+    directory = preferences.directory("lookdev", args.out)
     _progress(f"rendering '{scene.name}' in EEVEE ({args.eevee_samples} samples) and Cycles "
               f"({args.samples} samples)")
     try:

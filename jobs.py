@@ -17,11 +17,11 @@ _MADE = ("scenes", "objects", "meshes", "cameras", "lights", "curves", "material
          "images", "actions")
 
 
-def run(job):
-    """Every step of ``job``; its result."""
+def run(job, on_step=lambda done, total, what: None):
+    """Every step of ``job``, ``on_step`` told of each before it runs; its result."""
     while True:
         try:
-            next(job)
+            on_step(*next(job))
         except StopIteration as stop:
             return stop.value
 

@@ -55,6 +55,12 @@ def fill(operator, options):
             setattr(operator, name, getattr(preferences, preference))
 
 
+def directory(kind, given):
+    """Where a ``kind`` writes: the folder ``given`` (made absolute; Blender's // is the .blend's
+    folder) where there is one, else ``default_directory``."""
+    return os.path.abspath(bpy.path.abspath(given)) if given else default_directory(kind)
+
+
 def default_directory(kind):
     """Where a ``kind`` ("furnace" or "lookdev") writes when no folder is given: a folder of that
     name in the preferences' folder, else next to the .blend when it is saved, else in the

@@ -62,7 +62,7 @@ class COMPENSATED_PBR_OT_furnace_scene(jobs.Steps, bpy.types.Operator):
             self.report({"ERROR"}, iface_("The scene has no world to light the furnace with"))
             return {"CANCELLED"}
         self._engines = [] if self.render == "NONE" else ["EEVEE", "CYCLES"] if self.render == "BOTH" else [self.render]
-        directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("furnace")
+        directory = preferences.directory("furnace", self.directory)
         return self.start(context, furnace_job.job(materials, self.steps, self.world, context.scene.world,
                                                    self._engines, self.eevee_samples, self.cycles_samples, directory))
 
@@ -133,7 +133,7 @@ class COMPENSATED_PBR_OT_lookdev_compare(jobs.Steps, bpy.types.Operator):
             self.report({"ERROR"}, iface_("The scene has no camera to compare from"))
             return {"CANCELLED"}
         self._scene = scene
-        self._directory = bpy.path.abspath(self.directory) if self.directory else preferences.default_directory("lookdev")
+        self._directory = preferences.directory("lookdev", self.directory)
         return self.start(context, lookdev.comparison(scene, self._directory, self.eevee_samples, self.cycles_samples,
                                                       self.with_uncompensated, self.match_lighting, self.split,
                                                       self.ladder))
