@@ -9,7 +9,7 @@ The sample points are a Hammersley set (deterministic, low discrepancy).
 
 import numpy as np
 
-from .microfacet import G1, G2_height_correlated, fresnel_dielectric, schlick_weight
+from .microfacet import G1, G2_height_correlated, fresnel_conductor, fresnel_dielectric, schlick_weight
 
 
 def hammersley(count):
@@ -78,6 +78,12 @@ def schlick_moments(lobe):
 # ``fresnel_f82tint``, after Kutz et al. 2021, Adobe Standard Material) has albedo F0 A + B - b C.
 def f82_moment(lobe):
     return lobe.mean(lobe.weight * lobe.VoH * (1.0 - lobe.VoH) ** 6)
+
+
+# E_c(mu, r; n, k) = integral f/F F_c(V.H) N.L dL: the albedo of a conductor of complex IOR
+# n + ik (``microfacet.fresnel_conductor``), one channel.
+def conductor_albedo(lobe, n, k):
+    return lobe.mean(lobe.weight * fresnel_conductor(n, k, lobe.VoH))
 
 
 # E_eevee(mu, r) = integral D G1(V) G1(L) / (4 N.V) dL: the albedo EEVEE's split-sum

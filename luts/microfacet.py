@@ -36,6 +36,25 @@ def fresnel_dielectric(cos_i, eta):
     return np.where(g2 > 0.0, 0.5 * a * a * (1.0 + b * b), 1.0)
 
 
+# F(mu) for n + ik, unpolarised: the average of
+#   R_s = (a^2 + b^2 - 2 a mu + mu^2) / (a^2 + b^2 + 2 a mu + mu^2)
+#   R_p = R_s (a^2 + b^2 - 2 a s t + s^2 t^2) / (a^2 + b^2 + 2 a s t + s^2 t^2),
+# s = sin, t = tan of the angle, 2 a^2 = sqrt((n^2 - k^2 - s^2)^2 + 4 n^2 k^2) + n^2 - k^2 - s^2,
+# 2 b^2 = the same with - (n^2 - k^2 - s^2) (Born & Wolf, as in pbrt's FrComplex written out).
+def fresnel_conductor(n, k, mu):
+    n, k = np.asarray(n, dtype=np.float64), np.asarray(k, dtype=np.float64)
+    mu = np.clip(np.asarray(mu, dtype=np.float64), 1e-6, 1.0)
+    s2 = 1.0 - mu * mu
+    d = n * n - k * k - s2
+    root = np.sqrt(d * d + 4.0 * n * n * k * k)
+    a2, b2 = 0.5 * (root + d), 0.5 * (root - d)
+    a = np.sqrt(np.maximum(a2, 0.0))
+    Rs = (a2 + b2 - 2.0 * a * mu + mu * mu) / (a2 + b2 + 2.0 * a * mu + mu * mu)
+    st = s2 / mu  # sin * tan
+    Rp = Rs * (a2 + b2 - 2.0 * a * st + st * st) / (a2 + b2 + 2.0 * a * st + st * st)
+    return 0.5 * (Rs + Rp)
+
+
 def schlick_weight(VoH):
     """Fc = (1 - V.H)^5, Schlick 1994."""
     return (1.0 - VoH) ** 5

@@ -1,5 +1,5 @@
 """Keyframes, NLA strips and drivers on a node's inputs (curves on ``nodes["N"].inputs[i].default_value``):
-which inputs they move, copies of them on a twin's inputs of the same names (``mirror``), and,
+which inputs they move, copies of them on the twin's inputs mirroring them (``mirror``), and,
 for files converted by 0.1.0, re-pointing them at the input of the same name on a node that
 replaced another (``move``)."""
 
@@ -41,15 +41,15 @@ _KEY_SETTINGS = ("interpolation", "handle_left_type", "handle_right_type", "easi
 _CURVE_SETTINGS = ("extrapolation", "mute")
 
 
-def mirror(tree, source, target):
-    """Make the curves on ``target``'s inputs copies of those on ``source``'s inputs of the same
-    names: keyframes in the same actions (the active one's and the NLA strips'), drivers among
-    the tree's drivers. A copy that no longer plays as its source is made again, one whose source
-    is gone removed. Returns whether anything changed."""
+def mirror(tree, source, target, renames):
+    """Make the curves on ``target``'s inputs copies of those on ``source``'s inputs that
+    ``renames`` names ({source input: target input}): keyframes in the same actions (the active
+    one's and the NLA strips'), drivers among the tree's drivers. A copy that no longer plays as
+    its source is made again, one whose source is gone removed. Returns whether anything changed."""
     data = tree.animation_data
     if data is None:
         return False
-    paths = _target_paths(source, target)
+    paths = _target_paths(source, target, renames)
     changed = False
     for action, slot in compat.animation_actions(data):
         sources, copies = _split(compat.action_fcurves(action, slot), source, target, paths)
@@ -73,12 +73,13 @@ def mirror(tree, source, target):
     return changed
 
 
-def _target_paths(source, target):
-    """{source input index: the path of ``target``'s input of the same name}."""
+def _target_paths(source, target, renames):
+    """{source input index: the path of ``target``'s input ``renames`` gives it}."""
     index = {socket.name: i for i, socket in enumerate(target.inputs)}
     escaped = bpy.utils.escape_identifier(target.name)
-    return {i: f'nodes["{escaped}"].inputs[{index[socket.name]}].default_value'
-            for i, socket in enumerate(source.inputs) if socket.name in index}
+    named = {i: renames.get(socket.name) for i, socket in enumerate(source.inputs)}
+    return {i: f'nodes["{escaped}"].inputs[{index[name]}].default_value'
+            for i, name in named.items() if name in index}
 
 
 def _split(found, source, target, paths):

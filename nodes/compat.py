@@ -40,6 +40,9 @@ SUBSURFACE_ANISOTROPY_RANGE = (-1.0, 1.0) if VERSION >= (5, 3, 0) else (0.0, 1.0
 # The longest data-block name: 63 bytes before 5.0, 255 from 5.0.
 MAX_ID_NAME = 63 if VERSION < (5, 0, 0) else 255
 
+# The Metallic BSDF is new in 4.3 (4.2 has none to convert).
+HAS_METALLIC_BSDF = hasattr(bpy.types, "ShaderNodeBsdfMetallic")
+
 # EEVEE's engine id is BLENDER_EEVEE_NEXT in 4.2 and BLENDER_EEVEE from 4.3 on.
 EEVEE_ENGINE = next(item.identifier for item in
                     bpy.types.RenderSettings.bl_rna.properties["engine"].enum_items

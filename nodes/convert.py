@@ -1,22 +1,22 @@
 """Converting a material for EEVEE, and back, losslessly.
 
-Converting leaves every node the artist made as it is: the Principled BSDFs, the Material Output
-and everything between them, which Cycles, the exporters and every other tool read. It adds
-EEVEE's own path beside them (``engine_paths``): a twin Compensated PBR node mirroring each
-Principled (``twins``), copies of the shader-combining nodes between them and the output, and a
-Material Output targeted at EEVEE. Restoring removes exactly what was added. ``sync`` keeps
-EEVEE's path in step with the artist's edits: values, links and animation onto the twins, and
-the path made again when the artist's nodes or links change. A material converted by 0.1.0 is
-restored by ``legacy`` first.
+Converting leaves every node the artist made as it is: the Principled (and Glossy, Metallic,
+Glass, Sheen) BSDFs, the Material Output and everything between them, which Cycles, the
+exporters and every other tool read. It adds EEVEE's own path beside them (``engine_paths``): a
+twin Compensated PBR node mirroring each such BSDF (``twins``, ``bsdfs``), copies of the
+shader-combining nodes between them and the output, and a Material Output targeted at EEVEE.
+Restoring removes exactly what was added. ``sync`` keeps EEVEE's path in step with the artist's
+edits: values, links and animation onto the twins, and the path made again when the artist's
+nodes or links change. A material converted by 0.1.0 is restored by ``legacy`` first.
 """
 
 import heapq
 
 import bpy
 
-from . import animation, engine_paths, legacy, marks, tree_api, twins, user_groups
+from . import animation, bsdfs, engine_paths, legacy, marks, tree_api, twins, user_groups
 
-NOTHING_TO_CONVERT = "no Principled BSDF"
+NOTHING_TO_CONVERT = f"no {bsdfs.NAMES}"
 
 
 class Report:
@@ -56,13 +56,14 @@ def materials_in_scope(context, scope):
     return seen
 
 
-def principled_nodes(tree):
-    return [n for n in tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled"]
+def bsdf_nodes(tree):
+    """The nodes of ``tree`` a twin could draw (``bsdfs``)."""
+    return [n for n in tree.nodes if bsdfs.kind(n) is not None]
 
 
-def holds_principled(tree, memo=None):
-    """Whether ``tree`` or a group it uses holds a Principled BSDF (``memo``: user_groups.anywhere)."""
-    return user_groups.anywhere(tree, principled_nodes, {} if memo is None else memo)
+def holds_bsdf(tree, memo=None):
+    """Whether ``tree`` or a group it uses holds a node a twin could draw (``memo``: user_groups.anywhere)."""
+    return user_groups.anywhere(tree, bsdf_nodes, {} if memo is None else memo)
 
 
 def holds_converted(tree, memo=None):
@@ -71,21 +72,21 @@ def holds_converted(tree, memo=None):
 
 
 def why_not_convertible(material):
-    """Why ``material`` (its own Principled BSDFs and those in the groups it uses) cannot be
-    converted, NOTHING_TO_CONVERT when it holds no Principled, or None."""
+    """Why ``material`` (its own BSDF nodes and those in the groups it uses) cannot be
+    converted, NOTHING_TO_CONVERT when it holds none a twin could draw, or None."""
     if material.library is not None:
         return "linked from a library"
     if material.node_tree is None:
         return "no node tree"
     trees = [material.node_tree] + user_groups.reachable(material.node_tree)
-    if not any(principled_nodes(tree) for tree in trees) and not legacy.holds_converted(material.node_tree):
+    if not any(bsdf_nodes(tree) for tree in trees) and not legacy.holds_converted(material.node_tree):
         return NOTHING_TO_CONVERT
     for tree in trees:
         where = "" if tree == material.node_tree else f"in group '{tree.name}': "
-        if tree.library is not None and principled_nodes(tree):
+        if tree.library is not None and bsdf_nodes(tree):
             return f"group '{tree.name}' is linked from a library"
-        for node in principled_nodes(tree):
-            reason = twins.why_not(node)
+        for node in bsdf_nodes(tree):
+            reason = bsdfs.refusal(node)
             if reason:
                 return where + reason
     return None
@@ -108,7 +109,7 @@ def convert(materials, variant="KULLA_CONTY"):
         report.notes.append("converted by 0.1.0, restored and converted again: "
                             + ", ".join(m.name for m in upgraded))
     memo = {}
-    groups = [group for group in _groups_of(ready) if holds_principled(group, memo)]
+    groups = [group for group in _groups_of(ready) if holds_bsdf(group, memo)]
     materials = [m.node_tree for m in ready]
     sync(groups + materials, remade=materials, variant=variant)
     report.converted += [m.name for m in ready]

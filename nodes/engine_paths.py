@@ -1,10 +1,11 @@
 """EEVEE's own path through a converted tree, beside the artist's nodes.
 
 The artist's nodes stay as they are: Cycles, the exporters (glTF, USD, OBJ, FBX) and every
-other tool read them as before. EEVEE reads a path of its own. Each Principled BSDF on a shader
-path to what EEVEE renders gets a twin (``twins``), and every node between such a Principled and
-the output (Mix and Add Shaders, reroutes, node groups) is copied once, the copies wired as the
-originals (every factor, texture and other input kept) but fed from the twins, ending in
+other tool read them as before. EEVEE reads a path of its own. Each BSDF node the group models
+(a Principled, Glossy, Metallic, Glass or Sheen BSDF: ``bsdfs``) on a shader path to what EEVEE
+renders gets a twin (``twins``), and every node between such a BSDF and the output (Mix and Add
+Shaders, reroutes, node groups) is copied once, the copies wired as the originals (every factor,
+texture and other input kept) but fed from the twins, ending in
 
 - in a material, a Material Output targeted at EEVEE beside the artist's: Blender's renderers
   take the output targeted at them over one targeted at All (``ntreeShaderOutputNode``), and it
@@ -23,7 +24,7 @@ node and link of the graph once, however many paths share them.
 
 import json
 
-from . import identity, marks, tree_api, twins, user_groups
+from . import bsdfs, identity, marks, tree_api, twins, user_groups
 
 TWIN_SUFFIX = " (EEVEE)"
 _NOT_COPIED = {"name", "location", "select", "parent", "label", "width", "height", "dimensions",
@@ -47,8 +48,8 @@ def interface_twins(tree, key=identity.EEVEE_TWINS):
 
 
 def split(tree, variant):
-    """Give what EEVEE renders of ``tree`` a path of its own, each Principled BSDF the group
-    models (``twins.why_not``) drawn by its twin (the group of ``variant``). A tree already split
+    """Give what EEVEE renders of ``tree`` a path of its own, each BSDF node the group models
+    (``bsdfs.twinned``) drawn by its twin (the group of ``variant``). A tree already split
     is joined first; twins made again keep what the artist set on them."""
     carried = twins.kept(tree)
     join(tree)
@@ -58,8 +59,8 @@ def split(tree, variant):
     def twin_of(socket):
         """The socket giving EEVEE's version of what output ``socket`` gives, or None."""
         node = socket.node
-        if node.bl_idname == "ShaderNodeBsdfPrincipled":
-            if twins.why_not(node):
+        if bsdfs.kind(node) is not None:
+            if not bsdfs.twinned(tree, node):
                 return None
             if node.name not in made:
                 made[node.name] = twins.make(tree, node, variant, carried.get(node.name))
@@ -76,8 +77,8 @@ def split(tree, variant):
 
     def is_source(socket):
         node = socket.node
-        if node.bl_idname == "ShaderNodeBsdfPrincipled":
-            return not twins.why_not(node)
+        if bsdfs.kind(node) is not None:
+            return bsdfs.twinned(tree, node)
         if is_group_tree and node.bl_idname == "NodeGroupInput" and socket.type == "SHADER":
             reached_inputs.add(socket.identifier)
             return True
@@ -168,11 +169,11 @@ def added(tree, state=None):
 
 def signature(tree, state=None):
     """What of the artist's nodes EEVEE's path was made from: the nodes with a shader socket
-    (Principled BSDFs and other shaders, Mix and Add Shaders, reroutes, groups, outputs), each
-    with its name, type and the settings that decide the path (a Principled's: whether the
-    group models it), and the links into those nodes but a Principled's (its twin mirrors them,
-    ``twins.sync``). What feeds only values, and what the path added, are left out: a texture
-    linked into a Principled's Roughness does not make the path again."""
+    (BSDF nodes and other shaders, Mix and Add Shaders, reroutes, groups, outputs), each with
+    its name, type and the settings that decide the path (a BSDF's a twin could draw: why the
+    group does not model it, or None), and the links into those nodes but such BSDFs' (a twin
+    mirrors them, ``twins.sync``). What feeds only values, and what the path added, are left
+    out: a texture linked into a Principled's Roughness does not make the path again."""
     ours = {node.as_pointer() for node in added(tree, state)}
     nodes, memo = [], {}
     for node in tree.nodes:
@@ -182,16 +183,16 @@ def signature(tree, state=None):
         if node.bl_idname == "ShaderNodeOutputMaterial":
             entry += [node.target, node.is_active_output,
                       [tree_api.plain(s.default_value) for s in node.inputs if hasattr(s, "default_value")]]
-        elif node.bl_idname == "ShaderNodeGroup":  # its name, and whether a Principled is in it
-            entry += [node.node_tree.name, user_groups.anywhere(node.node_tree, _principled_here, memo)] \
+        elif node.bl_idname == "ShaderNodeGroup":  # its name, and whether a BSDF a twin draws is in it
+            entry += [node.node_tree.name, user_groups.anywhere(node.node_tree, _bsdf_here, memo)] \
                 if node.node_tree is not None else [None]
-        elif node.bl_idname == "ShaderNodeBsdfPrincipled":
-            entry.append(twins.why_not(node))
+        elif bsdfs.kind(node) is not None:
+            entry.append(bsdfs.why_not(tree, node))
         nodes.append(entry)
     links = sorted([link.from_node.name, link.from_socket.identifier, link.to_node.name, link.to_socket.identifier]
                    for link in tree.links
                    if link.from_node.as_pointer() not in ours and link.to_node.as_pointer() not in ours
-                   and _on_shader_paths(link.to_node) and link.to_node.bl_idname != "ShaderNodeBsdfPrincipled")
+                   and _on_shader_paths(link.to_node) and bsdfs.kind(link.to_node) is None)
     return json.dumps([nodes, links])
 
 
@@ -216,8 +217,8 @@ def sync_copies(tree, state=None):
     return changed
 
 
-def _principled_here(tree):
-    return any(node.bl_idname == "ShaderNodeBsdfPrincipled" for node in tree.nodes)
+def _bsdf_here(tree):
+    return any(bsdfs.kind(node) is not None for node in tree.nodes)
 
 
 def _name(reference):

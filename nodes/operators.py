@@ -29,7 +29,7 @@ def report_run(operator, report, verb):
 
 
 class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
-    """Give EEVEE an energy-compensated twin of each Principled BSDF, leaving your nodes as they are"""
+    """Give EEVEE an energy-compensated twin of each Principled, Glossy, Metallic, Glass, Sheen BSDF, your nodes kept"""
 
     bl_idname = "compensated_pbr.convert_materials"
     bl_label = "Convert to Compensated PBR"
@@ -45,7 +45,7 @@ class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
 
 
 class COMPENSATED_PBR_OT_restore_materials(bpy.types.Operator):
-    """Take out what Convert added: EEVEE renders the Principled BSDF nodes itself again"""
+    """Take out what Convert added: EEVEE renders your BSDF nodes itself again"""
 
     bl_idname = "compensated_pbr.restore_materials"
     bl_label = "Restore Principled BSDF"

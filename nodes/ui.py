@@ -1,5 +1,5 @@
 """Material Properties panel: convert and restore, the Compensation amount, the variant and lobes
-EEVEE draws each Principled BSDF with, and the LUT's health with a repair button."""
+EEVEE draws each BSDF node with, and the LUT's health with a repair button."""
 
 import bpy
 from bpy.app.translations import pgettext_iface as iface_

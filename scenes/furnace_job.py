@@ -22,9 +22,9 @@ def measurable(materials):
     chosen, skipped = [], []
     for material in materials:
         groups = user_groups.used_groups(material.node_tree) if material.node_tree else []
-        if any(convert.holds_principled(g) or convert.holds_converted(g) for g in groups):
-            skipped.append((material.name, "its Principled BSDF is inside a node group: the furnace "
-                                           "sweeps the roughness of a material's own Principled"))
+        if any(convert.holds_bsdf(g) or convert.holds_converted(g) for g in groups):
+            skipped.append((material.name, "its BSDF is inside a node group: the furnace "
+                                           "sweeps the roughness of a material's own BSDFs"))
             continue
         reason = convert.why_not_convertible(material)
         if reason:
@@ -54,16 +54,23 @@ def _copy_builder(material, mode):
         copy.name = f"{material.name} {mode} r{roughness:.2f}"
         copy[identity.FURNACE] = True
         convert.restore([copy])  # a converted material is measured from its Principled
-        for node in copy.node_tree.nodes:
-            if node.bl_idname == "ShaderNodeBsdfPrincipled":
+        distribution = "MULTI_GGX" if mode == "NODE" else mode
+        for node in convert.bsdf_nodes(copy.node_tree):
+            if "Roughness" in node.inputs:
                 for link in list(node.inputs["Roughness"].links):
                     copy.node_tree.links.remove(link)
                 node.inputs["Roughness"].default_value = roughness
-                node.distribution = "MULTI_GGX" if mode == "NODE" else mode
+            if distribution in _distributions(node):
+                node.distribution = distribution
         if mode == "NODE":
             convert.convert([copy], variant)
         return copy
     return build
+
+
+def _distributions(node):
+    prop = node.bl_rna.properties.get("distribution")
+    return {item.identifier for item in prop.enum_items} if prop is not None else set()
 
 
 def remove_previous(keep):

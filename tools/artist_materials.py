@@ -154,8 +154,40 @@ def keyframed():
     return material
 
 
+def other_bsdfs():
+    """No Principled: a Glossy BSDF (an image into its Color) mixed with a Glass BSDF, a Metallic
+    BSDF added (4.3 on) and a node group holding a Sheen BSDF added to them."""
+    material, tree, principled = _material("Other BSDFs")
+    tree.nodes.remove(principled)
+    glossy = tree.nodes.new("ShaderNodeBsdfGlossy")
+    texture = tree.nodes.new("ShaderNodeTexImage")
+    texture.image = _image("Brushed", (0.7, 0.5, 0.3))
+    tree.links.new(texture.outputs["Color"], glossy.inputs["Color"])
+    glass = tree.nodes.new("ShaderNodeBsdfGlass")
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    mix.inputs["Fac"].default_value = 0.4
+    tree.links.new(glossy.outputs[0], mix.inputs[1])
+    tree.links.new(glass.outputs[0], mix.inputs[2])
+    shader = mix.outputs[0]
+    if hasattr(bpy.types, "ShaderNodeBsdfMetallic"):
+        metallic, add = tree.nodes.new("ShaderNodeBsdfMetallic"), tree.nodes.new("ShaderNodeAddShader")
+        tree.links.new(shader, add.inputs[0])
+        tree.links.new(metallic.outputs[0], add.inputs[1])
+        shader = add.outputs[0]
+    group = bpy.data.node_groups.new("Velvet", "ShaderNodeTree")
+    group.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
+    inside, outputs = group.nodes.new("ShaderNodeBsdfSheen"), group.nodes.new("NodeGroupOutput")
+    group.links.new(inside.outputs[0], outputs.inputs["Shader"])
+    node, add = tree.nodes.new("ShaderNodeGroup"), tree.nodes.new("ShaderNodeAddShader")
+    node.node_tree = group
+    tree.links.new(shader, add.inputs[0])
+    tree.links.new(node.outputs[0], add.inputs[1])
+    tree.links.new(add.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    return material
+
+
 BUILDERS = (plain, coated_gold, sheen, glass, emissive, textured, packed_map, normal_mapped, mixed,
-            grouped, keyframed)
+            grouped, keyframed, other_bsdfs)
 
 
 def build_all():

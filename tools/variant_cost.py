@@ -1,4 +1,5 @@
-"""What each group variant costs in EEVEE against the built-in Principled BSDF:
+"""What each group variant costs in EEVEE against the built-in Principled BSDF (or, for the other
+BSDF nodes, against EEVEE's own node of that type):
 
     ./dev measure variants [--variants metal dielectric ...] [--world furnace city]
         [--samples 4] [--out FILE]
@@ -42,6 +43,27 @@ VARIANTS = {  # variant: the Principled inputs of one colour's row
     "dielectric, thin film": lambda c: {"Base Color": (*c, 1.0), "Thin Film Thickness": 500.0},
     "dielectric, rough diffuse": lambda c: {"Base Color": (*c, 1.0), "Diffuse Roughness": 1.0},  # 5.1 on
 }
+# other BSDF nodes (scenes/bsdf_coverage.py): variant: (node type, its inputs of one colour's row,
+# its settings, the lobes its twin holds)
+NODES = {
+    "Glossy BSDF": ("ShaderNodeBsdfGlossy", lambda c: {"Color": (*c, 1.0)}, {}, "glossy"),
+    "Metallic BSDF": ("ShaderNodeBsdfMetallic", lambda c: {"Base Color": (*c, 1.0)}, {"fresnel_type": "F82"},
+                      "metal, edge tint"),
+    "Physical Conductor": ("ShaderNodeBsdfMetallic", lambda c: {}, {"fresnel_type": "PHYSICAL_CONDUCTOR"},
+                           "metal, edge tint"),
+}
+
+
+def _material(variant, name, colour, roughness, mode):
+    """A sphere's material: the Principled of ``variant``'s inputs or its node (NODES), built in
+    with Multiscatter GGX or converted (``mode`` NODE)."""
+    if variant not in NODES:
+        return addon_module("scenes.furnace").principled_material(name, VARIANTS[variant](colour), roughness, mode)
+    bl_idname, inputs, settings, _ = NODES[variant]
+    material = addon_module("scenes.bsdf_coverage").material(name, bl_idname, inputs(colour), settings, roughness)
+    if mode == "NODE":
+        addon_module("nodes.convert").convert([material])
+    return material
 
 
 def measure_in_this_process(variant, world_name, samples, cell, node_first):
@@ -55,8 +77,8 @@ def measure_in_this_process(variant, world_name, samples, cell, node_first):
         world = studio_world(world_name)
 
     def scene_of(mode):
-        rows = [(f"{mode} {i}", (lambda i: lambda r: furnace.principled_material(
-            f"{mode} {i} {r}", VARIANTS[variant](COLOURS[i]), r, mode))(i)) for i in range(len(COLOURS))]
+        rows = [(f"{mode} {i}", (lambda i: lambda r: _material(variant, f"{mode} {i} {r}", COLOURS[i], r, mode))(i))
+                for i in range(len(COLOURS))]
         scene, _ = furnace.build_scene(f"cost {mode}", rows, ROUGHNESS, cell, world=world)
         furnace.configure(scene, "EEVEE", samples)
         return scene
@@ -70,7 +92,8 @@ def measure_in_this_process(variant, world_name, samples, cell, node_first):
     scenes = {mode: scene_of(mode) for mode in (("NODE", "MULTI_GGX") if node_first else ("MULTI_GGX", "NODE"))}
     groups = {n.node_tree for o in scenes["NODE"].objects if o.material_slots
               for n in library.group_nodes(o.material_slots[0].material)}
-    assert [library.carried(g) for g in groups] == [frozenset(variant.split(", "))], groups
+    lobes = NODES[variant][3] if variant in NODES else variant
+    assert [library.carried(g) for g in groups] == [frozenset(lobes.split(", "))], groups
     result["nodes"] = len(next(iter(groups)).nodes)
     times = {mode: [] for mode in scenes}
     for _ in range(1 + ROUNDS):  # the first round compiles each side's shaders
@@ -136,7 +159,7 @@ HEADER = ("| variant | world | group nodes | built-in best s | node best s | rat
 
 def main():
     parser = argparse.ArgumentParser(prog="tools/variant_cost.py")
-    parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=[*VARIANTS, *NODES])
     parser.add_argument("--world", nargs="+", default=["furnace", "city"])
     parser.add_argument("--samples", type=int, default=4)
     parser.add_argument("--cell", type=int, default=64, help="pixels per sphere cell")

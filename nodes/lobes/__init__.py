@@ -7,6 +7,7 @@ weight is linked or non-zero, a material gets a group variant holding only the l
 Every variant keeps the whole interface, so a node switches variant by ``node.node_tree``.
 """
 
+import functools
 from dataclasses import dataclass
 
 from .. import animation, compat
@@ -17,38 +18,58 @@ SUBSURFACE = {"RANDOM_WALK": "subsurface", "RANDOM_WALK_SKIN": "skin subsurface"
               "BURLEY": "Burley subsurface", "RANDOM_WALK_LEGACY": "legacy subsurface"}
 DEFAULT_METHOD = "RANDOM_WALK"
 # in the order variant names list them
-LOBES = ("sheen", "metal", "edge tint", "anisotropic", "transmission", "dielectric", "rough diffuse", "thin film",
-         *SUBSURFACE.values(),
-         "coat", "emission", "alpha")
-# a group holding every lobe (as groups before version 3 did) renders random-walk subsurface
-ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_METHOD]})
+LOBES = ("sheen", "metal", "glossy", "edge tint", "anisotropic", "transmission", "tinted glass", "dielectric",
+         "rough diffuse", "thin film", *SUBSURFACE.values(), "coat", "emission", "alpha")
+# a group holding every lobe (as groups before version 3 did) renders random-walk subsurface; the
+# lobes standing for other BSDF nodes (the Glossy's colour Fresnel, the Glass BSDF's tint) are no
+# Principled's
+OTHER_NODES = frozenset({"glossy", "tinted glass"})
+ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_METHOD]}) - OTHER_NODES
+
+
+class Reader:
+    """What ``node``'s inputs (in ``tree``) hold, as the lobe tests read them: an input linked or
+    animated holds None (anything), one this Blender's node lacks 0 (its feature off)."""
+
+    def __init__(self, tree, node):
+        self.tree, self.node = tree, node
+
+    @functools.cached_property
+    def animated(self):  # read once, where a value is asked for
+        return animation.animated_inputs(self.tree, self.node)
+
+    def value(self, name):
+        socket = self.node.inputs.get(name)
+        if socket is None:
+            return 0.0
+        return None if socket.is_linked or name in self.animated else socket.default_value
+
+    def above(self, name, limit):
+        """Linked, animated, NaN or > limit."""
+        v = self.value(name)
+        return v is None or not v <= limit
+
+    def below(self, name, limit):
+        v = self.value(name)
+        return v is None or not v >= limit
+
+    def differs(self, name, from_value):
+        """Linked, animated, NaN or some channel not ``from_value``."""
+        v = self.value(name)
+        if v is None:
+            return True
+        return any(not c == from_value for c in ((v,) if isinstance(v, float) else tuple(v)[:3]))
 
 
 def used(tree, node):
     """The lobes ``node`` (a Principled BSDF in ``tree``) uses: an input linked or animated
     counts as used, and so does NaN."""
-    animated = animation.animated_inputs(tree, node)
+    return principled(Reader(tree, node))
 
-    def value(name):
-        socket = node.inputs.get(name)
-        if socket is None:  # an input this Blender's Principled lacks: its feature is off
-            return 0.0
-        return None if socket.is_linked or name in animated else socket.default_value
 
-    def above(name, limit):  # linked, animated, NaN or > limit
-        v = value(name)
-        return v is None or not v <= limit
-
-    def below(name, limit):
-        v = value(name)
-        return v is None or not v >= limit
-
-    def differs(name, from_value):  # linked, animated, NaN or some channel not ``from_value``
-        v = value(name)
-        if v is None:
-            return True
-        return any(not c == from_value for c in ((v,) if isinstance(v, float) else tuple(v)[:3]))
-
+def principled(reader):
+    """The lobes of the Principled BSDF ``reader`` reads."""
+    above, below, differs = reader.above, reader.below, reader.differs
     metal = above("Metallic", 0.0)
     not_metal = below("Metallic", 1.0)
     dielectric = not_metal and below("Transmission Weight", 1.0)
@@ -62,7 +83,7 @@ def used(tree, node):
         "rough diffuse": (dielectric and above("Diffuse Roughness", 0.0) and not above("Subsurface Weight", 0.0)
                           and compat.CYCLES_DIFFUSE_IS_EON),
         "thin film": dielectric and above("Thin Film Thickness", 0.0),
-        SUBSURFACE[node.subsurface_method]: dielectric and above("Subsurface Weight", 0.0),
+        SUBSURFACE[reader.node.subsurface_method]: dielectric and above("Subsurface Weight", 0.0),
         "coat": above("Coat Weight", 0.0),
         "emission": differs("Emission Color", 0.0) and differs("Emission Strength", 0.0),
         "alpha": below("Alpha", 1.0),

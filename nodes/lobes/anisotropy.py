@@ -1,4 +1,4 @@
-"""Anisotropy, on the metal and dielectric specular. EEVEE draws GGX isotropic (its Principled
+"""Anisotropy, on the metal, dielectric and Glossy BSDF specular. EEVEE draws GGX isotropic (its Principled
 ignores Anisotropic); Cycles stretches the lobe along the tangent, alpha_x = r^2 / aspect and
 alpha_y = r^2 aspect, aspect = sqrt(1 - 0.9 a), each clamped to 1, and compensates it as an
 isotropic lobe of r' = (alpha_x alpha_y)^(1/4) (``microfacet_ggx_preserve_energy``), which is
@@ -13,15 +13,35 @@ import math
 from ...luts.shading import ANISOTROPY_AZIMUTH, ANISOTROPY_P, ANISOTROPY_STRETCH
 from . import ggx
 
+GLOSSY_ANISOTROPY_MAX = 0.99
+
 
 def alphas(b, s):
     """(alpha_x, alpha_y) of Cycles' stretched lobe."""
+    if "glossy" in s.lobes:
+        return _glossy_alphas(b, s)
     b.frame("Anisotropy: the stretched lobe's roughness")
     aspect = b.math("SQRT", b.math("MULTIPLY_ADD", s.anisotropy, -ANISOTROPY_STRETCH, 1.0), label="aspect")
     alpha = b.math("MULTIPLY", s.roughness, s.roughness, label="alpha = r^2")
     alpha_x = b.math("MINIMUM", b.math("DIVIDE", alpha, aspect), 1.0, label="alpha_x <= 1")
     alpha_y = b.math("MULTIPLY", alpha, aspect, label="alpha_y")
     return alpha_x, alpha_y
+
+
+def _glossy_alphas(b, s):
+    """The Glossy BSDF's own mapping (its OSL source, ``node_glossy_bsdf.osl``): a in [-0.99, 0.99],
+    alpha_x = alpha (1 - a), alpha_y = alpha / (1 - a) for a >= 0, alpha_x = alpha / (1 + a),
+    alpha_y = alpha (1 + a) below; each clamped to 1 as every GGX closure's."""
+    b.frame("Anisotropy: the Glossy BSDF's stretched lobe")
+    a = b.math("MINIMUM", b.math("MAXIMUM", s.inputs["Anisotropic"], -GLOSSY_ANISOTROPY_MAX), GLOSSY_ANISOTROPY_MAX,
+               label="a in [-0.99, 0.99]")
+    alpha = b.math("MULTIPLY", s.roughness, s.roughness, label="alpha = r^2")
+    kept = b.math("SUBTRACT", 1.0, b.math("ABSOLUTE", a), label="1 - |a|")
+    wide = b.math("MINIMUM", b.math("DIVIDE", alpha, kept), 1.0, label="alpha / (1 - |a|) <= 1")
+    narrow = b.math("MULTIPLY", alpha, kept, label="alpha (1 - |a|)")
+    along_y = b.math("GREATER_THAN", a, 0.0, label="a > 0: stretched along y")
+    return (b.mix("FLOAT", along_y, wide, narrow, label="alpha_x"),
+            b.mix("FLOAT", along_y, narrow, wide, label="alpha_y"))
 
 
 def roughness(b, s):

@@ -1,7 +1,7 @@
-"""The base layer: metal and dielectric specular and the glass's reflection in one GGX closure
-(EEVEE applies its albedo once), the diffuse (and subsurface) beneath the dielectric's
-specular, receiving what it does not reflect; the sheen's colour joins that diffuse closure,
-as in EEVEE's Principled; the glass's refraction beside them."""
+"""The base layer: metal (or a Glossy BSDF's coloured GGX) and dielectric specular and the
+glass's reflection in one GGX closure (EEVEE applies its albedo once), the diffuse (and
+subsurface) beneath the dielectric's specular, receiving what it does not reflect; the sheen's
+colour joins that diffuse closure, as in EEVEE's Principled; the glass's refraction beside them."""
 
 from ...luts.shading import F82_MOMENT_AVERAGE, F82_SCALE, F82_SCHLICK, SCHLICK_EDGE_AVERAGE
 from .. import compat
@@ -9,7 +9,7 @@ from . import Layer, ggx, weighted
 
 
 def layer(b, s, above):
-    metal, dielectric = "metal" in s.lobes, "dielectric" in s.lobes
+    metal, dielectric = bool({"metal", "glossy"} & s.lobes), "dielectric" in s.lobes
     reaching, shaders = above.reaching, []
     if metal or dielectric:
         lobe, specular, dielectric_albedo = _albedo(b, s, metal, dielectric)
@@ -96,7 +96,8 @@ def _glossy(b, s, lobe, specular, glass, metal, dielectric):
     if specular is not None and glass is not None:
         target = b.vmath("ADD", specular, glass, label="+ glass reflection")
     glossy_color = b.vmath("DIVIDE", target, lobe.E_eevee_floored, label="glossy colour (/ E_eevee)")
-    carried = " + ".join(name for name, used in (("metal", metal), ("dielectric", dielectric),
+    carried = " + ".join(name for name, used in (("glossy" if "glossy" in s.lobes else "metal", metal),
+                                                 ("dielectric", dielectric),
                                                  ("glass", glass is not None)) if used)
     return b.node("ShaderNodeBsdfGlossy", f"Specular ({carried})",
                   {"Color": glossy_color, "Roughness": s.base_roughness, "Normal": s.N}, distribution="GGX").outputs[0]
@@ -116,7 +117,13 @@ def _dielectric_share(b, s):
 def _metal_albedo(b, s, lobe):
     """Schlick metal, F0 = base colour, F90 = 1: albedo F0 A + B, Favg = F0 + (1 - F0)/21.
     With an edge tint, Cycles' F82 tint subtracts b V.H (1 - V.H)^6 from the Fresnel:
-    albedo - b C, Favg - b/126 (luts/shading.py derives both)."""
+    albedo - b C, Favg - b/126 (luts/shading.py derives both). A Glossy BSDF's Fresnel is its
+    colour at every angle (Cycles' ``microfacet_multi_ggx_aniso`` weighted by it): albedo
+    colour E, Favg = colour."""
+    if "glossy" in s.lobes:
+        b.frame("Base layer: the Glossy BSDF's colour, its Fresnel at every angle")
+        factor = ggx.compensation(b, s.base_color, s.base_color, lobe.k, lobe.Eavg, s.compensation, s.variant)
+        return b.vmath("MULTIPLY", b.scale(s.base_color, lobe.E, label="colour E"), factor, label="glossy albedo")
     single = b.vmath("MULTIPLY_ADD", s.base_color, lobe.A, lobe.B, label="F0 A + B")
     Favg = b.vmath("MULTIPLY_ADD", s.base_color, 1.0 - SCHLICK_EDGE_AVERAGE, SCHLICK_EDGE_AVERAGE,
                    label="Favg (metal)")

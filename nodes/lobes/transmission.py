@@ -14,7 +14,8 @@ tints the refraction c at both interfaces, c^2 = base colour, times the interior
 light in at (e1, t1), the later ones with the light spread (M_avg = t e / (1 - (1 - t) e)),
 M = e1 (t1 + (1 - t1) M_avg), 1 for a white glass (which in a furnace reads 1) and for a smooth one.
 
-each weighted by (1 - metallic) x transmission x what reaches it. The reflection joins the base
+each weighted by (1 - metallic) x transmission x what reaches it. A Glass BSDF (``tinted glass``)
+is the same glass with c its colour, which also tints the reflection. The reflection joins the base
 layer's glossy closure (one GGX closure, as EEVEE's Principled builds it); the base layer draws
 the refraction beside its diffuse, since EEVEE renders a refraction closure's colour by what lies
 beside it (``specular.py``). The dielectric and diffuse keep the rest."""
@@ -35,7 +36,7 @@ def layer(b, s, above):
     k_g = b.math("SUBTRACT", b.math("DIVIDE", 1.0, b.math("MAXIMUM", E_g, ggx.E_MIN), label="1/E_g"), 1.0,
                  label="1/E_g - 1")
     Eavg_g = ggx.glass_average(b, s.image, s.table, lobe)
-    tint = ggx.sqrt_color(b, s.clamped_base_color, "c = sqrt(base colour)")
+    tint, solid = _tints(b, s)
     F0_tint, reflected = ggx.dielectric_single(b, s.specular_tint, lobe)
     # Favg = c, the dielectric's where c is black (Cycles' generalized Schlick set-up)
     black = b.math("LESS_THAN", ggx.max_channel(b, tint, "c"), 1e-8, label="c black")
@@ -51,13 +52,15 @@ def layer(b, s, above):
                             (0.0, 0.0, 0.0), label="1 - F0 tint >= 0")
     kept = b.vmath("DIVIDE", not_reflected, b.math("SUBTRACT", 1.0, lobe.F0), label="(1 - F0 tint) / (1 - F0)")
     # EEVEE's refraction closure stands for the solid, both its interfaces: tinted c at each
-    refracted = b.vmath("MULTIPLY", b.scale(kept, refracted), s.clamped_base_color, label="refraction x c^2")
+    refracted = b.vmath("MULTIPLY", b.scale(kept, refracted), solid, label="refraction x c^2")
     with b.new_frame("Transmission: the solid's interior"):
-        interior = _interior(b, s, lobe, tint)
+        interior = _interior(b, s, lobe, tint, tint if "tinted glass" in s.lobes else None)
     refracted = b.vmath("MULTIPLY", refracted, interior, label="refraction x c^2 M(c)")
     share = s.transmission
     if "metal" in s.lobes:
         share = b.math("MULTIPLY", share, s.not_metallic, label="(1 - metallic) t")
+    if "tinted glass" in s.lobes:
+        reflected = b.vmath("MULTIPLY", reflected, tint, label="reflection x c")
     weight = b.scale(k, share, label="k x share")
     if above.reaching is not None:
         weight = b.vmath("MULTIPLY", weight, above.reaching, label="k x share x reaching")
@@ -65,11 +68,22 @@ def layer(b, s, above):
                  refraction=b.vmath("MULTIPLY", refracted, weight, label="glass refraction"))
 
 
-def _interior(b, s, lobe, c):
+def _tints(b, s):
+    """(c, the tint at each interface; c^2, the solid's): c = sqrt(base colour) for the
+    Principled's glass; the colour itself for a Glass BSDF (``tinted glass``), which also tints
+    its reflection by it (``generalized_schlick_bsdf`` with reflection and transmission tint = colour)."""
+    if "tinted glass" in s.lobes:
+        c = s.clamped_base_color
+        return c, b.vmath("MULTIPLY", c, c, label="c^2")
+    return ggx.sqrt_color(b, s.clamped_base_color, "c = sqrt(base colour)"), s.clamped_base_color
+
+
+def _interior(b, s, lobe, c, reflection_tint=None):
     """M(c), what the solid's interior keeps of the light it refracts (``luts.shading.
     glass_interior``): the first meeting inside (E1, t1) from its fits in N.V, roughness and
     x = 1/eta, the spread light after it (Ebar_in, Tbar_in) from theirs in roughness and x, Fms
-    scaled by the Compensation amount as every lobe's; 1 where the IOR is below 1."""
+    scaled by the Compensation amount as every lobe's; 1 where the IOR is below 1. A Glass BSDF
+    tints every reflection inside by ``reflection_tint`` too: each bounce back in keeps r e."""
     x = b.math("DIVIDE", 1.0, lobe.eta, label="x = 1/eta")
     x = b.math("MINIMUM", b.math("MAXIMUM", x, GLASS_INSIDE_X[0]), GLASS_INSIDE_X[1], label="x in the fit's range")
     r = s.roughness
@@ -84,7 +98,8 @@ def _interior(b, s, lobe, c):
                   label="Fms = c E / (1 - c (1 - E))")
     Fms = b.scale(Fms, s.compensation, label="Fms amount")
     e = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E), E, label="e = E + Fms amount (1 - E)")
-    left = b.vmath("MULTIPLY_ADD", e, b.math("SUBTRACT", t, 1.0), (1.0, 1.0, 1.0), label="1 - (1 - t) e")
+    bounced = e if reflection_tint is None else b.vmath("MULTIPLY", e, reflection_tint, label="r e")
+    left = b.vmath("MULTIPLY_ADD", bounced, b.math("SUBTRACT", t, 1.0), (1.0, 1.0, 1.0), label="1 - (1 - t) r e")
     M_avg = b.vmath("DIVIDE", b.scale(e, t), left, label="M_avg = t e / (1 - (1 - t) e)")
     mu = b.math("ADD", s.NoV, 0.0, clamp=True, label="N.V in [0, 1]")
     t1, first_loss, _ = _side_by_side(b, (GLASS_FIRST_TRANSMITTED, GLASS_FIRST_LOSS), (mu, r, x), "t1, (1 - E1) / r^2")
@@ -92,7 +107,9 @@ def _interior(b, s, lobe, c):
                 ggx.E_MIN, label="E1")
     t1 = b.math("ADD", t1, 0.0, clamp=True, label="t1 in [0, 1]")
     e1 = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E1), E1, label="e1 = E1 + Fms amount (1 - E1)")
-    stays = b.vmath("MULTIPLY_ADD", M_avg, b.math("SUBTRACT", 1.0, t1), t1, label="t1 + (1 - t1) M_avg")
+    if reflection_tint is not None:
+        M_avg = b.vmath("MULTIPLY", M_avg, reflection_tint, label="r M_avg")
+    stays = b.vmath("MULTIPLY_ADD", M_avg, b.math("SUBTRACT", 1.0, t1), t1, label="t1 + (1 - t1) r M_avg")
     M = b.vmath("MULTIPLY", e1, stays, label="M = e1 (t1 + (1 - t1) M_avg)")
     bubble = b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1")
     return b.mix("VECTOR", bubble, M, (1.0, 1.0, 1.0), label="M (1 below IOR 1)")

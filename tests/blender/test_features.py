@@ -374,7 +374,7 @@ def test_features_eevee_cannot_show_leave_its_render_unchanged(coverage):
     for obj in (obj for obj in scene.objects if obj.type == "MESH"):
         feature = obj.name.rsplit(" r", 1)[0]
         material = obj.material_slots[0].material
-        for node in nodes.convert.principled_nodes(material.node_tree) if feature in changed else ():
+        for node in nodes.convert.bsdf_nodes(material.node_tree) if feature in changed else ():
             for key, value in ignored[feature].items():
                 node.inputs[key].default_value = value  # its twin follows
     bpy.context.view_layer.update()

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import luts
-from luts import exr, integrals, microfacet, shading
+from luts import conductor, exr, integrals, microfacet, shading
 
 import reference
 from cycles_tables import GGX_E, GGX_EAVG
@@ -1018,3 +1018,37 @@ def test_the_glass_interior_stays_a_fraction_in_hard_cases(roughness, ior, base)
 
 def test_a_bubble_has_no_interior_to_lose_light_in():
     assert np.array_equal(shading.glass_interior(0.5, 0.9, 0.75, np.array([0.8, 0.3, 0.1])), np.ones(3))
+
+
+# n, k per channel (550 / 650, 550, 450 nm; refraction indices from published optical constants)
+CONDUCTORS = {"gold": ((0.18299, 0.42108, 1.3734), (3.4242, 2.3459, 1.7704)),
+              "copper": ((0.27105, 0.67693, 1.3164), (3.6092, 2.6248, 2.2921)),
+              "aluminium": ((1.3456, 0.96521, 0.61722), (7.4746, 6.3995, 5.3031)),
+              "silver": ((0.155, 0.117, 0.138), (4.83, 3.12, 2.15)),
+              "iron": ((2.91, 2.95, 2.59), (3.08, 2.93, 2.77))}
+
+
+def test_the_conductor_fresnel_is_the_dielectric_one_without_extinction_and_known_at_normal_incidence():
+    mu = np.linspace(0.01, 1.0, 50)
+    assert np.allclose(microfacet.fresnel_conductor(1.5, 0.0, mu), microfacet.fresnel_dielectric(mu, 1.5), atol=1e-9)
+    n, k = np.array(CONDUCTORS["gold"])
+    assert np.allclose(microfacet.fresnel_conductor(n, k, 1.0), ((n - 1) ** 2 + k ** 2) / ((n + 1) ** 2 + k ** 2))
+
+
+@pytest.mark.parametrize("metal", CONDUCTORS)
+def test_the_fitted_f82_metal_reflects_what_the_conductor_reflects_over_a_sphere(metal):
+    """Over a sphere's disc (N.V weighted) the F82 metal's albedo F0 A + B - b C is within 0.6%
+    of the conductor's exact one at every roughness, each channel (the F82 curve through F(0)
+    and F(82 deg) reads 2.2% off on gold's blue)."""
+    n, k = CONDUCTORS[metal]
+    F0, tint = conductor.f82_metal(n, k)
+    NoV = (np.arange(48) + 0.5) / 48
+    for roughness in (0.05, 0.3, 0.7, 1.0):
+        lobe = integrals._Lobe(NoV, np.full_like(NoV, roughness), 4096)
+        A, B = integrals.schlick_moments(lobe)
+        C = integrals.f82_moment(lobe)
+        for channel in range(3):
+            exact = integrals.conductor_albedo(lobe, n[channel], k[channel])
+            b = shading.f82_factor(F0[channel], tint[channel])
+            fitted = F0[channel] * A + B - b * C
+            assert np.sum(fitted * NoV) / np.sum(exact * NoV) == pytest.approx(1.0, abs=0.006), (roughness, channel)
