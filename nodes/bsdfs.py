@@ -167,3 +167,9 @@ def renames(node):
 def fixed(node):
     return kind(node).fixed(node)
 
+
+def distributions(node):
+    """The Distribution choices ``node`` offers (none for a node without one)."""
+    prop = node.bl_rna.properties.get("distribution")
+    return {item.identifier for item in prop.enum_items} if prop is not None else set()
+

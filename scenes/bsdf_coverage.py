@@ -2,7 +2,7 @@
 Physical Conductor, Glass, Sheen), each a material of that one node, for converting and comparing
 EEVEE with Cycles as the Principled's coverage scene does (``coverage``)."""
 
-from ..nodes import compat, identity
+from ..nodes import bsdfs, compat, identity
 from . import furnace
 
 ROUGHNESS = [0.2, 0.5, 0.8, 1.0]
@@ -43,8 +43,7 @@ def material(name, bl_idname, inputs, settings, roughness):
     tree = material.node_tree
     tree.nodes.clear()
     node = tree.nodes.new(bl_idname)
-    if "distribution" in node.bl_rna.properties and "MULTI_GGX" in {
-            item.identifier for item in node.bl_rna.properties["distribution"].enum_items}:
+    if "MULTI_GGX" in bsdfs.distributions(node):
         node.distribution = "MULTI_GGX"
     for key, value in settings.items():
         setattr(node, key, value)
@@ -69,4 +68,3 @@ def build_scene(rows, roughness=ROUGHNESS, cell_px=64):
 def transmissive_rows(rows):
     """The indices of ``rows`` whose spheres Cycles must render as solids (``measure.solid_cycles``)."""
     return [index for index, spec in enumerate(rows.values()) if spec[0] in TRANSMISSIVE]
-

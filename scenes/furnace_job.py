@@ -6,7 +6,7 @@ import os
 import bpy
 
 from .. import jobs
-from ..nodes import convert, identity, library, user_groups
+from ..nodes import bsdfs, convert, identity, library, user_groups
 from . import furnace, measure, picture, readout, report
 
 SCENE_NAME = "Compensated PBR Furnace"
@@ -60,17 +60,12 @@ def _copy_builder(material, mode):
                 for link in list(node.inputs["Roughness"].links):
                     copy.node_tree.links.remove(link)
                 node.inputs["Roughness"].default_value = roughness
-            if distribution in _distributions(node):
+            if distribution in bsdfs.distributions(node):
                 node.distribution = distribution
         if mode == "NODE":
             convert.convert([copy], variant)
         return copy
     return build
-
-
-def _distributions(node):
-    prop = node.bl_rna.properties.get("distribution")
-    return {item.identifier for item in prop.enum_items} if prop is not None else set()
 
 
 def remove_previous(keep):

@@ -1,12 +1,12 @@
-"""Anisotropy, on the metal, dielectric and Glossy BSDF specular. EEVEE draws GGX isotropic (its Principled
-ignores Anisotropic); Cycles stretches the lobe along the tangent, alpha_x = r^2 / aspect and
-alpha_y = r^2 aspect, aspect = sqrt(1 - 0.9 a), each clamped to 1, and compensates it as an
-isotropic lobe of r' = (alpha_x alpha_y)^(1/4) (``microfacet_ggx_preserve_energy``), which is
-below r where alpha_x clamps (r > 0.56 at a = 1). So the base lobe is compensated and drawn
-at r' (``roughness``), and its albedo scaled by E(N.V, r_eff) / E(N.V, r'), r_eff the
-roughness of the isotropic lobe whose albedo matches the stretched one's, seen at the view's
-N.V and azimuth against the tangent (``luts/shading.anisotropic_roughness``): one texel fetch
-more (E(r') is the base lobe's own)."""
+"""Anisotropy, on the metal, dielectric and Glossy BSDF specular. EEVEE draws GGX isotropic (its
+Principled ignores Anisotropic); Cycles stretches the lobe along the tangent, alpha_x = r^2 /
+aspect and alpha_y = r^2 aspect, aspect = sqrt(1 - 0.9 a), each clamped to 1 (a Glossy BSDF by
+its own mapping, ``_glossy_alphas``), and compensates it as an isotropic lobe of r' = (alpha_x
+alpha_y)^(1/4) (``microfacet_ggx_preserve_energy``), which is below r where alpha_x clamps (r >
+0.56 at a = 1). So the base lobe is compensated and drawn at r' (``roughness``), and its albedo
+scaled by E(N.V, r_eff) / E(N.V, r'), r_eff the roughness of the isotropic lobe whose albedo
+matches the stretched one's, seen at the view's N.V and azimuth against the tangent
+(``luts/shading.anisotropic_roughness``): one texel fetch more (E(r') is the base lobe's own)."""
 
 import math
 
