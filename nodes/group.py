@@ -294,6 +294,11 @@ class Inputs:
         return _clamped(b, inp["Anisotropic"], "anisotropy in [0, 1]")
 
     @_sanitized
+    def glossy_anisotropy(self, b, inp):  # the Glossy BSDF's, signed (``anisotropy._glossy_alphas``)
+        limited = b.math("MINIMUM", inp["Anisotropic"], anisotropy.GLOSSY_ANISOTROPY_MAX)
+        return b.math("MAXIMUM", limited, -anisotropy.GLOSSY_ANISOTROPY_MAX, label="anisotropy in [-0.99, 0.99]")
+
+    @_sanitized
     def sheen_weight(self, b, inp):
         return b.math("MAXIMUM", inp["Sheen Weight"], 0.0, label="sheen >= 0")
 

@@ -29,9 +29,9 @@ ROWS = {
 TRANSMISSIVE = {"ShaderNodeBsdfGlass"}
 
 
-def available(rows=ROWS):
-    """The rows this Blender has the nodes of (the Metallic BSDF is from 4.3 on)."""
-    return {label: spec for label, spec in rows.items()
+def available():
+    """The ROWS this Blender has the nodes of (the Metallic BSDF is from 4.3 on)."""
+    return {label: spec for label, spec in ROWS.items()
             if spec[0] != "ShaderNodeBsdfMetallic" or compat.HAS_METALLIC_BSDF}
 
 

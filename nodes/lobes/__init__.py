@@ -61,14 +61,9 @@ class Reader:
         return any(not c == from_value for c in ((v,) if isinstance(v, float) else tuple(v)[:3]))
 
 
-def used(tree, node):
-    """The lobes ``node`` (a Principled BSDF in ``tree``) uses: an input linked or animated
-    counts as used, and so does NaN."""
-    return principled(Reader(tree, node))
-
-
 def principled(reader):
-    """The lobes of the Principled BSDF ``reader`` reads."""
+    """The lobes of the Principled BSDF ``reader`` reads: an input linked or animated counts as
+    used, and so does NaN."""
     above, below, differs = reader.above, reader.below, reader.differs
     metal = above("Metallic", 0.0)
     not_metal = below("Metallic", 1.0)

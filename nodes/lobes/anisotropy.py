@@ -33,8 +33,7 @@ def _glossy_alphas(b, s):
     alpha_x = alpha (1 - a), alpha_y = alpha / (1 - a) for a >= 0, alpha_x = alpha / (1 + a),
     alpha_y = alpha (1 + a) below; each clamped to 1 as every GGX closure's."""
     b.frame("Anisotropy: the Glossy BSDF's stretched lobe")
-    a = b.math("MINIMUM", b.math("MAXIMUM", s.inputs["Anisotropic"], -GLOSSY_ANISOTROPY_MAX), GLOSSY_ANISOTROPY_MAX,
-               label="a in [-0.99, 0.99]")
+    a = s.glossy_anisotropy
     alpha = b.math("MULTIPLY", s.roughness, s.roughness, label="alpha = r^2")
     kept = b.math("SUBTRACT", 1.0, b.math("ABSOLUTE", a), label="1 - |a|")
     wide = b.math("MINIMUM", b.math("DIVIDE", alpha, kept), 1.0, label="alpha / (1 - |a|) <= 1")

@@ -105,7 +105,7 @@ def test_linked_animated_and_driven_inputs_count_as_used(nodes):
     principled.inputs["Metallic"].keyframe_insert("default_value", frame=1)  # 0 at every frame
     driver = principled.inputs["Alpha"].driver_add("default_value")
     driver.driver.expression = "1.0"
-    assert nodes.lobes.used(tree, principled) == {"metal", "dielectric", "coat", "alpha"}
+    assert nodes.bsdfs.used(tree, principled) == {"metal", "dielectric", "coat", "alpha"}
     nodes.convert.convert([m])
     twin = nodes.library.group_nodes(m)[0]
     assert nodes.library.carried(twin.node_tree) == {"metal", "dielectric", "coat", "alpha"}
