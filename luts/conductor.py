@@ -13,7 +13,7 @@ import functools
 import numpy as np
 
 from . import integrals
-from .shading import f82_factor
+from .shading import F82_SCHLICK, f82_factor
 
 
 # The F82-tint metal's albedo is linear in (F0, b): F0 A + B - b C (``integrals.schlick_moments``,
@@ -48,3 +48,19 @@ def f82_metal(n, k):
         F0s.append(F0)
         tints.append(max(1.0 - float(b) / f82_factor(F0, 0.0), 0.0))
     return tuple(F0s), tuple(tints)
+
+
+# Under a thin film Cycles takes a metal's n and k from its F0 and F82 (Gulbrandsen 2014,
+# ``thin_film.gulbrandsen_nk``), which is one to one: r = F0 = ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2)
+# and g from n = g n_min + (1 - g) n_max, n_min = (1 - r)/(1 + r), n_max = (1 + sqrt r)/(1 - sqrt r).
+# The F82 metal of that (r, g) has the film see the conductor's own n + ik.
+def gulbrandsen_metal(n, k):
+    """(F0, edge tint) per channel, tuples, of the F82 metal whose Gulbrandsen n, k are the
+    conductor's ``n``, ``k`` (tuples of three); the tint g / Schlick's F82, >= 0."""
+    n, k = np.asarray(n, dtype=np.float64), np.asarray(k, dtype=np.float64)
+    r = ((n - 1.0) ** 2 + k**2) / ((n + 1.0) ** 2 + k**2)
+    sqrt_r = np.sqrt(r)
+    n_min, n_max = (1.0 - r) / (1.0 + r), (1.0 + sqrt_r) / (1.0 - sqrt_r)
+    g = np.clip((n_max - n) / (n_max - n_min), 0.0, 1.0)
+    tint = g / (r + (1.0 - r) * F82_SCHLICK)
+    return tuple(float(v) for v in r), tuple(float(v) for v in tint)

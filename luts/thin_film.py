@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .shading import F82_SCALE, F82_SCHLICK, f82_factor
+
 
 @dataclass(frozen=True)
 class Sensitivity:
@@ -86,44 +88,136 @@ def amplitudes(cos_i, eta):
             safe_divide(eta * cos_i - cos_t, eta * cos_i + cos_t)), cos_t
 
 
-# S(OPD) = the colour of cos(2 pi OPD / lambda) against the sensitivity curves, S(0) = 1
-# (Belcour & Barla, eq. 11). Over a lobe the OPD spreads with standard deviation sigma: each
-# cosine's average is damped by exp(-(position s)^2 / 2), the Gaussian's characteristic function.
-def sensitivity(OPD, sigma=0.0, model=REC709_FIT):
+# S(OPD) = the colour of exp(i 2 pi OPD / lambda) against the sensitivity curves, S(0) = 1
+# (Belcour & Barla, eq. 11): each term a Gaussian in wavenumber, whose transform is
+# amplitude exp(i position k) exp(-variance k^2). Over a lobe the OPD spreads with standard
+# deviation sigma: each phasor's average is damped by exp(-(position s)^2 / 2), the Gaussian's
+# characteristic function. Returns (real part, imaginary part), each (..., 3).
+def sensitivity_phasor(OPD, sigma=0.0, model=REC709_FIT):
     k = 2e-9 * np.pi * np.asarray(OPD, dtype=np.float64)[..., None]
     s = 2e-9 * np.pi * np.asarray(sigma, dtype=np.float64)[..., None]
-    total = 0.0
+    re = im = 0.0
     for amplitude, position, variance in (np.array(term) for term in model.terms):
-        total = total + amplitude * np.cos(position * k) * np.exp(-variance * k**2 - 0.5 * (position * s) ** 2)
-    return total @ np.array(model.to_rgb).T
+        envelope = amplitude * np.exp(-variance * k**2 - 0.5 * (position * s) ** 2)
+        re, im = re + envelope * np.cos(position * k), im + envelope * np.sin(position * k)
+    to_rgb = np.array(model.to_rgb).T
+    return re @ to_rgb, im @ to_rgb
 
 
-# Per polarisation R = R12 + Rs + sum_m 2 C_m cos(m phi) S(m OPD), Rs = T121^2 R23 / (1 - R12 R23),
-# C_m = (Rs - T121) (R12 R23)^(m/2), phi = pi - phi12 + phi23, OPD = 2 n_film d cos(theta_film)
-# (Belcour & Barla 2017, eq. 10). At dielectric interfaces the phases are 0 or pi, so
-# C_m cos(m phi) = (Rs - T121) rho^m with rho = -r12 r23, the signed amplitudes' product.
-def reflectance(cos_theta, thickness, film_ior=1.33, ior=1.5, spread=0.0, model=REC709_FIT):
-    """Linear Rec.709 reflectance of the film at incidence cosine ``cos_theta``, shape (..., 3),
-    with ``model``'s sensitivities; with ``spread``, the standard deviation of the cosine over a
-    lobe, its average there."""
-    cos_theta, thickness, film_ior, ior, spread = np.broadcast_arrays(
-        *(np.asarray(v, dtype=np.float64) for v in (cos_theta, thickness, film_ior, ior, spread)))
+def sensitivity(OPD, sigma=0.0, model=REC709_FIT):
+    """The real part of ``sensitivity_phasor``: the colour of cos(2 pi OPD / lambda)."""
+    return sensitivity_phasor(OPD, sigma, model)[0]
+
+
+# Per polarisation R = R12 + Rs + sum_m 2 C_m Re(exp(i m phi) S(m OPD)),
+# Rs = T121^2 R23 / (1 - R12 R23), C_m = (Rs - T121) (R12 R23)^(m/2), exp(i phi) the phase
+# shifts at both interfaces, exp(i phi23) times -sign(r12) (Belcour & Barla 2017, eq. 10).
+# ``R23`` and the phasor's parts broadcast against (..., 3).
+def _airy(R12, R23, phasor, OPD, sigma, model):
+    T121 = 1.0 - R12
+    r123 = np.sqrt(R12 * R23)
+    Rs = safe_divide(T121**2 * R23, 1.0 - R12 * R23)
+    total, term = R12 + Rs, Rs - T121
+    power = phasor
+    for m in range(1, ORDERS + 1):
+        term = term * r123
+        re, im = sensitivity_phasor(m * OPD, m * sigma, model)
+        total = total + 2.0 * term * (power[0] * re - power[1] * im)
+        power = (power[0] * phasor[0] - power[1] * phasor[1], power[0] * phasor[1] + power[1] * phasor[0])
+    return total
+
+
+def _film_layer(cos_theta, thickness, film_ior, spread):
+    """The air | film interface: the faded film IOR, its signed amplitudes, the cosine in the
+    film, the OPD 2 n d cos(film) and its spread over a lobe whose cosine spreads by ``spread``."""
     film_ior = film_ior_faded(thickness, film_ior)
     r12, cos_film = amplitudes(cos_theta, film_ior)
-    r23, _ = amplitudes(cos_film, safe_divide(ior, film_ior))
     OPD = 2.0 * film_ior * thickness * cos_film
     # d cos_film / d cos_theta = cos_theta / (film_ior^2 cos_film), by Snell's law
     sigma = 2.0 * film_ior * thickness * spread * cos_theta / np.maximum(film_ior**2 * cos_film, 1e-6)
-    rgb = np.zeros(cos_theta.shape + (3,))
+    return film_ior, r12, cos_film, OPD, sigma
+
+
+def reflectance(cos_theta, thickness, film_ior=1.33, ior=1.5, spread=0.0, model=REC709_FIT):
+    """Linear Rec.709 reflectance of the film over a dielectric at incidence cosine
+    ``cos_theta``, shape (..., 3), with ``model``'s sensitivities; with ``spread``, the standard
+    deviation of the cosine over a lobe, its average there. At dielectric interfaces the phases
+    are 0 or pi: exp(i phi) = -sign(r12 r23)."""
+    cos_theta, thickness, film_ior, ior, spread = np.broadcast_arrays(
+        *(np.asarray(v, dtype=np.float64) for v in (cos_theta, thickness, film_ior, ior, spread)))
+    film_ior, r12, cos_film, OPD, sigma = _film_layer(cos_theta, thickness, film_ior, spread)
+    r23, _ = amplitudes(cos_film, safe_divide(ior, film_ior))
+    rgb = 0.0
     for a12, a23 in zip(r12, r23):  # s, then p
-        R12, R23 = a12**2, a23**2
-        T121 = 1.0 - R12
-        Rs = safe_divide(T121**2 * R23, 1.0 - R12 * R23)
-        rho = -a12 * a23
-        rgb += 0.5 * (R12 + Rs)[..., None]
-        for m in range(1, ORDERS + 1):
-            rgb += ((Rs - T121) * rho**m)[..., None] * sensitivity(m * OPD, m * sigma, model)
+        phasor = (-np.sign(a12 * a23)[..., None], 0.0)
+        rgb = rgb + 0.5 * _airy((a12**2)[..., None], (a23**2)[..., None], phasor, OPD, sigma, model)
     return np.clip(rgb, 0.0, 1.0)
+
+
+# Cycles' Principled (and Metallic F82) metal under a film: n and k per channel from F0 and
+# F82 = F(1/7) by Gulbrandsen 2014, "Artist Friendly Metallic Fresnel", eqs. 3 and 4 (r = F0,
+# g = F82): n = g (1 - r)/(1 + r) + (1 - g) (1 + sqrt r)/(1 - sqrt r),
+# k = sqrt((r (n + 1)^2 - (n - 1)^2) / (1 - r)).
+def gulbrandsen_nk(F0, F82):
+    r = np.minimum(F0, 0.999)
+    sqrt_r = np.sqrt(r)
+    n = F82 * (1.0 - r) / (1.0 + r) + (1.0 - F82) * (1.0 + sqrt_r) / (1.0 - sqrt_r)
+    k = np.sqrt(np.maximum((r * (n + 1.0) ** 2 - (n - 1.0) ** 2) / (1.0 - r), 0.0))
+    return n, k
+
+
+# The film | metal interface (Born & Wolf 14.4.1, with n + ik): the phase shifts of s and p as
+# unit phasors; u^2, v^2 the real and imaginary parts of sqrt(n~^2 - eta1^2 sin^2) squared. Its
+# reflectance is the F82 curve through F0' of n / eta1, k / eta1 and the metal's F82 in air, as
+# Cycles' ``fresnel_conductor_polarized`` computes it when given an F82.
+def _conductor_phasors(cos_i, eta1, n, k):
+    t1 = n**2 - k**2 - eta1**2 * (1.0 - cos_i**2)
+    t2 = np.sqrt(t1**2 + (2.0 * n * k) ** 2)
+    u2, v2 = np.maximum(0.5 * (t2 + t1), 0.0), np.maximum(0.5 * (t2 - t1), 0.0)
+    u, v = np.sqrt(u2), np.sqrt(v2)
+
+    def unit(re, im):
+        magnitude = np.hypot(re, im)
+        zero = magnitude == 0.0
+        return np.where(zero, 1.0, re / np.where(zero, 1.0, magnitude)), np.where(zero, 0.0, im / np.where(zero, 1.0, magnitude))
+    s = unit(-u2 - v2 + (eta1 * cos_i) ** 2, -2.0 * eta1 * cos_i * v)
+    p = unit(((n**2 + k**2) * cos_i) ** 2 - eta1**2 * (u2 + v2),
+             2.0 * eta1 * cos_i * (2.0 * n * k * u - (n**2 - k**2) * v))
+    return s, p
+
+
+def metal_reflectance(cos_theta, thickness, F0, F82, film_ior=1.33, spread=0.0, model=REC709_FIT):
+    """Linear Rec.709 reflectance of the film over the F82 metal of ``F0`` and ``F82`` (each
+    (..., 3), F82 its Fresnel at cos 1/7 in air) at incidence cosine ``cos_theta``, as Cycles
+    renders the Principled's metal from 5.0; ``spread`` as for ``reflectance``."""
+    cos_theta, thickness, film_ior, spread = np.broadcast_arrays(
+        *(np.asarray(v, dtype=np.float64) for v in (cos_theta, thickness, film_ior, spread)))
+    F0, F82 = np.asarray(F0, dtype=np.float64), np.asarray(F82, dtype=np.float64)
+    film_ior, r12, cos_film, OPD, sigma = _film_layer(cos_theta, thickness, film_ior, spread)
+    n, k = gulbrandsen_nk(F0, F82)
+    eta1, mu = film_ior[..., None], cos_film[..., None]
+    F0_film = ((n / eta1 - 1.0) ** 2 + (k / eta1) ** 2) / ((n / eta1 + 1.0) ** 2 + (k / eta1) ** 2)
+    b = F82_SCALE * (F0_film + (1.0 - F0_film) * F82_SCHLICK - F82)
+    R23 = np.clip(F0_film + (1.0 - F0_film) * (1.0 - mu) ** 5 - b * mu * (1.0 - mu) ** 6, 0.0, 1.0)
+    rgb = 0.0
+    for a12, (re, im) in zip(r12, _conductor_phasors(mu, eta1, n, k)):
+        sign = -np.sign(a12)[..., None]
+        rgb = rgb + 0.5 * _airy((a12**2)[..., None], R23, (re * sign, im * sign), OPD, sigma, model)
+    return np.clip(rgb, 0.0, 1.0)
+
+
+def metal_difference(NoV, roughness, thickness, F0, tint, film_ior=1.33, model=REC709_FIT):
+    """What the film changes in the F82 metal's Fresnel (``F0``, edge ``tint``, each (..., 3)),
+    per channel: the film's reflectance at the lobe's mean V.H (oscillations damped by its
+    spread) less the bare metal's there. The lobe's albedo E times it, added to the bare single
+    scattering, follows the filmed Fresnel integrated over the lobe (test_luts: 1% / 2% / 4% on
+    average at roughness 0.1 / 0.3 / 0.6); unlike a ratio it holds where the bare metal is black."""
+    VoH, spread = lobe_view(NoV, roughness)
+    F0, tint = np.asarray(F0, dtype=np.float64), np.asarray(tint, dtype=np.float64)
+    F82 = tint * (F0 + (1.0 - F0) * F82_SCHLICK)
+    mu = VoH[..., None]
+    bare = np.clip(F0 + (1.0 - F0) * (1.0 - mu) ** 5 - f82_factor(F0, tint) * mu * (1.0 - mu) ** 6, 0.0, 1.0)
+    return metal_reflectance(VoH, thickness, F0, F82, film_ior, spread, model) - bare
 
 
 def _polynomial(c, NoV, roughness):

@@ -11,7 +11,7 @@ are those of the nodes' OSL sources (``intern/cycles/kernel/osl/shaders/node_*_b
 from dataclasses import dataclass, field
 
 from ..luts import conductor
-from . import lobes
+from . import compat, lobes
 
 # Principled inputs the group does not model: a Principled using one (on, or linked) refuses the
 # whole material (Thin Wall, in 5.3 but not 5.0, changes EEVEE's glass and subsurface)
@@ -19,6 +19,7 @@ UNMODELLED = ("Thin Wall",)
 GGX = ("GGX", "MULTI_GGX")
 NORMALS = {"Normal": "Normal"}
 ANISOTROPY = {"Anisotropic": "Anisotropy", "Anisotropic Rotation": "Rotation", "Tangent": "Tangent"}
+FILM = ("Thin Film Thickness", "Thin Film IOR")
 BLACK = (0.0, 0.0, 0.0, 1.0)
 WHITE = (1.0, 1.0, 1.0, 1.0)
 
@@ -27,13 +28,13 @@ WHITE = (1.0, 1.0, 1.0, 1.0)
 class Kind:
     """How one node type maps onto the group: ``sources(node)``, {group input: the node's input
     it mirrors}; ``lobes(reader)``, the lobes it uses (``lobes.Reader`` of the node);
-    ``fixed(node)``, {group input: value} held whatever the node's inputs (computed from its
-    values where a linked or animated one could not be: ``left_to_eevee`` says so);
+    ``fixed(node, reader)``, {group input: value} held whatever the node's inputs (computed from
+    its values where a linked or animated one could not be: ``left_to_eevee`` says so);
     ``left_to_eevee(node, reader)``, why the group does not model this node, or None."""
     name: str
     sources: object
     lobes: object
-    fixed: object = field(default=lambda node: {})
+    fixed: object = field(default=lambda node, reader: {})
     left_to_eevee: object = field(default=lambda node, reader: None)
 
     def compensated(self, node):
@@ -62,9 +63,11 @@ def _glossy_lobes(reader):
 
 
 # --- Metallic BSDF: F82 is the Principled's edge-tinted metal (``microfacet_f82_tint``, F0 = Base
-# Color, F82 = Edge Tint, the Principled's anisotropy); the Physical Conductor its fitted F82 metal
+# Color, F82 = Edge Tint, the Principled's anisotropy and thin film); the Physical Conductor an
+# F82 metal made from its n, k (``_metallic_fixed``)
 def _metallic_sources(node):
-    sources = {"Roughness": "Roughness", **NORMALS, **ANISOTROPY}
+    sources = {"Roughness": "Roughness", **NORMALS, **ANISOTROPY,
+               **{name: name for name in FILM if name in node.inputs}}
     if node.fresnel_type == "F82":
         sources.update({"Base Color": "Base Color", "Specular Tint": "Edge Tint"})
     return sources
@@ -76,14 +79,18 @@ def _metallic_lobes(reader):
         found.add("edge tint")
     if reader.above("Anisotropy", 0.0):
         found.add("anisotropic")
+    if compat.CYCLES_FILMS_METALS and reader.above("Thin Film Thickness", 0.0):
+        found.add("thin film")
     return frozenset(found)
 
 
-def _metallic_fixed(node):
+def _metallic_fixed(node, reader):
     fixed = {"Metallic": 1.0}
     if node.fresnel_type == "PHYSICAL_CONDUCTOR":
-        F0, tint = conductor.f82_metal(tuple(node.inputs["IOR"].default_value),
-                                       tuple(node.inputs["Extinction"].default_value))
+        # under a film, the metal whose Gulbrandsen n, k are the conductor's (the film's phases
+        # and reflectance follow them); bare, the one whose albedo is fitted to the conductor's
+        metal = conductor.gulbrandsen_metal if "thin film" in _metallic_lobes(reader) else conductor.f82_metal
+        F0, tint = metal(tuple(node.inputs["IOR"].default_value), tuple(node.inputs["Extinction"].default_value))
         fixed.update({"Base Color": (*F0, 1.0), "Specular Tint": (*tint, 1.0)})
     return fixed
 
@@ -99,12 +106,12 @@ def _metallic_left(node, reader):
 # --- Glass BSDF: the transmission lobe with its colour on the reflection and at each interface
 # (``generalized_schlick_bsdf``, reflection and transmission tint = colour), where the Principled's
 # glass leaves the reflection white and tints each interface sqrt(base colour)
-def _glass_fixed(node):
+def _glass_fixed(node, reader):
     return {"Transmission Weight": 1.0, "Metallic": 0.0, "Specular IOR Level": 0.5, "Specular Tint": WHITE}
 
 
 # --- Sheen BSDF: Microfiber is the Principled's sheen alone (``sheen_bsdf``, weight = colour)
-def _sheen_fixed(node):
+def _sheen_fixed(node, reader):
     return {"Sheen Weight": 1.0, "Base Color": BLACK}
 
 
@@ -164,8 +171,9 @@ def renames(node):
     return {source: target for target, source in kind(node).sources(node).items()}
 
 
-def fixed(node):
-    return kind(node).fixed(node)
+def fixed(tree, node):
+    """{twin input: value} ``node``'s twin holds whatever its inputs (``Kind.fixed``)."""
+    return kind(node).fixed(node, lobes.Reader(tree, node))
 
 
 def distributions(node):

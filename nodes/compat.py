@@ -18,6 +18,10 @@ EEVEE_SHARES_REFRACTION_BY_WEIGHT = VERSION >= (4, 5, 0)
 # 5.0, tabulated Rec.709 curves from 5.0 (mirror renders: within 2e-6 of the first on 4.2 and
 # 4.5, 5e-4 of the second on 5.0 and 5.3; luts/thin_film.py).
 THIN_FILM_SENSITIVITY = thin_film.XYZ_FIT if VERSION < (5, 0, 0) else thin_film.REC709_FIT
+# Cycles films the Principled's (and the Metallic BSDF's) metal from 5.0; 4.2 and 4.5 render it bare
+# (mirror renders: 4.5 within 3e-6 of the bare F82 metal, 5.0 and 5.3 within 2e-3 of
+# luts/thin_film.metal_reflectance)
+CYCLES_FILMS_METALS = VERSION >= (5, 0, 0)
 
 # Cycles' Principled Diffuse Roughness: Fujii's Oren-Nayar with EON's multiple scattering
 # (luts/diffuse.py) from 5.1 on; its furnace albedo at N.V 0.985 and 0.6 within 5e-4 of the

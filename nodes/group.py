@@ -34,8 +34,8 @@ GROUP_NAME = "Compensated PBR"
 # 10: past the cubic's end, the walk's absorbed tail; the light through the object drawn facing away;
 # 11: a tinted glass's rough interior (what a solid keeps of a tinted light); 12: its first meeting inside
 # following the view's N.V; 13: EEVEE's alone (beside the Principled, not in its place), the Principled's panels,
-# ranges and tooltips. Groups of version 12 and before carry a Cycles output (legacy.py).
-GROUP_VERSION = 13
+# ranges and tooltips; 14: the thin film over the metal too (Cycles 5.0 on). Groups of version 12 and before carry a Cycles output (legacy.py).
+GROUP_VERSION = 14
 LEGACY_VERSION = 12
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
@@ -190,9 +190,21 @@ class Inputs:
         return diffuse.factor(self.b, self)
 
     @functools.cached_property
+    def film(self):
+        """The air | film interface and the film's sensitivities (``thin_film.Film``)."""
+        return thin_film.Film(self.b, self)
+
+    @functools.cached_property
     def film_ratio(self):
         """What the thin film makes of the dielectric's albedo (``thin_film.ratio``), or None."""
         return thin_film.ratio(self.b, self) if "thin film" in self.lobes else None
+
+    def metal_film_difference(self, tint):
+        """What the thin film changes in the F82 metal's Fresnel (``thin_film.metal_difference``),
+        or None where there is none or this Blender's Cycles leaves metals bare."""
+        if "thin film" not in self.lobes or not compat.CYCLES_FILMS_METALS:
+            return None
+        return thin_film.metal_difference(self.b, self, tint)
 
     @functools.cached_property
     def refraction_ior(self):

@@ -38,12 +38,12 @@ class TreeBuilder:
 
     @contextmanager
     def new_frame(self, label):
-        """Nodes created inside the ``with`` go into a new frame ``label``; then the current
-        frame again."""
+        """Nodes created inside the ``with`` go into a new frame ``label`` (what it yields); then
+        the current frame again."""
         current = self._frame
-        self.frame(label)
+        frame = self.frame(label)
         try:
-            yield
+            yield frame
         finally:
             self._frame = current
 

@@ -96,7 +96,7 @@ def sync(tree, bsdf, twin, links):
         changed |= _mirror_links(tree, links, source, target)
         if hasattr(source, "default_value") and not target.hide_value:
             changed |= _hold(target, source.default_value)
-    for name, value in bsdfs.fixed(bsdf).items():
+    for name, value in bsdfs.fixed(tree, bsdf).items():
         changed |= _mirror_links(tree, links, None, targets[name]) | _hold(targets[name], value)
     changed |= animation.mirror(tree, bsdf, twin, renames)
     return changed

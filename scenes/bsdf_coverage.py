@@ -25,14 +25,23 @@ ROWS = {
     "Glass tinted": ("ShaderNodeBsdfGlass", {"Color": (0.8, 0.3, 0.1, 1.0), "IOR": 1.5}, {}),
     "Glass white": ("ShaderNodeBsdfGlass", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 1.5}, {}),
     "Sheen": ("ShaderNodeBsdfSheen", {"Color": (0.9, 0.8, 0.7, 1.0)}, {}),
+    # metals under a 500 nm film (film IOR 1.33), which Cycles renders from 5.0
+    "Metallic F82 filmed": ("ShaderNodeBsdfMetallic", {"Base Color": COPPER, "Thin Film Thickness": 500.0},
+                            {"fresnel_type": "F82"}),
+    "Conductor gold filmed": ("ShaderNodeBsdfMetallic", {"IOR": CONDUCTORS["gold"][0], "Extinction": CONDUCTORS["gold"][1],
+                                                        "Thin Film Thickness": 500.0},
+                              {"fresnel_type": "PHYSICAL_CONDUCTOR"}),
 }
+FILMED = {"Metallic F82 filmed", "Conductor gold filmed"}
 TRANSMISSIVE = {"ShaderNodeBsdfGlass"}
 
 
 def available():
-    """The ROWS this Blender has the nodes of (the Metallic BSDF is from 4.3 on)."""
+    """The ROWS this Blender has the nodes of (the Metallic BSDF is from 4.3 on) and renders as
+    their own (a film over a metal from 5.0 on)."""
     return {label: spec for label, spec in ROWS.items()
-            if spec[0] != "ShaderNodeBsdfMetallic" or compat.HAS_METALLIC_BSDF}
+            if (spec[0] != "ShaderNodeBsdfMetallic" or compat.HAS_METALLIC_BSDF)
+            and (label not in FILMED or compat.CYCLES_FILMS_METALS)}
 
 
 def material(name, bl_idname, inputs, settings, roughness):

@@ -77,7 +77,7 @@ def principled(reader):
         "dielectric": dielectric,
         "rough diffuse": (dielectric and above("Diffuse Roughness", 0.0) and not above("Subsurface Weight", 0.0)
                           and compat.CYCLES_DIFFUSE_IS_EON),
-        "thin film": dielectric and above("Thin Film Thickness", 0.0),
+        "thin film": (dielectric or (metal and compat.CYCLES_FILMS_METALS)) and above("Thin Film Thickness", 0.0),
         SUBSURFACE[reader.node.subsurface_method]: dielectric and above("Subsurface Weight", 0.0),
         "coat": above("Coat Weight", 0.0),
         "emission": differs("Emission Color", 0.0) and differs("Emission Strength", 0.0),

@@ -127,14 +127,18 @@ def _metal_albedo(b, s, lobe):
     single = b.vmath("MULTIPLY_ADD", s.base_color, lobe.A, lobe.B, label="F0 A + B")
     Favg = b.vmath("MULTIPLY_ADD", s.base_color, 1.0 - SCHLICK_EDGE_AVERAGE, SCHLICK_EDGE_AVERAGE,
                    label="Favg (metal)")
-    if "edge tint" in s.lobes:
+    tint = s.specular_tint if "edge tint" in s.lobes else None
+    if tint is not None:
         F82_schlick = b.vmath("MULTIPLY_ADD", s.base_color, 1.0 - F82_SCHLICK, F82_SCHLICK,
                               label="Schlick at 82 deg")
-        untinted = b.vmath("SUBTRACT", (1.0, 1.0, 1.0), s.specular_tint, label="1 - tint")
+        untinted = b.vmath("SUBTRACT", (1.0, 1.0, 1.0), tint, label="1 - tint")
         f82 = b.scale(b.vmath("MULTIPLY", F82_schlick, untinted), F82_SCALE, label="b (F82 factor)")
         C = ggx.f82_moment(b, s.image, s.table, lobe)
         single = b.vmath("MULTIPLY_ADD", f82, b.math("MULTIPLY", C, -1.0, label="-C"), single,
                          label="F0 A + B - b C")
         Favg = b.vmath("MULTIPLY_ADD", f82, -F82_MOMENT_AVERAGE, Favg, label="Favg - b/126")
+    film = s.metal_film_difference(tint)
+    if film is not None:  # the film's change at the lobe's mean V.H, over the lobe (its albedo E)
+        single = b.vmath("MULTIPLY_ADD", film, lobe.E, single, label="+ film change x E")
     factor = ggx.compensation(b, s.base_color, Favg, lobe.k, lobe.Eavg, s.compensation, s.variant)
     return b.vmath("MULTIPLY", single, factor, label="metal albedo")

@@ -164,14 +164,17 @@ if BEFORE_5_3:
 NEVER_FURTHER_EXCEPT = {"Glass white"} if BEFORE_5_3 else set()
 
 
-@pytest.fixture(scope="module")
-def parity(addon):
+def rendered_rows(labels, roughness):
+    """The BSDF coverage rows ``labels`` (those this Blender has) x ``roughness`` rendered in both
+    engines, converted and rendered again: (rows, before, after, report, node, built-in), the
+    last two the worst channel of each disc's error (the glasses against Cycles' solids), and
+    the scene, which the caller removes."""
     bpy.ops.wm.read_homefile(use_empty=True)
     coverage = importlib.import_module(ADDON + ".scenes.bsdf_coverage")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     convert = importlib.import_module(ADDON + ".nodes.convert")
-    rows = {label: spec for label, spec in coverage.available().items() if label in PARITY_ROWS}
-    scene, grid = coverage.build_scene(rows, PARITY_ROUGHNESS)
+    rows = {label: spec for label, spec in coverage.available().items() if label in labels}
+    scene, grid = coverage.build_scene(rows, roughness)
     keys = [(label, "ANY") for label in rows] + [("Lambert", "ANY")]
     materials = sorted({s.material for o in scene.objects for s in o.material_slots}, key=lambda m: m.name)
     before = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
@@ -179,7 +182,13 @@ def parity(addon):
     after = measure.render_all(scene, grid, keys, ("EEVEE", "CYCLES"), 16, 64)
     solid = measure.solid_cycles(scene, grid, coverage.transmissive_rows(rows), 64, before.pixels["CYCLES"])
     node, builtin = measure.disc_errors(before, after, grid, cycles=solid)
-    yield rows, before, after, report, np.abs(node).max(axis=-1), np.abs(builtin).max(axis=-1)
+    return (rows, before, after, report, np.abs(node).max(axis=-1), np.abs(builtin).max(axis=-1)), scene
+
+
+@pytest.fixture(scope="module")
+def parity(addon):
+    measured, scene = rendered_rows(PARITY_ROWS, PARITY_ROUGHNESS)
+    yield measured
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
 
 
@@ -198,3 +207,21 @@ def test_eevee_lands_on_cycles_for_every_bsdf_and_never_further_than_before(pari
             assert node[row].max() <= BOUNDS[label], (label, node[row])
     tinted = list(rows).index("Glass tinted")  # measured 9.4% mean (128 samples); its reflections inside white: 12%
     assert node[tinted].mean() <= min(builtin[tinted].mean() / 5, 0.108), (node[tinted], builtin[tinted])
+
+
+def test_a_metallic_bsdf_under_a_thin_film_lands_on_cycles(addon):
+    """The Metallic BSDF's film as the Principled's (luts/thin_film.metal_reflectance): the F82
+    copper's n, k from its F0 and F82 as Cycles takes them; the Physical Conductor's from the
+    fitted F0 and F82 (``bsdfs``), where Cycles uses the conductor's own (mirrors 3-5% apart in
+    gold's blue). Measured (5.3.0, roughness 0.1 / 0.3 / 0.6): copper 1.0 / 0.6 / 2.6%, gold 1.7 /
+    3.4 / 6.1%, where EEVEE's own node, bare, reads 18-19% and 10-12% off."""
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    if not compat.CYCLES_FILMS_METALS:
+        pytest.skip("this Cycles renders a metal under a film bare (nodes/compat.py)")
+    (rows, before, after, report, node, builtin), scene = rendered_rows(
+        ("Metallic F82 filmed", "Conductor gold filmed"), [0.1, 0.3, 0.6])
+    importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
+    assert not report.skipped and np.array_equal(after.pixels["CYCLES"], before.pixels["CYCLES"])
+    print(f"filmed Metallic BSDFs, worst channel per disc: ours {np.round(node, 4).tolist()}; "
+          f"built-in {np.round(builtin, 4).tolist()}")
+    assert node[0].max() <= 0.035 and node[1].max() <= 0.07 and np.all(node <= builtin / 2)

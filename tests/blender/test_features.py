@@ -346,6 +346,32 @@ def test_a_rough_coloured_anisotropic_metal_is_compensated_at_cycles_roughness(a
     assert np.abs(discs).max() <= 0.02
 
 
+# metals under a thin film (film IOR 1.33), as Cycles renders them from 5.0 (nodes/compat.py)
+FILMED_METALS = {
+    "Grey, 250 nm": {"Base Color": (0.8, 0.8, 0.8, 1.0), "Thin Film Thickness": 250.0},
+    "Grey, 500 nm": {"Base Color": (0.8, 0.8, 0.8, 1.0), "Thin Film Thickness": 500.0},
+    "Gold, 800 nm": {"Base Color": (1.0, 0.766, 0.336, 1.0), "Thin Film Thickness": 800.0},
+    "Tinted copper, 500 nm": {"Base Color": (0.955, 0.638, 0.538, 1.0), "Specular Tint": (0.9, 0.6, 0.5, 1.0),
+                              "Thin Film Thickness": 500.0},
+}
+
+
+def test_a_metal_under_a_thin_film_lands_on_cycles(addon):
+    """Cycles' metal under a film (n, k from F0 and F82, the Airy sum with the conductor's
+    phases: luts/thin_film.metal_reflectance) against EEVEE, which draws the bare metal."""
+    compat = importlib.import_module(ADDON + ".nodes.compat")
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    if not compat.CYCLES_FILMS_METALS:
+        pytest.skip("this Cycles renders a metal under a film bare (nodes/compat.py)")
+    rows = {label: dict(inputs, Metallic=1.0) for label, inputs in FILMED_METALS.items()}
+    before, after, ours, builtin = furnace_rows("Filmed metals", rows, [0.1, 0.3, 0.6], ("EEVEE", "CYCLES"))
+    assert np.array_equal(after.pixels["CYCLES"], before.pixels["CYCLES"])
+    node, eevee = (np.abs(d).max(axis=-1) for d in measure.disc_errors(before, after, before.grid))
+    print(f"filmed metals, worst channel per disc: ours {np.round(node, 4).tolist()}; "
+          f"built-in {np.round(eevee, 4).tolist()}")
+    assert node.max() <= 0.03 and eevee[:, 0].min() >= 0.05
+
+
 def test_a_rough_diffuse_reflects_cycles_oren_nayar_albedo(addon):
     """Cycles' EON Oren-Nayar reflects less than rho for a colour (luts/diffuse.py), EEVEE's
     Lambert rho: greys 0.8 / 0.5 / 0.2 at Diffuse Roughness 0.5 and 1 read within 0.4% of Cycles

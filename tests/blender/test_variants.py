@@ -37,6 +37,9 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 for a metal's GGX
     "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 5),  # E at r_eff (r' is the lobe's)
     "Negative anisotropy": (dict(GOLD, Anisotropic=-0.5), {"metal"}, 4),  # Cycles clamps it to 0
     "Thin film": ({"Thin Film Thickness": 500.0}, {"dielectric", "thin film"}, 4),
+    # Cycles films a metal from 5.0 (before, it renders it bare: nodes/compat.py)
+    "Filmed gold": (dict(GOLD, **{"Thin Film Thickness": 500.0}),
+                    {"metal", "thin film"} if bpy.app.version >= (5, 0, 0) else {"metal"}, 4),
 }
 
 

@@ -914,6 +914,10 @@ def test_the_film_stays_a_reflectance_in_hard_cases(thickness, film_ior, ior):
         ratio = thin_film.albedo_ratio(mu, 0.7, thickness, film_ior, ior, model=model)
         assert np.isfinite(film).all() and film.min() >= 0.0 and film.max() <= 1.0
         assert np.isfinite(ratio).all() and ratio.min() >= 0.0
+    for F0 in (0.0, 0.5, 1.0):  # a black, a grey and a white metal, whose n runs to infinity
+        metal = thin_film.metal_reflectance(mu, thickness, np.full(3, F0), np.full(3, F0 + (1 - F0) * shading.F82_SCHLICK),
+                                            film_ior)
+        assert np.isfinite(metal).all() and metal.min() >= 0.0 and metal.max() <= 1.0, F0
 
 
 # Cycles' furnace albedo of its Principled glass (Multiscatter GGX, Transmission Weight 1) on flat
@@ -1052,3 +1056,75 @@ def test_the_fitted_f82_metal_reflects_what_the_conductor_reflects_over_a_sphere
             b = shading.f82_factor(F0[channel], tint[channel])
             fitted = F0[channel] * A + B - b * C
             assert np.sum(fitted * NoV) / np.sum(exact * NoV) == pytest.approx(1.0, abs=0.006), (roughness, channel)
+
+
+# Cycles' furnace albedo of metals under a film (film IOR 1.33) on flat quads: rows (metal, N.V,
+# thickness nm, roughness, R, G, B), metal an index of tools/thin_film_albedo.METALS (base colour,
+# specular tint), 256 samples (``./dev fixtures thin-film-metal``, 5.3.0)
+THIN_FILM_METAL_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "thin_film_metal_cycles_5.3.npy"))
+FILMED_METALS = [((0.8, 0.8, 0.8), (1.0, 1.0, 1.0)), ((1.0, 0.766, 0.336), (1.0, 1.0, 1.0)),
+                 ((0.955, 0.638, 0.538), (0.9, 0.6, 0.5))]
+
+
+def filmed_metal_rows():
+    """(N.V, thickness, roughness, F0, tint, F82 in air, Cycles' albedo) of the fixture's rows."""
+    rows = THIN_FILM_METAL_CYCLES
+    F0 = np.array([FILMED_METALS[int(i)][0] for i in rows[:, 0]])
+    tint = np.array([FILMED_METALS[int(i)][1] for i in rows[:, 0]])
+    return rows[:, 1], rows[:, 2], rows[:, 3], F0, tint, tint * (F0 + (1.0 - F0) * shading.F82_SCHLICK), rows[:, 4:]
+
+
+def test_the_sensitivity_s_imaginary_part_follows_the_cie_curves():
+    """Im S(OPD), the colour of sin(2 pi OPD / lambda), which a conductor's complex phases read:
+    the REC709 fit's sines within 0.04 of the curves, as its cosines."""
+    from luts import thin_film
+    wavelength, rgb = CIE_1931[:, 0], CIE_1931[:, 1:] @ thin_film.XYZ_TO_REC709.T
+    OPD = np.linspace(0.0, 12000.0, 601)
+    phase = 2.0 * np.pi * OPD[:, None, None] / wavelength[:, None]
+    sines = (rgb * np.sin(phase)).sum(axis=1) / rgb.sum(axis=0)
+    assert np.abs(thin_film.sensitivity_phasor(OPD)[1] - sines).max() <= 0.04
+
+
+def test_a_metal_film_lands_on_cycles_mirror_reflectance():
+    """At roughness 0 the quad reflects the filmed metal at N.V: within 2e-3 (measured 1.5e-3;
+    the sines' sign flipped: 0.23), where the bare metal is up to 0.28 away."""
+    from luts import thin_film
+    NoV, thickness, r, F0, tint, F82, measured = filmed_metal_rows()
+    mirror = r == 0.0
+    film = thin_film.metal_reflectance(NoV[mirror], thickness[mirror], F0[mirror], F82[mirror])
+    assert np.abs(film - measured[mirror]).max() <= 2e-3
+    assert np.abs(f82_fresnel(NoV[mirror, None], F0[mirror], tint[mirror]) - measured[mirror]).max() >= 0.2
+
+
+def test_the_metal_film_difference_follows_the_lobe_integral_and_cycles():
+    """The bare metal's single scattering plus E x the film's difference at the lobe's mean V.H,
+    compensated as the bare metal, against Cycles: worst channel's relative error per quad, mean
+    over N.V and thicknesses (measured 1.0% / 2.0% / 4.0% at roughness 0.1 / 0.3 / 0.6, the bare
+    metal 23-28%); the filmed Fresnel integrated over the lobe instead, within 0.6% of Cycles at
+    every quad (measured 0.5%)."""
+    from luts import thin_film
+    NoV, thickness, r, F0, tint, F82, measured = filmed_metal_rows()
+    bare = np.stack([shading.metal_albedo(TABLE, F0[i], NoV[i], r[i], tint=tint[i]) for i in range(len(r))])
+    single = np.stack([shading.metal_albedo(TABLE, F0[i], NoV[i], r[i], compensation=0.0, tint=tint[i])
+                       for i in range(len(r))])
+    ours = bare * (1.0 + TABLE.ess(NoV, r)[:, None] * thin_film.metal_difference(NoV, r, thickness, F0, tint) / single)
+    lobe = integrals._Lobe(NoV, r, 2048)
+    weight = lobe.weight[..., None]  # (quad, sample, channel)
+    filmed = (weight * thin_film.metal_reflectance(lobe.VoH, thickness[:, None], F0[:, None], F82[:, None])).mean(axis=1)
+    single_bare = (weight * f82_fresnel(lobe.VoH[..., None], F0[:, None], tint[:, None])).mean(axis=1)
+
+    def error(albedo):
+        return np.abs(albedo / measured - 1.0).max(axis=1)
+    for roughness, bound in ((0.1, 0.013), (0.3, 0.025), (0.6, 0.05)):
+        rows = r == roughness
+        assert error(ours)[rows].mean() <= bound and error(bare)[rows].mean() >= 0.2, roughness
+    assert error(bare * filmed / single_bare).max() <= 0.006
+
+
+def test_the_gulbrandsen_metal_gives_the_film_the_conductor_s_own_n_and_k():
+    from luts import thin_film
+    for n, k in CONDUCTORS.values():
+        F0, tint = np.array(conductor.gulbrandsen_metal(n, k))
+        assert np.allclose(thin_film.gulbrandsen_nk(F0, tint * (F0 + (1.0 - F0) * shading.F82_SCHLICK)), (n, k),
+                           atol=1e-9)
+        assert np.allclose(F0, microfacet.fresnel_conductor(np.array(n), np.array(k), 1.0))
