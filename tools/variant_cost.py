@@ -41,6 +41,7 @@ VARIANTS = {  # variant: the Principled inputs of one colour's row
     "dielectric, subsurface": lambda c: {"Base Color": (*c, 1.0), "Subsurface Weight": 1.0},
     "transmission": lambda c: {"Base Color": (*c, 1.0), "Transmission Weight": 1.0},
     "dielectric, thin film": lambda c: {"Base Color": (*c, 1.0), "Thin Film Thickness": 500.0},
+    "metal, thin film": lambda c: {"Base Color": (*c, 1.0), "Metallic": 1.0, "Thin Film Thickness": 500.0},  # 5.0 on
     "dielectric, rough diffuse": lambda c: {"Base Color": (*c, 1.0), "Diffuse Roughness": 1.0},  # 5.1 on
 }
 # other BSDF nodes (scenes/bsdf_coverage.py): variant: (node type, its inputs of one colour's row,
