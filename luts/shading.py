@@ -195,6 +195,55 @@ GLASS_FIRST_LOSS = (((0.588612, -2.62171, 5.04221), (1.1565, 1.55606, -6.07507),
                      (3.67008, -10.2326, 11.5048)))
 
 
+# Cycles' own rough solid glass loses light inside at high IOR that the model here keeps: a white
+# solid of IOR 2.42 at roughness 1 returns 0.80 of a white world on 5.3 (0.78 on 4.2), of IOR 3
+# 0.62, nearly flat in N.V; at IOR 1.5 none on 5.3, 2% on 4.2 (tools/glass_albedo.py --white).
+# The cause is Cycles' and not identified (light trapped inside by total internal reflection meets
+# the surface many times, so a small per-meeting loss grows); the node takes it as measured: a
+# white solid's refraction times w = 1 - r^2 sum c_ij r^i x^j, x = 1/IOR in GLASS_CYCLES_LOSS_X,
+# fitted per release to Cycles' white solids (``fit_glass_cycles_loss``;
+# tests/luts/glass_white_cycles_*.npy), spread over the meetings inside (``glass_interior``).
+GLASS_CYCLES_LOSS_X = (1.0 / 3.0, 1.0 / 1.1)
+GLASS_CYCLES_LOSS = {
+    "5.3": ((6.44345, -18.90664, 17.05973, -4.41036), (-30.48931, 90.90001, -83.21289, 21.85431),
+            (60.73722, -205.39645, 226.28516, -80.89734), (-33.32903, 119.49461, -141.20327, 54.97825)),
+    "4.2": ((7.59589, -24.64894, 25.84602, -8.6548), (-34.01484, 110.96579, -114.14848, 36.44109),
+            (63.46616, -223.51064, 254.65251, -94.12802), (-33.84147, 124.22242, -148.90002, 58.56922)),
+}
+
+
+def glass_cycles_kept(roughness, ior, loss):
+    """w, what Cycles' rough solid interior keeps that the model does, from the fit ``loss``
+    (a value of GLASS_CYCLES_LOSS)."""
+    x = np.clip(1.0 / np.asarray(ior, dtype=np.float64), *GLASS_CYCLES_LOSS_X)
+    r = np.clip(roughness, 0.0, 1.0)
+    return np.clip(1.0 - r * r * (glass_inside_basis(r, x, False) @ np.ravel(loss)), 0.0, 1.0)
+
+
+def fit_glass_cycles_loss(samples, table):
+    """GLASS_CYCLES_LOSS's coefficients from white solid glass rows (IOR, base R, G, B, roughness,
+    N.V, R, G, B, as tools/glass_albedo.py --white writes them), and the solid's W with them
+    beside the measured one. Each row's per-meeting k is what makes a white interior,
+    k (t1 + (1 - t1) t k / (1 - (1 - t) k)), the measured (W - reflection) / refraction (by
+    bisection); 1 - k^N is fitted by least squares."""
+    ior, roughness, NoV, W = samples[:, 0], samples[:, 4], samples[:, 5], samples[:, 6]
+    reflection, refraction = (part[:, 0] for part in glass(table, ior, NoV, roughness, np.ones((len(ior), 3))))
+    E, T = glass_inside_average(roughness, ior)
+    t, (_, t1) = T / np.maximum(E, E_MIN), glass_first_meeting(NoV, roughness, ior)
+    wanted = np.clip((W - reflection) / refraction, 0.0, 1.0)
+    low, high = np.zeros_like(W), np.ones_like(W)
+    for _ in range(40):
+        k = 0.5 * (low + high)
+        M = k * (t1 + (1.0 - t1) * t * k / (1.0 - (1.0 - t) * k))
+        low, high = np.where(M < wanted, k, low), np.where(M < wanted, high, k)
+    meetings = 1.0 + (1.0 - t1) / np.maximum(t, 1e-3)
+    x = np.clip(1.0 / ior, *GLASS_CYCLES_LOSS_X)
+    basis = glass_inside_basis(roughness, x, False) * (roughness * roughness)[:, None]
+    loss = np.linalg.lstsq(basis, 1.0 - (0.5 * (low + high)) ** meetings, rcond=None)[0].reshape(4, 4)
+    white = np.ones((len(ior), 3))
+    return loss, reflection + refraction * glass_interior(NoV, roughness, ior, white, cycles_loss=loss)[:, 0]
+
+
 def glass_inside_basis(roughness, x, loss):
     r, x = np.asarray(roughness, dtype=np.float64), np.asarray(x, dtype=np.float64)
     return np.stack([r ** (i + 2 * loss) * x ** j for i in range(4) for j in range(4)], axis=-1)
@@ -257,33 +306,46 @@ def glass_first_meeting(NoV, roughness, ior):
     return np.clip(1.0 - loss, E_MIN, 1.0), np.clip(t1, 0.0, 1.0)
 
 
-def _spread_interior(E, T, E1, c, compensation):
-    """(M_avg, e1): the spread interior's factor and what the first meeting keeps."""
+def _spread_interior(E, T, E1, c, compensation, kept=1.0):
+    """(M_avg, e1): the spread interior's factor and what the first meeting keeps, each meeting
+    keeping ``kept`` more of it (``_kept_per_meeting``)."""
     Fms = c * E / (1.0 - c * (1.0 - E)) * compensation
-    e = E + Fms * (1.0 - E)
+    e = (E + Fms * (1.0 - E)) * kept
     t = T / np.maximum(E, E_MIN)
-    return t * e / (1.0 - (1.0 - t) * e), E1 + Fms * (1.0 - E1)
+    return t * e / (1.0 - (1.0 - t) * e), (E1 + Fms * (1.0 - E1)) * kept
 
 
-def glass_interior(NoV, roughness, ior, base_color, compensation=1.0):
+def glass_interior(NoV, roughness, ior, base_color, compensation=1.0, cycles_loss=None):
     """M(c), c = sqrt(base colour): the solid's interior over two smooth interfaces' c^2, Fms
-    scaled by ``compensation`` (0: plain single-scattering GGX, every interface losing 1 - E_in);
+    scaled by ``compensation`` (0: plain single-scattering GGX, every interface losing 1 - E_in),
+    times ``glass_cycles_kept`` of ``cycles_loss`` (a value of GLASS_CYCLES_LOSS; None: 1);
     1 where the IOR is below 1 (a bubble: light leaves it into the denser side, no total
     internal reflection holds it)."""
     E, T = (np.asarray(v)[..., None] for v in glass_inside_average(roughness, ior))
     E1, t1 = (np.asarray(v)[..., None] for v in glass_first_meeting(NoV, roughness, ior))
     c = np.sqrt(np.clip(base_color, 0.0, 1.0))
-    M_avg, e1 = _spread_interior(E, T, E1, c, compensation)
+    kept = 1.0
+    if cycles_loss is not None:
+        kept = _kept_per_meeting(np.asarray(glass_cycles_kept(roughness, ior, cycles_loss))[..., None], E, T, t1)
+    M_avg, e1 = _spread_interior(E, T, E1, c, compensation, kept)
     M = e1 * (t1 + (1.0 - t1) * M_avg)
     return np.where(np.asarray(ior)[..., None] > 1.0, M, 1.0)
 
 
-def solid_glass(table, ior, NoV, roughness, base_color):
+# Cycles' loss w of a white solid, spread over the N = 1 + (1 - t1) / t meetings a white light
+# makes inside on average (the first, then 1/t more for the share 1 - t1 that stays): each keeps
+# w^(1/N), so that a tinted light, which fades over fewer, loses less.
+def _kept_per_meeting(w, E, T, t1):
+    meetings = 1.0 + (1.0 - t1) / np.maximum(T / np.maximum(E, E_MIN), 1e-3)
+    return w ** (1.0 / meetings)
+
+
+def solid_glass(table, ior, NoV, roughness, base_color, cycles_loss=None):
     """What EEVEE's refraction closure should draw for a solid glass: ``glass``'s reflection plus
     its refraction tinted c once more (the second interface) and by the interior's M(c)."""
     reflection, refraction = glass(table, ior, NoV, roughness, base_color)
     c = np.sqrt(np.clip(base_color, 0.0, 1.0))
-    return reflection + refraction * c * glass_interior(NoV, roughness, ior, base_color)
+    return reflection + refraction * c * glass_interior(NoV, roughness, ior, base_color, cycles_loss=cycles_loss)
 
 
 def inside_reflection(table_reflection, ior, NoV, roughness):

@@ -4,7 +4,7 @@ Blender without the add-on."""
 
 import bpy
 
-from ..luts import thin_film
+from ..luts import shading, thin_film
 
 VERSION = bpy.app.version
 
@@ -22,6 +22,11 @@ THIN_FILM_SENSITIVITY = thin_film.XYZ_FIT if VERSION < (5, 0, 0) else thin_film.
 # (mirror renders: 4.5 within 3e-6 of the bare F82 metal, 5.0 and 5.3 within 2e-3 of
 # luts/thin_film.metal_reflectance)
 CYCLES_FILMS_METALS = VERSION >= (5, 0, 0)
+
+# What Cycles' rough solid glass loses inside at high IOR (luts/shading.GLASS_CYCLES_LOSS), fitted
+# to white solids on 4.2.23 and 5.3.0: 5.3's holds all light at IOR 1.5, 4.2's loses 2% there, as
+# 4.5 and 5.0 do (their white Glass BSDF reads as 4.2's); 5.1 and 5.2 are not measured
+GLASS_CYCLES_LOSS = shading.GLASS_CYCLES_LOSS["5.3" if VERSION >= (5, 3, 0) else "4.2"]
 
 # Cycles' Principled Diffuse Roughness: Fujii's Oren-Nayar with EON's multiple scattering
 # (luts/diffuse.py) from 5.1 on; its furnace albedo at N.V 0.985 and 0.6 within 5e-4 of the

@@ -1,5 +1,5 @@
 """Measure Cycles' Multiscatter GGX glass in a white furnace, the rows tests/luts holds:
-./dev run tools/glass_albedo.py [--solid] [--spp N] [--cell PX] --out FILE.npy
+./dev run tools/glass_albedo.py [--solid | --white] [--spp N] [--cell PX] --out FILE.npy
 
 Flat quads, one per (N.V, IOR, base colour, specular tint) row and roughness column, each tilted
 to its N.V, a Principled BSDF with Transmission Weight 1. The quads are seen only by the camera,
@@ -11,7 +11,8 @@ rows (N.V, IOR, base, tinted, roughness, R, G, B), tinted meaning Specular Tint
 With ``--solid``: spheres of tinted glass, each rendered by Cycles as the solid it is
 (``scenes/measure.solid_cycles``: in, around inside, out), read in bands of N.V: rows (IOR,
 base R, G, B, roughness, N.V, R, G, B) against luts/shading.glass with the interior's M(c)
-(``glass_interior``).
+(``glass_interior``). With ``--white``: the same rows for white solids over WHITE_IORS, where
+Cycles' rough interior loses light at high IOR.
 """
 
 import argparse
@@ -50,16 +51,17 @@ SOLID_IORS = [1.2, 1.5, 2.0]
 SOLID_BASES = [(0.8, 0.3, 0.1), (0.5, 0.1, 0.02), (1.0, 1.0, 1.0)]
 SOLID_ROUGHNESS = [0.2, 0.4, 0.6, 0.8, 0.9, 1.0]
 NOV_BANDS = [(0.95, 1.0), (0.8, 0.9), (0.55, 0.65), (0.3, 0.4)]
+WHITE_IORS = [1.1, 1.2, 1.33, 1.5, 1.8, 2.0, 2.2, 2.42, 2.7, 3.0]
 
 
-def measure_solid(spp, cell_px):
+def measure_solid(spp, cell_px, keys=None):
     measure, readout = addon_module("scenes.measure"), addon_module("scenes.readout")
 
     def material(ior, base):
         inputs = {"Base Color": (*base, 1.0), "Transmission Weight": 1.0, "IOR": ior}
         return lambda r: furnace.principled_material(f"Solid {ior} {base} {r:.1f}", inputs, r, "MULTI_GGX")
 
-    keys = [(ior, base) for ior in SOLID_IORS for base in SOLID_BASES]
+    keys = keys or [(ior, base) for ior in SOLID_IORS for base in SOLID_BASES]
     scene, grid = furnace.build_scene("Solid glass", [(f"{ior} {base}", material(ior, base)) for ior, base in keys],
                                       SOLID_ROUGHNESS, cell_px=cell_px)
     solid = measure.solid_cycles(scene, grid, range(len(keys)), spp, np.zeros((grid.height, grid.width, 4)))
@@ -92,12 +94,14 @@ def model(samples, table):
 def main():
     parser = argparse.ArgumentParser(prog="tools/glass_albedo.py")
     parser.add_argument("--solid", action="store_true", help="solid spheres of tinted glass instead of quads")
+    parser.add_argument("--white", action="store_true", help="solid spheres of white glass at WHITE_IORS")
     parser.add_argument("--spp", type=int, default=256)
     parser.add_argument("--cell", type=int, default=32)
     parser.add_argument("--out", required=True, help="write the measured rows here (.npy)")
     args = parser.parse_args()
-    if args.solid:
-        samples = measure_solid(args.spp, 2 * args.cell)
+    if args.solid or args.white:
+        keys = [(ior, (1.0, 1.0, 1.0)) for ior in WHITE_IORS] if args.white else None
+        samples = measure_solid(args.spp, 2 * args.cell, keys)
         error = model_solid(samples, luts.load()) - samples[:, 6:]
         measured = samples[:, 6:]
     else:

@@ -23,8 +23,9 @@ beside it (``specular.py``). The dielectric and diffuse keep the rest."""
 import itertools
 
 from . import Layer, ggx
-from ...luts.shading import (GLASS_FIRST_LOSS, GLASS_FIRST_TRANSMITTED, GLASS_INSIDE_LOSS, GLASS_INSIDE_X,
-                             GLASS_OUTSIDE_TRANSMISSION)
+from .. import compat
+from ...luts.shading import (GLASS_CYCLES_LOSS_X, GLASS_FIRST_LOSS, GLASS_FIRST_TRANSMITTED, GLASS_INSIDE_LOSS,
+                             GLASS_INSIDE_X, GLASS_OUTSIDE_TRANSMISSION)
 
 
 def layer(b, s, above):
@@ -94,25 +95,42 @@ def _interior(b, s, lobe, c, reflection_tint=None):
                ggx.E_MIN, label="Ebar_in")
     T = b.math("MULTIPLY", T_out, b.math("MULTIPLY", x, x), label="Tbar_in = Tbar_out / eta^2")
     t = b.math("DIVIDE", T, E, label="t = Tbar_in / Ebar_in")
+    mu = b.math("ADD", s.NoV, 0.0, clamp=True, label="N.V in [0, 1]")
+    t1, first_loss, _ = _side_by_side(b, (GLASS_FIRST_TRANSMITTED, GLASS_FIRST_LOSS), (mu, r, x), "t1, (1 - E1) / r^2")
+    t1 = b.math("ADD", t1, 0.0, clamp=True, label="t1 in [0, 1]")
+    kept = _kept_per_meeting(b, r, r2, lobe, t, t1)
     Fms = b.vmath("DIVIDE", b.scale(c, E), b.vmath("MULTIPLY_ADD", c, b.math("SUBTRACT", E, 1.0), (1.0, 1.0, 1.0)),
                   label="Fms = c E / (1 - c (1 - E))")
     Fms = b.scale(Fms, s.compensation, label="Fms amount")
-    e = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E), E, label="e = E + Fms amount (1 - E)")
+    e = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E), E, label="E + Fms amount (1 - E)")
+    e = b.scale(e, kept, label="e = (E + Fms amount (1 - E)) k")
     bounced = e if reflection_tint is None else b.vmath("MULTIPLY", e, reflection_tint, label="r e")
     left = b.vmath("MULTIPLY_ADD", bounced, b.math("SUBTRACT", t, 1.0), (1.0, 1.0, 1.0), label="1 - (1 - t) r e")
     M_avg = b.vmath("DIVIDE", b.scale(e, t), left, label="M_avg = t e / (1 - (1 - t) e)")
-    mu = b.math("ADD", s.NoV, 0.0, clamp=True, label="N.V in [0, 1]")
-    t1, first_loss, _ = _side_by_side(b, (GLASS_FIRST_TRANSMITTED, GLASS_FIRST_LOSS), (mu, r, x), "t1, (1 - E1) / r^2")
     E1 = b.math("MAXIMUM", b.math("SUBTRACT", 1.0, b.math("MULTIPLY", first_loss, r2, label="1 - E1"), clamp=True),
                 ggx.E_MIN, label="E1")
-    t1 = b.math("ADD", t1, 0.0, clamp=True, label="t1 in [0, 1]")
-    e1 = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E1), E1, label="e1 = E1 + Fms amount (1 - E1)")
+    e1 = b.vmath("MULTIPLY_ADD", Fms, b.math("SUBTRACT", 1.0, E1), E1, label="E1 + Fms amount (1 - E1)")
+    e1 = b.scale(e1, kept, label="e1 = (E1 + Fms amount (1 - E1)) k")
     if reflection_tint is not None:
         M_avg = b.vmath("MULTIPLY", M_avg, reflection_tint, label="r M_avg")
     stays = b.vmath("MULTIPLY_ADD", M_avg, b.math("SUBTRACT", 1.0, t1), t1, label="t1 + (1 - t1) r M_avg")
     M = b.vmath("MULTIPLY", e1, stays, label="M = e1 (t1 + (1 - t1) M_avg)")
     bubble = b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1")
     return b.mix("VECTOR", bubble, M, (1.0, 1.0, 1.0), label="M (1 below IOR 1)")
+
+
+def _kept_per_meeting(b, r, r2, lobe, t, t1):
+    """k = w^(1/N), what each meeting inside keeps of Cycles' own loss w at high IOR
+    (``luts.shading.glass_cycles_kept`` with this release's ``compat.GLASS_CYCLES_LOSS``), over
+    the N = 1 + (1 - t1) / t meetings a white light makes (``shading._kept_per_meeting``)."""
+    x = b.math("DIVIDE", 1.0, lobe.eta)
+    x = b.math("MINIMUM", b.math("MAXIMUM", x, GLASS_CYCLES_LOSS_X[0]), GLASS_CYCLES_LOSS_X[1],
+               label="x in the loss fit's range")
+    loss = _side_by_side(b, (compat.GLASS_CYCLES_LOSS,), (r, x), "Cycles' loss inside / r^2")[0]
+    w = b.math("SUBTRACT", 1.0, b.math("MULTIPLY", loss, r2), clamp=True, label="w = 1 - r^2 loss")
+    meetings = b.math("ADD", b.math("DIVIDE", b.math("SUBTRACT", 1.0, t1), b.math("MAXIMUM", t, 1e-3)), 1.0,
+                      label="N = 1 + (1 - t1) / t")
+    return b.math("POWER", w, b.math("DIVIDE", 1.0, meetings), label="k = w^(1/N)")
 
 
 def _side_by_side(b, fits, variables, label):

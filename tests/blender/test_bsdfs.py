@@ -155,12 +155,13 @@ PARITY_ROWS = ("Glossy gold", "Glossy anisotropic", "Metallic F82 copper", "Cond
 PARITY_ROUGHNESS = [0.5, 1.0]
 BOUNDS = {"Glossy gold": 0.012, "Glossy anisotropic": 0.02, "Metallic F82 copper": 0.012,
           "Conductor gold": 0.012, "Glass white": 0.012, "Sheen": 0.015}
-# On 4.2, 4.5 and 5.0 a rough white glass's twin reads +2.2-2.4% over Cycles at roughness 0.8 and
-# 1 (5.3: within 0.6%; 5.1 and 5.2 not measured), where EEVEE's own Glass BSDF reads -1.6% and
-# -0.5%: the one row the never-further rule does not hold on (docs/user-guide.md, "Other BSDF nodes")
+# On 4.2, 4.5 and 5.0 a rough white glass's twin reads +1.3% over Cycles at roughness 1 (5.3: within
+# 0.6%; 5.1 and 5.2 not measured; +2.2-2.4% before Cycles' loss inside, luts/shading.GLASS_CYCLES_LOSS,
+# was fitted per release), where EEVEE's own Glass BSDF reads -0.5%: the one sphere the never-further
+# rule does not hold on (docs/user-guide.md, "Other BSDF nodes")
 BEFORE_5_3 = bpy.app.version < (5, 3, 0)
 if BEFORE_5_3:
-    BOUNDS["Glass white"] = 0.03
+    BOUNDS["Glass white"] = 0.016
 NEVER_FURTHER_EXCEPT = {"Glass white"} if BEFORE_5_3 else set()
 
 
@@ -169,7 +170,6 @@ def rendered_rows(labels, roughness):
     engines, converted and rendered again: (rows, before, after, report, node, built-in), the
     last two the worst channel of each disc's error (the glasses against Cycles' solids), and
     the scene, which the caller removes."""
-    bpy.ops.wm.read_homefile(use_empty=True)
     coverage = importlib.import_module(ADDON + ".scenes.bsdf_coverage")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     convert = importlib.import_module(ADDON + ".nodes.convert")
@@ -187,6 +187,7 @@ def rendered_rows(labels, roughness):
 
 @pytest.fixture(scope="module")
 def parity(addon):
+    bpy.ops.wm.read_homefile(use_empty=True)
     measured, scene = rendered_rows(PARITY_ROWS, PARITY_ROUGHNESS)
     yield measured
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)

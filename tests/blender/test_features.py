@@ -85,6 +85,14 @@ def coverage(addon):
     keys = [(name, "ANY") for name in features] + [("Lambert", "ANY")]
     materials = {slot.material for obj in scene.objects for slot in obj.material_slots}
     before, after, report = converted_renders(scene, grid, keys, materials, ("EEVEE", "CYCLES"))
+    # the white glass against Cycles' solid, which EEVEE's refraction closure stands for (4.2 to
+    # 5.0 lose 1-2% inside a rough one: luts/shading.GLASS_CYCLES_LOSS)
+    measure = importlib.import_module(ADDON + ".scenes.measure")
+    readout = importlib.import_module(ADDON + ".scenes.readout")
+    glass = list(features).index("Glass")
+    solid = readout.sphere_means(measure.solid_cycles(scene, grid, [glass], 64, before.pixels["CYCLES"]), grid)
+    for band in BAND_NOV:
+        before.means["CYCLES"][band][glass] = solid[band][glass]
     yield features, grid, before, after, report, scene
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
 
@@ -134,6 +142,12 @@ FEATURE_BOUNDS = {
 # 4.5 and 5.0 (Cycles' rough diffuse not EON's): EEVEE's Lambert against it, node and built-in
 # alike, 7.45% / 9.0%
 ROUGH_DIFFUSE_UNCOMPENSATED = (0.08, 0.1)
+# Before 5.3 Cycles' white solid glass loses 1-4% inside a rough one at IOR 1.5, more near
+# grazing, which the loss's fit (flat in N.V, luts/shading.GLASS_CYCLES_LOSS) follows in part:
+# the node 0.60% / 1.8% from the solid (4.2.23), its worst sphere 1.6 points over the built-in's
+# (roughness 0.9), beside a diffuse 0.74% / 2.4%; 5.3's solid keeps all its light
+WHITE_GLASS_BEFORE_5_3 = (0.008, 0.025)
+BEFORE_5_3 = bpy.app.version < (5, 3, 0)
 
 
 def test_eevee_moves_towards_cycles_each_feature_within_its_bound(coverage):
@@ -151,7 +165,8 @@ def test_eevee_moves_towards_cycles_each_feature_within_its_bound(coverage):
     print(f"coverage, every feature: ours mean {ours.mean():.4f}, built-in {builtin.mean():.4f}")
     assert ours.mean() < builtin.mean()
     compat = importlib.import_module(ADDON + ".nodes.compat")
-    bounds = dict(FEATURE_BOUNDS, **({} if compat.CYCLES_DIFFUSE_IS_EON else {"Rough diffuse": ROUGH_DIFFUSE_UNCOMPENSATED}))
+    bounds = dict(FEATURE_BOUNDS, **({} if compat.CYCLES_DIFFUSE_IS_EON else {"Rough diffuse": ROUGH_DIFFUSE_UNCOMPENSATED}),
+                  **({"Glass": WHITE_GLASS_BEFORE_5_3} if BEFORE_5_3 else {}))
     for k, name in enumerate(names):  # each feature near its figure in docs/accuracy.md
         mean_bound, max_bound = bounds[name]
         assert ours[:, k].mean() <= mean_bound and ours[:, k].max() <= max_bound, name
@@ -163,7 +178,10 @@ def test_eevee_moves_towards_cycles_each_feature_within_its_bound(coverage):
     # closure, which spreads it as a diffuse does where Cycles' walk leaves more at the rim
     skin = names.index("Subsurface skin")
     assert (ours - builtin)[:, skin].max() <= 0.025
-    assert np.delete(ours - builtin, skin, axis=1).max() <= 0.01
+    excepted = [skin, names.index("Glass")] if BEFORE_5_3 else [skin]
+    if BEFORE_5_3:
+        assert (ours - builtin)[:, names.index("Glass")].max() <= WHITE_GLASS_BEFORE_5_3[1]
+    assert np.delete(ours - builtin, excepted, axis=1).max() <= 0.01
 
 
 @pytest.mark.newest
@@ -278,9 +296,10 @@ def test_a_walk_through_a_thin_object_reads_cycles_albedo(addon):
 
 
 def test_glass_lands_on_cycles_glass(coverage):
-    """A white glass is invisible in Cycles' furnace; EEVEE's built-in squares its refraction's
-    colour, the Fresnel's transmittance included, and reads 3.6% dark on average (4.9% at most),
-    more beside a diffuse. A tinted glass against Cycles' solid sphere (``measure.solid_cycles``:
+    """A white glass against Cycles' solid (5.3: whole, invisible in the furnace; before, 1-4%
+    lost inside a rough one); EEVEE's built-in squares its refraction's colour, the Fresnel's
+    transmittance included, and reads 3.5% off on average (4.9% at most; 4.2 2.6%), more beside
+    a diffuse. A tinted glass against Cycles' solid sphere (``measure.solid_cycles``:
     in, around inside, out), which EEVEE's refraction closure stands for: its rough interior
     keeps less of a tinted light (``luts.shading.glass_interior``, its first meeting inside
     following N.V): the node 0.63% mean, 2.9% at most, the built-in 9.8% / 41%; with the first
@@ -295,10 +314,11 @@ def test_glass_lands_on_cycles_glass(coverage):
                if obj.type == "MESH" and not obj.name.startswith("Lambert")}
     tinted = list(GLASSES).index("Tinted glass")
     before, after, _ = converted_renders(scene, grid, keys, glasses)
-    solid = readout.sphere_means(measure.solid_cycles(scene, grid, [tinted], 64, before.pixels["CYCLES"]), grid)
+    rows = list(range(len(GLASSES)))
+    solid = readout.sphere_means(measure.solid_cycles(scene, grid, rows, 64, before.pixels["CYCLES"]), grid)
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
     for band in BAND_NOV:
-        before.means["CYCLES"][band][tinted] = solid[band][tinted]
+        before.means["CYCLES"][band][rows] = solid[band][rows]
     features, _, coverage_before, coverage_after, _, _ = coverage
     found = {}
     for name, (ours, builtin) in {
@@ -310,9 +330,10 @@ def test_glass_lands_on_cycles_glass(coverage):
               f"worst against the built-in {(ours - builtin).max():+.4f} (band, row, roughness, channel "
               f"{np.unravel_index((ours - builtin).argmax(), ours.shape)})")
         found[name] = ours.max(), builtin.mean(), ours.mean()
-    assert found["Glass"][0] <= 0.005 and found["Glass"][1] >= 0.03
+    assert found["Glass"][0] <= (WHITE_GLASS_BEFORE_5_3[1] if BEFORE_5_3 else 0.005) and found["Glass"][1] >= 0.02
     assert found["Tinted glass"][0] <= 0.04 and found["Tinted glass"][2] <= 0.01 and found["Tinted glass"][1] >= 0.07
-    assert found["Glass beside diffuse"][0] <= 0.005 and found["Glass beside diffuse"][1] >= 0.015
+    assert found["Glass beside diffuse"][0] <= (WHITE_GLASS_BEFORE_5_3[1] if BEFORE_5_3 else 0.005) and \
+        found["Glass beside diffuse"][1] >= 0.015
 
 
 @pytest.mark.endpoints

@@ -991,20 +991,23 @@ GLASS_SOLID_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "glass_soli
 
 def test_a_rough_tinted_solid_glass_lands_on_cycles_solid():
     """The surface's reflection and its refraction tinted c once more and by the interior's M(c):
-    tinted, within 6% of Cycles' solid (measured 5.3%, the rim at roughness 0.6), 1.5% on
-    average over every sphere (1.3%), where the two interfaces' c^2 alone read up to 103% over
-    it, 14% on average, and the interior with its first meeting spread as the later ones 11.7%
-    and 3.1%. A white glass is M = 1 (Cycles' white solids of IOR 1.2 and 1.5 within 1.4% of
-    1; of IOR 2, 0.92 at roughness 1: its own compensation inside, 8.4% from the node's)."""
+    tinted, within 6% of Cycles' solid (measured 5.3%, the rim at roughness 0.6; 5.9% with Cycles'
+    loss inside, ``glass_cycles_kept``), 1.5% on average over every sphere (1.0%, 0.87% with the
+    loss), where the two interfaces' c^2 alone read up to 103% over it, 14% on average, and the
+    interior with its first meeting spread as the later ones 11.7% and 3.1%. A white glass is
+    M = 1 (Cycles' white solids of IOR 1.2 and 1.5 within 1.4% of 1; of IOR 2, 0.92 at roughness
+    1, 8.4% from M = 1, 3.4% with the loss)."""
     ior, base, roughness, NoV = GLASS_SOLID_CYCLES[:, 0], GLASS_SOLID_CYCLES[:, 1:4], GLASS_SOLID_CYCLES[:, 4], \
         GLASS_SOLID_CYCLES[:, 5]
     cycles = GLASS_SOLID_CYCLES[:, 6:]
     reflection, refraction = shading.glass(TABLE, ior, NoV, roughness, base)
     interior = shading.glass_interior(NoV, roughness, ior, base)
     error = np.abs(shading.solid_glass(TABLE, ior, NoV, roughness, base) / cycles - 1.0)
+    lost = np.abs(shading.solid_glass(TABLE, ior, NoV, roughness, base, shading.GLASS_CYCLES_LOSS["5.3"]) / cycles - 1.0)
     squared_only = np.abs((reflection + refraction * np.sqrt(base)) / cycles - 1.0)
     white = base[:, 0] == 1.0
     assert error[~white].max() <= 0.06 and error.max() <= 0.09 and error.mean() <= 0.015
+    assert lost[~white].max() <= 0.065 and lost[white].max() <= 0.04 and lost.mean() <= 0.01
     assert squared_only.max() >= 0.9 and squared_only.mean() >= 0.1
     assert np.abs(interior[white] - 1.0).max() <= 1e-6
     assert np.abs(cycles[white & (ior < 2.0)] - 1.0).max() <= 0.015
@@ -1128,3 +1131,50 @@ def test_the_gulbrandsen_metal_gives_the_film_the_conductor_s_own_n_and_k():
         assert np.allclose(thin_film.gulbrandsen_nk(F0, tint * (F0 + (1.0 - F0) * shading.F82_SCHLICK)), (n, k),
                            atol=1e-9)
         assert np.allclose(F0, microfacet.fresnel_conductor(np.array(n), np.array(k), 1.0))
+
+
+# Cycles' Refraction BSDF (white, GGX) rendered as solid spheres in a white furnace: rows (IOR,
+# roughness, N.V, R, G, B), N.V the mean of a band of the disc or -1 for the whole disc, 256
+# samples (``./dev fixtures refraction``, 5.3.0)
+REFRACTION_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "refraction_solid_cycles_5.3.npy"))
+
+
+def test_a_refraction_only_sphere_lands_on_cycles_solid():
+    """In, then out or never (no Fresnel, total internal reflection ends the path): the model
+    within 0.016 of Cycles' bands of N.V (measured 0.015, where A falls fastest across a band;
+    0.0013 on average; the bands read from 1 down to 0.3 of the world); a smooth sphere returns
+    all its light."""
+    from luts import refraction
+    ior, r, NoV, measured = REFRACTION_CYCLES[:, 0], REFRACTION_CYCLES[:, 1], REFRACTION_CYCLES[:, 2], REFRACTION_CYCLES[:, 3]
+    bands = NoV >= 0.0  # the rows of whole discs hold N.V -1
+    model = refraction.solid_sphere(NoV[bands], r[bands], ior[bands])
+    assert np.abs(model - measured[bands]).max() <= 0.016 and np.abs(model - measured[bands]).mean() <= 0.002
+    assert measured[bands].min() <= 0.35
+    assert np.allclose(refraction.solid_sphere(np.linspace(0.1, 1.0, 19), 0.0, 1.5), 1.0, atol=1e-3)
+
+
+# Cycles' white solid glass (Principled, Transmission Weight 1) at IOR 1.1 to 3, rows as
+# GLASS_SOLID_CYCLES's, 128 samples (tools/glass_albedo.py --white), per release fitted
+GLASS_WHITE_CYCLES = {version: np.load(os.path.join(os.path.dirname(__file__), f"glass_white_cycles_{version}.npy"))
+                      for version in ("4.2", "5.3")}
+
+
+@pytest.mark.parametrize("version", GLASS_WHITE_CYCLES)
+def test_cycles_loss_inside_a_rough_high_ior_glass_is_what_its_fit_says(version):
+    """Cycles' white solid reads 0.6-1.0 of the world (IOR 3 at roughness 1 the darkest), where
+    the model keeps 1: with the fitted w spread over the meetings inside within 0.075 of each band
+    (measured 0.068, IOR 3 at roughness 0.2 near grazing, which w does not follow in N.V) and
+    0.012 on average (0.008 on 5.3, 0.010 on 4.2; 0.053 and 0.065 without w); the shipped
+    coefficients are the fit's."""
+    samples = GLASS_WHITE_CYCLES[version]
+    loss, fitted = shading.fit_glass_cycles_loss(samples, TABLE)
+    assert np.abs(loss - np.array(shading.GLASS_CYCLES_LOSS[version])).max() <= 1e-4
+    error = np.abs(fitted - samples[:, 6])
+    assert error.max() <= 0.075 and error.mean() <= 0.012
+    reflection, refraction = shading.glass(TABLE, samples[:, 0], samples[:, 5], samples[:, 4], np.ones((len(samples), 3)))
+    assert np.abs(reflection[:, 0] + refraction[:, 0] - samples[:, 6]).mean() >= 0.05
+    assert samples[:, 6].min() <= 0.65
+    r = np.linspace(0.0, 1.0, 11)
+    for ior in (1.0001, 1.5, 2.42, 10.0):  # w in [0, 1], 1 on a smooth glass
+        kept = shading.glass_cycles_kept(r, ior, shading.GLASS_CYCLES_LOSS[version])
+        assert kept.min() >= 0.0 and kept.max() <= 1.0 and kept[0] == 1.0

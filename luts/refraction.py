@@ -1,0 +1,76 @@
+"""Cycles' Refraction BSDF as a solid sphere reflects it in a white furnace.
+
+The refraction-only closure (``MicrofacetFresnel::NONE``, ``bsdf_microfacet.h``) transmits all
+that its GGX lobe refracts, with no Fresnel, and a path that meets total internal reflection
+ends (there is no reflection to take it). A ray entering a sphere therefore leaves it at the
+first interface it meets inside, or never: A = E_in[T_out(mu_chord)], where each interface's
+refraction albedo is T(mu, eta) = integral G2 / G1(V) over the visible normals that refract
+(Heitz 2014, eq. 99, height-correlated masking), and a chord of a sphere meets the far side at
+the angle it left the near one (|N.L| at entry is the cosine at exit).
+"""
+
+import numpy as np
+
+from .microfacet import G1, lambda_ggx
+
+ALPHA_MIN = 1e-4
+
+
+def _visible_normals(NoV, alpha, count):
+    """Heitz 2018's visible-normal samples for views at ``NoV`` (shape (n, 1)) in the x-z
+    plane: (hx, hy, hz), each (n, count)."""
+    from .integrals import hammersley
+    u1, u2 = hammersley(count)
+    sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
+    norm = np.sqrt((alpha * sin_v) ** 2 + NoV * NoV)
+    vx, vz = alpha * sin_v / norm, NoV / norm
+    r = np.sqrt(u1)
+    t1, t2 = r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2)
+    s = 0.5 * (1.0 + vz)
+    t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
+    t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
+    h = np.stack([alpha * (t3 * vx - t2 * vz), alpha * t1 * np.ones_like(vz), np.maximum(t2 * vx + t3 * vz, 0.0)])
+    return h / np.linalg.norm(h, axis=0)
+
+
+# T(mu, r, eta) = integral over visible normals m of G2(V, L) / G1(V), L = V refracted at m by
+# eta = n_beyond / n_here, where it refracts (Walter et al. 2007 eq. 40 for L).
+def transmitted(NoV, roughness, eta, count=2048):
+    """Per view: (the weight each sample carries through, N.L of the refracted direction, <= 0),
+    each (n, count), for views at ``NoV`` through an interface of relative IOR ``eta``."""
+    NoV = np.asarray(NoV, dtype=np.float64).reshape(-1, 1)
+    alpha = np.maximum(np.asarray(roughness, dtype=np.float64).reshape(-1, 1) ** 2, ALPHA_MIN)
+    eta = np.asarray(eta, dtype=np.float64).reshape(-1, 1)
+    hx, hy, hz = _visible_normals(NoV, alpha, count)
+    sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
+    VoH = sin_v * hx + NoV * hz
+    inv = 1.0 / eta
+    k = 1.0 - inv * inv * (1.0 - VoH * VoH)
+    refracts = k > 0.0
+    # L = (inv VoH - sqrt k) m - inv V, z component
+    NoL = (inv * VoH - np.sqrt(np.maximum(k, 0.0))) * hz - inv * NoV
+    below = refracts & (NoL < 0.0)
+    cos_L = np.where(below, -NoL, 1.0)
+    weight = np.where(below, (1.0 + lambda_ggx(NoV, alpha)) / (1.0 + lambda_ggx(NoV, alpha) + lambda_ggx(cos_L, alpha)),
+                      0.0)
+    return weight, np.where(below, NoL, 0.0)
+
+
+def albedo(NoV, roughness, eta, count=2048):
+    """T(N.V, roughness, eta): what one refraction-only interface lets through."""
+    return transmitted(NoV, roughness, eta, count)[0].mean(axis=-1)
+
+
+def solid_sphere(NoV, roughness, ior, count=2048, nodes=512):
+    """A = E_in[T_out(mu_chord)]: what a solid sphere of the Refraction BSDF (white) returns to a
+    white world at N.V, per ``NoV``, ``roughness``, ``ior`` (T_out tabulated over ``nodes``
+    cosines once per roughness and IOR)."""
+    NoV, roughness, ior = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (NoV, roughness, ior)))
+    out = np.empty(NoV.shape)
+    mu = (np.arange(nodes) + 0.5) / nodes
+    for r, eta in set(zip(roughness.ravel().tolist(), ior.ravel().tolist())):
+        here = (roughness == r) & (ior == eta)
+        weight, NoL = transmitted(NoV[here], np.full(here.sum(), r), np.full(here.sum(), eta), count)
+        T_out = albedo(mu, np.full(nodes, r), np.full(nodes, 1.0 / eta), count)
+        out[here] = np.mean(weight * np.interp(-NoL, mu, T_out), axis=-1)
+    return out
