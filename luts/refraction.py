@@ -11,26 +11,8 @@ the angle it left the near one (|N.L| at entry is the cosine at exit).
 
 import numpy as np
 
-from .microfacet import G1, lambda_ggx
-
-ALPHA_MIN = 1e-4
-
-
-def _visible_normals(NoV, alpha, count):
-    """Heitz 2018's visible-normal samples for views at ``NoV`` (shape (n, 1)) in the x-z
-    plane: (hx, hy, hz), each (n, count)."""
-    from .integrals import hammersley
-    u1, u2 = hammersley(count)
-    sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
-    norm = np.sqrt((alpha * sin_v) ** 2 + NoV * NoV)
-    vx, vz = alpha * sin_v / norm, NoV / norm
-    r = np.sqrt(u1)
-    t1, t2 = r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2)
-    s = 0.5 * (1.0 + vz)
-    t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
-    t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
-    h = np.stack([alpha * (t3 * vx - t2 * vz), alpha * t1 * np.ones_like(vz), np.maximum(t2 * vx + t3 * vz, 0.0)])
-    return h / np.linalg.norm(h, axis=0)
+from .integrals import _Lobe
+from .microfacet import lambda_ggx
 
 
 # T(mu, r, eta) = integral over visible normals m of G2(V, L) / G1(V), L = V refracted at m by
@@ -38,18 +20,13 @@ def _visible_normals(NoV, alpha, count):
 def transmitted(NoV, roughness, eta, count=2048):
     """Per view: (the weight each sample carries through, N.L of the refracted direction, <= 0),
     each (n, count), for views at ``NoV`` through an interface of relative IOR ``eta``."""
-    NoV = np.asarray(NoV, dtype=np.float64).reshape(-1, 1)
-    alpha = np.maximum(np.asarray(roughness, dtype=np.float64).reshape(-1, 1) ** 2, ALPHA_MIN)
-    eta = np.asarray(eta, dtype=np.float64).reshape(-1, 1)
-    hx, hy, hz = _visible_normals(NoV, alpha, count)
-    sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
-    VoH = sin_v * hx + NoV * hz
-    inv = 1.0 / eta
-    k = 1.0 - inv * inv * (1.0 - VoH * VoH)
-    refracts = k > 0.0
-    # L = (inv VoH - sqrt k) m - inv V, z component
-    NoL = (inv * VoH - np.sqrt(np.maximum(k, 0.0))) * hz - inv * NoV
-    below = refracts & (NoL < 0.0)
+    lobe = _Lobe(NoV, roughness, count)
+    NoV, alpha = lobe.NoV, lobe.alpha
+    inv = 1.0 / np.asarray(eta, dtype=np.float64).reshape(-1, 1)
+    k = 1.0 - inv * inv * (1.0 - lobe.VoH * lobe.VoH)
+    # L = (inv V.H - sqrt k) m - inv V, its z component
+    NoL = (inv * lobe.VoH - np.sqrt(np.maximum(k, 0.0))) * lobe.NoH - inv * NoV
+    below = (k > 0.0) & (NoL < 0.0)
     cos_L = np.where(below, -NoL, 1.0)
     weight = np.where(below, (1.0 + lambda_ggx(NoV, alpha)) / (1.0 + lambda_ggx(NoV, alpha) + lambda_ggx(cos_L, alpha)),
                       0.0)

@@ -24,6 +24,7 @@ ROWS = {
                              {"fresnel_type": "PHYSICAL_CONDUCTOR"}) for name, (n, k) in CONDUCTORS.items()},
     "Glass tinted": ("ShaderNodeBsdfGlass", {"Color": (0.8, 0.3, 0.1, 1.0), "IOR": 1.5}, {}),
     "Glass white": ("ShaderNodeBsdfGlass", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 1.5}, {}),
+    "Glass white, IOR 2.42": ("ShaderNodeBsdfGlass", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 2.42}, {}),  # diamond
     "Sheen": ("ShaderNodeBsdfSheen", {"Color": (0.9, 0.8, 0.7, 1.0)}, {}),
     # metals under a 500 nm film (film IOR 1.33), which Cycles renders from 5.0
     "Metallic F82 filmed": ("ShaderNodeBsdfMetallic", {"Base Color": COPPER, "Thin Film Thickness": 500.0},

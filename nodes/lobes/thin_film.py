@@ -45,16 +45,14 @@ class Film:
     @functools.cached_property
     def cosines(self):
         """S(m OPD, m sigma), the real part, for m = 1..ORDERS."""
-        waves = self.waves
         with self.b.in_frame(self.frame):
-            return _sums(self.b, waves, "COSINE", "S")
+            return _sums(self.b, self.waves, "COSINE", "S")
 
     @functools.cached_property
     def sines(self):
         """Im S(m OPD, m sigma), for m = 1..ORDERS (a conductor's phases are complex)."""
-        waves = self.waves
         with self.b.in_frame(self.frame):
-            return _sums(self.b, waves, "SINE", "Im S")
+            return _sums(self.b, self.waves, "SINE", "Im S")
 
     def rec709(self, summed):
         """The film's reflectance, in linear Rec.709 and in [0, 1]."""
@@ -68,16 +66,15 @@ class Film:
 
 def ratio(b, s):
     """Per channel, what the film makes of the dielectric's albedo at this pixel."""
-    f, cosines = s.film, s.film.cosines
     with b.new_frame("Thin film: Airy reflectance over the dielectric / bare Fresnel"):
-        return _dielectric_ratio(b, s, f, cosines)
+        return _dielectric_ratio(b, s, s.film)
 
 
-def _dielectric_ratio(b, s, f, cosines):
+def _dielectric_ratio(b, s, f):
     (rs23, rp23), _ = _amplitudes(b, f.cos_film, b.math("DIVIDE", s.ior, f.ior, label="IOR / film IOR"), "film | base")
     K0, K = _airy_coefficients(b, f.r12, (rs23, rp23))
     summed = K0
-    for m, S in enumerate(cosines, start=1):
+    for m, S in enumerate(f.cosines, start=1):
         summed = b.vmath("MULTIPLY_ADD", S, K[m - 1], summed, label=f"+ K{m} S{m}")
     (rs, rp), _ = _amplitudes(b, f.VoH, s.ior, "air | base")
     bare = b.math("MULTIPLY", b.math("ADD", b.math("MULTIPLY", rs, rs), b.math("MULTIPLY", rp, rp)), 0.5,
@@ -89,9 +86,8 @@ def metal_difference(b, s, tint):
     """Per channel, what the film changes in the F82 metal's Fresnel (F0 = base colour, edge
     ``tint``, None: white) at the lobe's mean V.H: Cycles' metal under a film
     (``luts/thin_film.metal_reflectance``) less the bare metal's Fresnel there."""
-    f, _, _ = s.film, s.film.cosines, s.film.sines
     with b.new_frame("Thin film: Airy reflectance over the metal - bare Fresnel (n, k by Gulbrandsen 2014)"):
-        return _metal_difference(b, s, f, tint)
+        return _metal_difference(b, s, s.film, tint)
 
 
 def _metal_difference(b, s, f, tint):

@@ -210,6 +210,7 @@ def test_eevee_lands_on_cycles_for_every_bsdf_and_never_further_than_before(pari
     assert node[tinted].mean() <= min(builtin[tinted].mean() / 5, 0.108), (node[tinted], builtin[tinted])
 
 
+@pytest.mark.endpoints
 def test_a_metallic_bsdf_under_a_thin_film_lands_on_cycles(addon):
     """The Metallic BSDF's film as the Principled's (luts/thin_film.metal_reflectance): the F82
     copper's n, k from its F0 and F82 as Cycles takes them; the Physical Conductor's from the

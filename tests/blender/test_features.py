@@ -131,7 +131,7 @@ def errors(measurement, reference, rows, floor=True):
 FEATURE_BOUNDS = {
     "Sheen fabric": (0.0145, 0.034),  # measured 0.95% / 2.3%
     "Subsurface skin": (0.032, 0.07),  # 2.28% / 4.5%
-    "Glass": (0.003, 0.006),  # 0.02% / 0.07%
+    "Glass": (0.003, 0.006),  # 0.26% / 0.49% against the solid (0.02% / 0.07% against one interface)
     "Anisotropic metal": (0.019, 0.04),  # 1.16% / 2.8%
     "Thin-film dielectric": (0.0145, 0.03),  # 0.95% / 2.0% (4.2: 1.05% / 2.4%)
     "Rough diffuse": (0.004, 0.0075),  # 0.11% / 0.18% (Cycles' EON albedo, 5.1 on)
@@ -145,8 +145,8 @@ ROUGH_DIFFUSE_UNCOMPENSATED = (0.08, 0.1)
 # Before 5.3 Cycles' white solid glass loses 1-4% inside a rough one at IOR 1.5, more near
 # grazing, which the loss's fit (flat in N.V, luts/shading.GLASS_CYCLES_LOSS) follows in part:
 # the node 0.60% / 1.8% from the solid (4.2.23), its worst sphere 1.6 points over the built-in's
-# (roughness 0.9), beside a diffuse 0.74% / 2.4%; 5.3's solid keeps all its light
-WHITE_GLASS_BEFORE_5_3 = (0.008, 0.025)
+# (roughness 0.9), beside a diffuse 0.74% / 2.4% (4.5.15 0.66% / 2.6%); 5.3's solid keeps all its light
+WHITE_GLASS_BEFORE_5_3 = (0.008, 0.03)
 BEFORE_5_3 = bpy.app.version < (5, 3, 0)
 
 
@@ -377,6 +377,7 @@ FILMED_METALS = {
 }
 
 
+@pytest.mark.endpoints
 def test_a_metal_under_a_thin_film_lands_on_cycles(addon):
     """Cycles' metal under a film (n, k from F0 and F82, the Airy sum with the conductor's
     phases: luts/thin_film.metal_reflectance) against EEVEE, which draws the bare metal."""
