@@ -230,13 +230,13 @@ def fit_glass_cycles_loss(samples, table):
     reflection, refraction = (part[:, 0] for part in glass(table, ior, NoV, roughness, np.ones((len(ior), 3))))
     E, T = glass_inside_average(roughness, ior)
     t, (_, t1) = T / np.maximum(E, E_MIN), glass_first_meeting(NoV, roughness, ior)
+    meetings = _meetings(E, T, t1)
     wanted = np.clip((W - reflection) / refraction, 0.0, 1.0)
     low, high = np.zeros_like(W), np.ones_like(W)
     for _ in range(40):
         k = 0.5 * (low + high)
         M = k * (t1 + (1.0 - t1) * t * k / (1.0 - (1.0 - t) * k))
         low, high = np.where(M < wanted, k, low), np.where(M < wanted, high, k)
-    meetings = 1.0 + (1.0 - t1) / np.maximum(t, 1e-3)
     x = np.clip(1.0 / ior, *GLASS_CYCLES_LOSS_X)
     basis = glass_inside_basis(roughness, x, False) * (roughness * roughness)[:, None]
     loss = np.linalg.lstsq(basis, 1.0 - (0.5 * (low + high)) ** meetings, rcond=None)[0].reshape(4, 4)
@@ -336,8 +336,12 @@ def glass_interior(NoV, roughness, ior, base_color, compensation=1.0, cycles_los
 # makes inside on average (the first, then 1/t more for the share 1 - t1 that stays): each keeps
 # w^(1/N), so that a tinted light, which fades over fewer, loses less.
 def _kept_per_meeting(w, E, T, t1):
-    meetings = 1.0 + (1.0 - t1) / np.maximum(T / np.maximum(E, E_MIN), 1e-3)
-    return w ** (1.0 / meetings)
+    return w ** (1.0 / _meetings(E, T, t1))
+
+
+def _meetings(E, T, t1):
+    """N = 1 + (1 - t1) / t, t = T / E: the meetings a white light makes inside on average."""
+    return 1.0 + (1.0 - t1) / np.maximum(T / np.maximum(E, E_MIN), 1e-3)
 
 
 def solid_glass(table, ior, NoV, roughness, base_color, cycles_loss=None):
