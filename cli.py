@@ -81,7 +81,8 @@ def _parser():
         return sub
 
     for name, run, verb in (("convert", _convert, "Give EEVEE an energy-compensated twin of each Principled, Glossy, "
-                                                  "Metallic, Glass and Sheen BSDF (Cycles and exporters read the "
+                                                  "Metallic, Glass, Refraction and Sheen BSDF (Cycles and exporters "
+                                                  "read the "
                                                   "materials as before)"),
                             ("restore", _restore, "Take out what convert added")):
         sub = command(name, run, f"{verb}; exit 1 where a material is left untouched." if name == "convert"
@@ -227,8 +228,8 @@ def _furnace(args):
         materials, skipped = furnace_job.measurable(
             [m for m in bpy.data.materials if m.library is None and not m.get(identity.FURNACE)])
         if not materials:
-            raise UsageError("the file has no material the furnace can show (a Principled, Glossy, Metallic, Glass or "
-                             "Sheen BSDF, or a converted one)" + "".join(f"; {n}: {why}" for n, why in skipped))
+            raise UsageError("the file has no material the furnace can show (a Principled, Glossy, Metallic, Glass, "
+                             "Refraction or Sheen BSDF, or a converted one)" + "".join(f"; {n}: {why}" for n, why in skipped))
     for name, why in skipped:
         print(f"left out: {name}: {why}")
     world = bpy.context.scene.world

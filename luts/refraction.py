@@ -40,14 +40,25 @@ def albedo(NoV, roughness, eta, count=2048):
 
 def solid_sphere(NoV, roughness, ior, count=2048, nodes=512):
     """A = E_in[T_out(mu_chord)]: what a solid sphere of the Refraction BSDF (white) returns to a
-    white world at N.V, per ``NoV``, ``roughness``, ``ior`` (T_out tabulated over ``nodes``
-    cosines once per roughness and IOR)."""
+    white world at N.V, per ``NoV``, ``roughness``, ``ior`` (T_out tabulated once per roughness
+    and IOR over ``nodes`` cosines, and as many again either side of the critical angle, where a
+    smooth interface's T_out steps from 0 to 1)."""
     NoV, roughness, ior = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (NoV, roughness, ior)))
     out = np.empty(NoV.shape)
-    mu = (np.arange(nodes) + 0.5) / nodes
     for r, eta in set(zip(roughness.ravel().tolist(), ior.ravel().tolist())):
         here = (roughness == r) & (ior == eta)
         weight, NoL = transmitted(NoV[here], np.full(here.sum(), r), np.full(here.sum(), eta), count)
-        T_out = albedo(mu, np.full(nodes, r), np.full(nodes, 1.0 / eta), count)
+        mu = _cosines(eta, nodes)
+        T_out = albedo(mu, np.full(mu.size, r), np.full(mu.size, 1.0 / eta), count)
         out[here] = np.mean(weight * np.interp(-NoL, mu, T_out), axis=-1)
     return out
+
+
+def _cosines(eta, nodes):
+    """Cosines inside to tabulate T_out at: ``nodes`` evenly over [0, 1] and ``nodes`` either
+    side of the critical cosine sqrt(1 - 1/eta^2), closing in on it geometrically (a chord of a
+    smooth sphere leaves at the cosine it entered at, never below the critical one)."""
+    critical = np.sqrt(max(1.0 - 1.0 / (eta * eta), 0.0))
+    offsets = np.geomspace(1e-9, 1.0, nodes)
+    near = np.concatenate([critical + offsets * (1.0 - critical), critical - offsets * critical])
+    return np.unique(np.clip(np.concatenate([(np.arange(nodes) + 0.5) / nodes, near]), 0.0, 1.0))

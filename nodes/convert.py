@@ -1,7 +1,7 @@
 """Converting a material for EEVEE, and back, losslessly.
 
 Converting leaves every node the artist made as it is: the Principled (and Glossy, Metallic,
-Glass, Sheen) BSDFs, the Material Output and everything between them, which Cycles, the
+Glass, Refraction, Sheen) BSDFs, the Material Output and everything between them, which Cycles, the
 exporters and every other tool read. It adds EEVEE's own path beside them (``engine_paths``): a
 twin Compensated PBR node mirroring each such BSDF (``twins``, ``bsdfs``), copies of the
 shader-combining nodes between them and the output, and a Material Output targeted at EEVEE.
@@ -73,7 +73,8 @@ def holds_converted(tree, memo=None):
 
 def why_not_convertible(material):
     """Why ``material`` (its own BSDF nodes and those in the groups it uses) cannot be
-    converted, NOTHING_TO_CONVERT when it holds none a twin could draw, or None."""
+    converted, NOTHING_TO_CONVERT when it holds none a twin draws (a Beckmann Glossy or
+    Refraction alone is EEVEE's to draw), or None."""
     if material.library is not None:
         return "linked from a library"
     if material.node_tree is None:
@@ -89,6 +90,9 @@ def why_not_convertible(material):
             reason = bsdfs.refusal(node)
             if reason:
                 return where + reason
+    if not legacy.holds_converted(material.node_tree) and not any(
+            bsdfs.twinned(tree, node) for tree in trees for node in bsdf_nodes(tree)):
+        return NOTHING_TO_CONVERT
     return None
 
 

@@ -2,7 +2,7 @@
 
 The artist's nodes stay as they are: Cycles, the exporters (glTF, USD, OBJ, FBX) and every
 other tool read them as before. EEVEE reads a path of its own. Each BSDF node the group models
-(a Principled, Glossy, Metallic, Glass or Sheen BSDF: ``bsdfs``) on a shader path to what EEVEE
+(a Principled, Glossy, Metallic, Glass, Refraction or Sheen BSDF: ``bsdfs``) on a shader path to what EEVEE
 renders gets a twin (``twins``), and every node between such a BSDF and the output (Mix and Add
 Shaders, reroutes, node groups) is copied once, the copies wired as the originals (every factor,
 texture and other input kept) but fed from the twins, ending in

@@ -23,7 +23,8 @@ from .. import luts
 from ..luts.subsurface import ANISOTROPY_MAX as SUBSURFACE_ANISOTROPY_MAX
 from . import compat, identity, lobes, principled
 from .layout import TreeBuilder
-from .lobes import anisotropy, coat, diffuse, emission, ggx, sheen, specular, subsurface, thin_film, transmission
+from .lobes import (anisotropy, coat, diffuse, emission, ggx, refraction, sheen, specular, subsurface, thin_film,
+                    transmission)
 
 GROUP_NAME = "Compensated PBR"
 # 2: an unconnected Coat Normal falls back to the geometry's normal; 3: lobe variants;
@@ -34,12 +35,13 @@ GROUP_NAME = "Compensated PBR"
 # 10: past the cubic's end, the walk's absorbed tail; the light through the object drawn facing away;
 # 11: a tinted glass's rough interior (what a solid keeps of a tinted light); 12: its first meeting inside
 # following the view's N.V; 13: EEVEE's alone (beside the Principled, not in its place), the Principled's panels,
-# ranges and tooltips; 14: the thin film over the metal too (Cycles 5.0 on). Groups of version 12 and before carry a Cycles output (legacy.py).
-GROUP_VERSION = 14
+# ranges and tooltips; 14: the thin film over the metal too (Cycles 5.0 on); 15: the Refraction BSDF's lobe
+# (table format 6). Groups of version 12 and before carry a Cycles output (legacy.py).
+GROUP_VERSION = 15
 LEGACY_VERSION = 12
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
-LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, specular.layer)
+LAYERS = (sheen.layer, coat.layer, emission.layer, transmission.layer, refraction.layer, specular.layer)
 
 VARIANTS = {
     "KULLA_CONTY": "Kulla-Conty multi-bounce Fresnel (matches Cycles)",

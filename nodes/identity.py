@@ -30,6 +30,7 @@ LUT_FORMAT = "cpbr_lut"  # the table format version the image holds
 LUT_CUSTOM = "cpbr_custom"  # the image holds a table the user loaded, not the shipped one
 LUT_SHA256 = "cpbr_sha256"  # digest of the packed file
 LUT_PIXELS_SHA256 = "cpbr_pixels_sha256"  # digest of its decoded pixels
+LUT_KEPT = "cpbr_kept"  # an older table format, kept for the groups that read its layout as they are
 
 # on what the measuring scenes make, and on the scenes they measure
 FURNACE = "cpbr_furnace"  # a furnace scene's material, world or scene: removed with it

@@ -76,15 +76,21 @@ def carried(tree):
 def ensure_group(variant="KULLA_CONTY", wanted=lobes.ALL):
     """The group for ``variant`` holding the lobes ``wanted``: an unedited current one is
     reused, an unedited older one is rebuilt in place (so every material using it upgrades),
-    an edited one is kept. When the file's table is repacked in a newer format, every unedited
-    group an older add-on built is rebuilt too: its lookups address the old layout."""
-    older_table = (lut_image.find_image() or {}).get(identity.LUT_FORMAT, luts.FORMAT_VERSION) != luts.FORMAT_VERSION
+    an edited one is kept. When the file's table is of an older format, every unedited group an
+    older add-on built is rebuilt with the current one: its lookups address the old layout. The
+    older table is repacked in place, or kept beside the current one where a group that is not
+    rebuilt (0.1.0's, an edited one) reads it."""
+    found = lut_image.find_image()
+    older_table = found is not None and found[identity.LUT_FORMAT] != luts.FORMAT_VERSION
+    # found before the older table is renamed, which their fingerprints see
+    stale = [t for t in bpy.data.node_groups if _ours_of_this_release(t)
+             and t[identity.VERSION] != group.GROUP_VERSION and not is_edited(t)] if older_table else []
+    if older_table and _read_as_built(found):
+        lut_image.keep(found)
     image = lut_image.ensure_image()
     table = lut_image.shipped_table()
-    if older_table:
-        for tree in [t for t in bpy.data.node_groups if _ours_of_this_release(t)
-                     and t[identity.VERSION] != group.GROUP_VERSION and not is_edited(t)]:
-            _build(tree, image, table, tree.get(identity.VARIANT, "KULLA_CONTY"), carried(tree))
+    for tree in stale:
+        _build(tree, image, table, tree.get(identity.VARIANT, "KULLA_CONTY"), carried(tree))
     candidates = [tree for tree in bpy.data.node_groups  # the cheap tests first: is_edited hashes the group
                   if _ours_of_this_release(tree) and tree.get(identity.VARIANT) == variant
                   and carried(tree) == wanted and not is_edited(tree)]
@@ -120,6 +126,13 @@ def specialise(node, wanted):
 def _build(tree, image, table, variant, wanted):
     group.build(tree, image, table, variant, wanted)
     tree[identity.FINGERPRINT] = fingerprint(tree)
+
+
+def _read_as_built(image):
+    """Whether a group that is not rebuilt (0.1.0's, one edited by hand) reads ``image``."""
+    return any(is_legacy(tree) or is_edited(tree) for tree in bpy.data.node_groups
+               if identity.is_local(tree) and any(node.bl_idname == "ShaderNodeTexImage" and node.image == image
+                                                  for node in tree.nodes))
 
 
 def stale_reason(tree, image):

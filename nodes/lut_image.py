@@ -49,7 +49,17 @@ def _decoded_pixels(image, path):
 
 
 def find_image():
-    return next((image for image in bpy.data.images if identity.LUT_FORMAT in image and image.library is None), None)
+    """The file's LUT image (an older table kept for the groups that read it, ``keep``, passed over)."""
+    return next((image for image in bpy.data.images if identity.LUT_FORMAT in image and image.library is None
+                 and not image.get(identity.LUT_KEPT)), None)
+
+
+def keep(image):
+    """Leave ``image``, an older table format, to the groups that read its layout and are not
+    rebuilt (0.1.0's, one edited by hand): the next ``ensure_image`` makes the current table an
+    image of its own."""
+    image[identity.LUT_KEPT] = True
+    image.name = f"{IMAGE_NAME} (format {image[identity.LUT_FORMAT]})"
 
 
 def ensure_image():

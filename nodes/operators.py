@@ -29,7 +29,7 @@ def report_run(operator, report, verb):
 
 
 class COMPENSATED_PBR_OT_convert_materials(bpy.types.Operator):
-    """Give EEVEE an energy-compensated twin of each Principled, Glossy, Metallic, Glass, Sheen BSDF, your nodes kept"""
+    """Give EEVEE an energy-compensated twin of each Principled, Glossy, Metallic, Glass, Refraction, Sheen BSDF, your nodes kept"""
 
     bl_idname = "compensated_pbr.convert_materials"
     bl_label = "Convert to Compensated PBR"

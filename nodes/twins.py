@@ -1,6 +1,6 @@
 """A Compensated PBR node beside each BSDF node that EEVEE's path reaches: its twin.
 
-A twin stands for a Principled BSDF, or a Glossy, Metallic, Glass or Sheen BSDF as the
+A twin stands for a Principled BSDF, or a Glossy, Metallic, Glass, Refraction or Sheen BSDF as the
 Principled inputs and lobes it amounts to (``bsdfs``). Its inputs mirror the node's: linked from
 the same sources, holding the same values, and animated by copies of the node's keyframes and
 drivers (so a render farm without the add-on plays them); the inputs the node type holds fixed

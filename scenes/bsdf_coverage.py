@@ -1,5 +1,5 @@
 """The BSDF coverage scene: one row of spheres per BSDF node look (Glossy, Metallic F82 and
-Physical Conductor, Glass, Sheen), each a material of that one node, for converting and comparing
+Physical Conductor, Glass, Sheen, Refraction), each a material of that one node, for converting and comparing
 EEVEE with Cycles as the Principled's coverage scene does (``coverage``)."""
 
 from ..nodes import bsdfs, compat, identity
@@ -26,6 +26,13 @@ ROWS = {
     "Glass white": ("ShaderNodeBsdfGlass", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 1.5}, {}),
     "Glass white, IOR 2.42": ("ShaderNodeBsdfGlass", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 2.42}, {}),  # diamond
     "Sheen": ("ShaderNodeBsdfSheen", {"Color": (0.9, 0.8, 0.7, 1.0)}, {}),
+    # Cycles' refraction-only GGX (the node has no Multiscatter GGX; Beckmann is its default)
+    "Refraction white": ("ShaderNodeBsdfRefraction", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 1.5},
+                         {"distribution": "GGX"}),
+    "Refraction tinted": ("ShaderNodeBsdfRefraction", {"Color": (0.8, 0.3, 0.1, 1.0), "IOR": 1.5},
+                          {"distribution": "GGX"}),
+    "Refraction white, IOR 2.42": ("ShaderNodeBsdfRefraction", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 2.42},
+                                   {"distribution": "GGX"}),
     # metals under a 500 nm film (film IOR 1.33), which Cycles renders from 5.0
     "Metallic F82 filmed": ("ShaderNodeBsdfMetallic", {"Base Color": COPPER, "Thin Film Thickness": 500.0},
                             {"fresnel_type": "F82"}),
@@ -34,7 +41,7 @@ ROWS = {
                               {"fresnel_type": "PHYSICAL_CONDUCTOR"}),
 }
 FILMED = {"Metallic F82 filmed", "Conductor gold filmed"}
-TRANSMISSIVE = {"ShaderNodeBsdfGlass"}
+TRANSMISSIVE = {"ShaderNodeBsdfGlass", "ShaderNodeBsdfRefraction"}
 
 
 def available():

@@ -156,7 +156,7 @@ def keyframed():
 
 def other_bsdfs():
     """No Principled: a Glossy BSDF (an image into its Color) mixed with a Glass BSDF, a Metallic
-    BSDF added (4.3 on) and a node group holding a Sheen BSDF added to them."""
+    BSDF added (4.3 on) and a node group holding a Sheen and a GGX Refraction BSDF added to them."""
     material, tree, principled = _material("Other BSDFs")
     tree.nodes.remove(principled)
     glossy = tree.nodes.new("ShaderNodeBsdfGlossy")
@@ -176,7 +176,11 @@ def other_bsdfs():
         shader = add.outputs[0]
     group = bpy.data.node_groups.new("Velvet", "ShaderNodeTree")
     group.interface.new_socket("Shader", in_out="OUTPUT", socket_type="NodeSocketShader")
-    inside, outputs = group.nodes.new("ShaderNodeBsdfSheen"), group.nodes.new("NodeGroupOutput")
+    sheen, outputs = group.nodes.new("ShaderNodeBsdfSheen"), group.nodes.new("NodeGroupOutput")
+    refraction, inside = group.nodes.new("ShaderNodeBsdfRefraction"), group.nodes.new("ShaderNodeAddShader")
+    refraction.distribution = "GGX"  # Beckmann, its default, is left to EEVEE
+    group.links.new(sheen.outputs[0], inside.inputs[0])
+    group.links.new(refraction.outputs[0], inside.inputs[1])
     group.links.new(inside.outputs[0], outputs.inputs["Shader"])
     node, add = tree.nodes.new("ShaderNodeGroup"), tree.nodes.new("ShaderNodeAddShader")
     node.node_tree = group

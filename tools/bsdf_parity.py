@@ -1,9 +1,10 @@
-"""The BSDF coverage scene (scenes/bsdf_coverage.py: Glossy, Metallic, Glass and Sheen BSDFs) in a
-white world or under one of Blender's studio-light HDRIs: EEVEE before and after converting
-against Cycles, each sphere's disc mean, the white Lambert row's floor divided out in the white
-world. ./dev measure bsdfs [--world forest.exr] [--matched] [--cycles-samples N] [--rows TEXT]
+"""The BSDF coverage scene (scenes/bsdf_coverage.py: Glossy, Metallic, Glass, Sheen and Refraction
+BSDFs) in a white world or under one of Blender's studio-light HDRIs: EEVEE before and after
+converting against Cycles, each sphere's disc mean, the white Lambert row's floor divided out in
+the white world. ./dev measure bsdfs [--world forest.exr] [--matched] [--cycles-samples N] [--rows TEXT]
 
-Glass spheres are compared with Cycles rendering each as the solid it is (``measure.solid_cycles``).
+Glass and Refraction spheres are compared with Cycles rendering each as the solid it is
+(``measure.solid_cycles``).
 Prints per row the worst channel of EEVEE / Cycles - 1 per roughness, before and after, and per
 node type the mean error before and after."""
 

@@ -52,6 +52,8 @@ NODES = {
                       "metal, edge tint"),
     "Physical Conductor": ("ShaderNodeBsdfMetallic", lambda c: {}, {"fresnel_type": "PHYSICAL_CONDUCTOR"},
                            "metal, edge tint"),
+    "Refraction BSDF": ("ShaderNodeBsdfRefraction", lambda c: {"Color": (*c, 1.0)}, {"distribution": "GGX"},
+                        "refraction"),
 }
 
 

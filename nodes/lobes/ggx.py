@@ -91,12 +91,27 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
                 label="F0 (dielectric)")
     F0 = b.math("MINIMUM", F0, F0_MAX, label="F0 <= 0.99")
     z = b.math("POWER", F0, 0.25, label="z")
-    zk = b.math("MULTIPLY", z, Z - 1, label="slice")
-    slice_k = b.math("MINIMUM", b.math("FLOOR", zk), Z - 2, label="slice k")
-    slice_t = b.math("SUBTRACT", zk, slice_k, label="between k and k+1")
+    slice_k, slice_t = _slice(b, table, z)
     s = _sliced(b, image, table, lobe.cell, slice_k, slice_t, table.layout.dielectric_s(), "s")
     return DielectricLobe(**vars(lobe), F0=F0, z=z, slice=slice_k, slice_t=slice_t, s=s,
                           eta=dielectric_eta(b, b.math("SQRT", F0, label="sqrt F0")))
+
+
+def _slice(b, table, z):
+    """(k, t): ``z`` lies between the table's slices k and k + 1, t of the way."""
+    zk = b.math("MULTIPLY", z, table.z_slices - 1, label="slice")
+    slice_k = b.math("MINIMUM", b.math("FLOOR", zk), table.z_slices - 2, label="slice k")
+    return slice_k, b.math("SUBTRACT", zk, slice_k, label="between k and k+1")
+
+
+def refraction_albedo(b, image, table, NoV, roughness, ior):
+    """A_r, what a solid sphere of Cycles' refraction-only GGX returns at (N.V, roughness, IOR),
+    IOR at least 1: two texel fetches from block 2 Z + 2 + k, z = sqrt((IOR - 1) / (IOR + 1))."""
+    ior = b.math("MAXIMUM", ior, 1.0, label="IOR >= 1")
+    z = b.math("SQRT", b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0)), label="z")
+    slice_k, slice_t = _slice(b, table, z)
+    return _sliced(b, image, table, _cell(b, table, NoV, roughness), slice_k, slice_t, table.layout.refraction(),
+                   "A_r")
 
 
 def glass_albedo(b, image, table, lobe):

@@ -1,4 +1,4 @@
-"""Glossy, Metallic, Glass and Sheen BSDFs convert as the Principled does (nodes/bsdfs.py): a twin
+"""Glossy, Metallic, Glass, Refraction and Sheen BSDFs convert as the Principled does (nodes/bsdfs.py): a twin
 beside each with the lobes it amounts to, its inputs mirroring the node's (links, values, curves),
 restored exactly; a node the group does not model is left for EEVEE to draw."""
 
@@ -50,6 +50,9 @@ CASES = {
     "anisotropic glossy": ("ShaderNodeBsdfGlossy", {"Anisotropy": -0.5}, {}, {"glossy", "anisotropic"}),
     "glass": ("ShaderNodeBsdfGlass", {"Color": (0.8, 0.3, 0.1, 1.0), "IOR": 1.6}, {}, {"transmission", "tinted glass"}),
     "sheen": ("ShaderNodeBsdfSheen", {"Color": (0.2, 0.5, 0.9, 1.0)}, {}, {"sheen"}),
+    "refraction": ("ShaderNodeBsdfRefraction", {"Color": (0.9, 0.6, 0.2, 1.0), "IOR": 2.42}, {"distribution": "GGX"},
+                   {"refraction"}),
+    "refraction bubble": ("ShaderNodeBsdfRefraction", {"IOR": 0.8}, {"distribution": "GGX"}, {"refraction"}),
 }
 if HAS_METALLIC:
     CASES.update({
@@ -151,10 +154,10 @@ def test_a_physical_conductor_s_twin_holds_its_fitted_metal_and_follows_its_valu
 # scenes/bsdf_coverage.py at four): worst channel of EEVEE / Cycles - 1 over each disc, EEVEE's
 # floor divided out. The bounds hold the issue's targets with room for Cycles' noise at 64 samples
 PARITY_ROWS = ("Glossy gold", "Glossy anisotropic", "Metallic F82 copper", "Conductor gold", "Glass tinted",
-               "Glass white", "Sheen")
+               "Glass white", "Sheen", "Refraction tinted")
 PARITY_ROUGHNESS = [0.5, 1.0]
 BOUNDS = {"Glossy gold": 0.012, "Glossy anisotropic": 0.02, "Metallic F82 copper": 0.012,
-          "Conductor gold": 0.012, "Glass white": 0.012, "Sheen": 0.015}
+          "Conductor gold": 0.012, "Glass white": 0.012, "Sheen": 0.015, "Refraction tinted": 0.03}
 # On 4.2, 4.5 and 5.0 a rough white glass's twin reads +1.3% over Cycles at roughness 1 (5.3: within
 # 0.6%; 5.1 and 5.2 not measured; +2.2-2.4% before Cycles' loss inside, luts/shading.GLASS_CYCLES_LOSS,
 # was fitted per release), where EEVEE's own Glass BSDF reads -0.5%: the one sphere the never-further

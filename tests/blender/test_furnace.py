@@ -130,7 +130,7 @@ def test_selected_materials_the_converter_refuses_are_left_out(addon, user_scene
     glass = material.copy()
     glass.name = "Glass"
     tree = glass.node_tree
-    tree.nodes.remove(tree.nodes["Principled BSDF"])  # nothing the converter converts (a Refraction BSDF)
+    tree.nodes.remove(tree.nodes["Principled BSDF"])  # nothing the converter converts (a Beckmann Refraction BSDF)
     refraction = tree.nodes.new("ShaderNodeBsdfRefraction")
     tree.links.new(refraction.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
     bpy.context.active_object.data.materials.append(glass)

@@ -368,7 +368,10 @@ LOOKUPS = {  # row: what the node computes (nodes/lobes/ggx.py), and the same fr
     "E, block 0": (lambda lobes: lobes["block 0"].E, lambda t, s, NoV, r: t.ess(NoV, r)),
     "E_eevee, block 0": (lambda lobes: lobes["block 0"].E_eevee, lambda t, s, NoV, r: t.eevee_albedo(NoV, r)),
     "Eavg, block 0": (lambda lobes: lobes["block 0"].Eavg, lambda t, s, NoV, r: t.eavg(r)),
+    "A_r, between IOR slices": (lambda lobes: lobes["refraction"],
+                                lambda t, s, NoV, r: t.refraction_albedo(NoV, r, REFRACTION_IOR)),
 }
+REFRACTION_IOR = 1.7  # between the table's slices 7 and 8
 
 
 def test_the_node_reads_the_table_as_numpy_does(addon):
@@ -393,7 +396,8 @@ def test_the_node_reads_the_table_as_numpy_does(addon):
         geometry = b.node("ShaderNodeNewGeometry", "Geometry").outputs
         NoV = b.vmath("DOT_PRODUCT", geometry["Normal"], geometry["Incoming"], label="N.V")
         lobes = {"corners": ggx.lookup(b, image, table, NoV, r),
-                 "block 0": ggx.lookup(b, image, table, NoV, r, moments=True)}
+                 "block 0": ggx.lookup(b, image, table, NoV, r, moments=True),
+                 "refraction": ggx.refraction_albedo(b, image, table, NoV, r, REFRACTION_IOR)}
         color = b.node("ShaderNodeCombineXYZ", "N.V, value", [NoV, value(lobes), 0.0]).outputs[0]
         emission = b.node("ShaderNodeEmission", "Emission", {"Color": color})
         b.links.new(emission.outputs[0], b.node("ShaderNodeOutputMaterial", "Output").inputs["Surface"])

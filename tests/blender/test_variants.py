@@ -226,23 +226,35 @@ def test_the_subsurface_method_is_part_of_the_variant(nodes):
     assert twin.node_tree == group
 
 
+def reads(tree):
+    return {node.image for node in tree.nodes if node.bl_idname == "ShaderNodeTexImage"}
+
+
 def test_a_table_repacked_in_a_newer_format_takes_every_older_group_with_it(nodes, monkeypatch):
     """A file from an older release: its groups address the older table's layout, so the first
-    group this add-on makes there repacks the table and rebuilds them; a group edited by hand
-    is left as it is."""
+    group this add-on makes there repacks the table and rebuilds them; where a group edited by
+    hand (or 0.1.0's, test_legacy.py) reads it, the older table is kept for that group as it is,
+    and the current one packed beside it."""
+    fmt = importlib.import_module(ADDON + ".luts").FORMAT_VERSION
     m = material("Old glass", {"Transmission Weight": 1.0}, on_object=True)
     nodes.convert.convert([m])
     old = nodes.library.group_nodes(m)[0].node_tree
-    edited = nodes.library.ensure_group(wanted=frozenset({"metal"}))
+    image = nodes.lut_image.find_image()
+    image["cpbr_lut"] = fmt - 1
+    monkeypatch.setattr(nodes.group, "GROUP_VERSION", nodes.group.GROUP_VERSION + 1)
+    edited = nodes.library.ensure_group(wanted=frozenset({"metal"}))  # no edited group yet: repacked in place
+    assert image["cpbr_lut"] == fmt and nodes.lut_image.find_image() == image
+    assert old["cpbr_version"] == nodes.group.GROUP_VERSION and not nodes.library.is_edited(old)
     monkeypatch.setattr(nodes.group, "GROUP_VERSION", nodes.group.GROUP_VERSION + 1)
     edited.nodes.new("ShaderNodeMath")  # edited since
-    image = nodes.lut_image.find_image()
-    image["cpbr_lut"] = 3
+    image["cpbr_lut"] = fmt - 1
     nodes.library.ensure_group(wanted=frozenset({"dielectric"}))
-    assert image["cpbr_lut"] == importlib.import_module(ADDON + ".luts").FORMAT_VERSION
-    assert old["cpbr_version"] == nodes.group.GROUP_VERSION and not nodes.library.is_edited(old)
+    current = nodes.lut_image.find_image()
+    assert current != image and current["cpbr_lut"] == fmt and image["cpbr_lut"] == fmt - 1
+    assert reads(edited) == {image} and edited["cpbr_version"] == nodes.group.GROUP_VERSION - 1
+    assert reads(old) == {current} and old["cpbr_version"] == nodes.group.GROUP_VERSION
     assert nodes.library.group_nodes(m)[0].node_tree == old
-    assert edited["cpbr_version"] == nodes.group.GROUP_VERSION - 1
+    assert image.name == f"Compensated PBR LUT (format {fmt - 1})" and current.name == "Compensated PBR LUT"
     assert len([t for t in bpy.data.node_groups if "cpbr_version" in t]) == 3
 
 
