@@ -36,8 +36,9 @@ GROUP_NAME = "Compensated PBR"
 # 11: a tinted glass's rough interior (what a solid keeps of a tinted light); 12: its first meeting inside
 # following the view's N.V; 13: EEVEE's alone (beside the Principled, not in its place), the Principled's panels,
 # ranges and tooltips; 14: the thin film over the metal too (Cycles 5.0 on); 15: the Refraction BSDF's lobe
-# (table format 6). Groups of version 12 and before carry a Cycles output (legacy.py).
-GROUP_VERSION = 15
+# (table format 6); 16: the glass keeps the IOR as it is (Specular IOR Level moves the dielectric alone).
+# Groups of version 12 and before carry a Cycles output (legacy.py).
+GROUP_VERSION = 16
 LEGACY_VERSION = 12
 IOR_MIN = 1e-4
 # the lobe builders, top layer first
@@ -167,10 +168,21 @@ class Inputs:
 
     @functools.cached_property
     def dielectric_lobe(self):
-        """``lobe`` with the dielectric Fresnel of the IOR (dielectric and glass)."""
+        """``lobe`` with the dielectric Fresnel of the IOR moved by Specular IOR Level (the
+        dielectric layer and the subsurface beneath it)."""
         lobe = self.lobe  # its nodes go in the frame of the table lookups
         with self.b.new_frame("Base layer: dielectric Fresnel lookups"):
             return ggx.dielectric_fresnel(self.b, self.image, self.table, lobe, self.ior, self.specular_level)
+
+    @functools.cached_property
+    def glass_lobe(self):
+        """``lobe`` with the dielectric Fresnel of the IOR as it is: Cycles' Principled sets its
+        glass up before Specular IOR Level moves the IOR, which moves the dielectric layer alone
+        (``svm_closure.h``, ``node_principled_bsdf.osl``). Two more texel fetches where the
+        group holds the dielectric layer too."""
+        lobe = self.lobe
+        with self.b.new_frame("Transmission: the glass's Fresnel lookups (Specular IOR Level aside)"):
+            return ggx.dielectric_fresnel(self.b, self.image, self.table, lobe, self.ior, 0.5)
 
     # what one lobe changes in another's albedo or closures, built where the base layer first asks
     @functools.cached_property
@@ -207,11 +219,6 @@ class Inputs:
         if "thin film" not in self.lobes or not compat.CYCLES_FILMS_METALS:
             return None
         return thin_film.metal_difference(self.b, self, tint)
-
-    @functools.cached_property
-    def refraction_ior(self):
-        """The IOR of the glass's refraction closure (``transmission.closure_ior``)."""
-        return transmission.closure_ior(self.b, self, self.dielectric_lobe)
 
     def diffuse_and_subsurface(self, albedo):
         """The diffuse and subsurface closures of colour ``albedo`` beneath the dielectric, or

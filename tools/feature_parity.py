@@ -1,10 +1,11 @@
 """The coverage scene (scenes/coverage.py) under one of Blender's studio-light HDRIs: EEVEE
 (built-in Principled, then converted) against Cycles, each sphere's light averaged over its disc:
-./dev measure features [--world forest.exr] [--matched] [--metals]
+./dev measure features [--world forest.exr] [--matched] [--metals | --diamond]
     [--cycles-samples N] [--cell PIXELS]
 
 With --matched, EEVEE's lighting is set up by Match Cycles Lighting first (both EEVEE renders);
-with --metals the rows are plain gold, the edge-tinted gold and a white metal instead. The rows
+with --metals the rows are plain gold, the edge-tinted gold and a white metal instead, with
+--diamond dielectrics and grey glasses of IOR 2.42 (Specular IOR Level 0.125 to 1). The rows
 with transmission are compared with Cycles rendering each such sphere as the solid it is
 (``measure.solid_cycles``: in and out, as EEVEE's refraction closure draws it), their signed
 errors printed per roughness. Prints, per feature, the mean and max per-channel relative error
@@ -29,6 +30,12 @@ convert = addon_module("nodes.convert")
 METALS = {"Gold": ({"Base Color": (1.0, 0.766, 0.336, 1.0), "Metallic": 1.0}, {}),
           "Edge-tinted gold": coverage.FEATURES["Edge-tinted gold"],
           "White metal": ({"Base Color": (0.9, 0.9, 0.9, 1.0), "Metallic": 1.0}, {})}
+DIAMOND = {"Black dielectric, IOR 2.42, level 1": ({"Base Color": (0.0, 0.0, 0.0, 1.0), "IOR": 2.42,
+                                                    "Specular IOR Level": 1.0}, {}),
+           "White dielectric, IOR 2.42": ({"Base Color": (0.8, 0.8, 0.8, 1.0), "IOR": 2.42}, {}),
+           "Grey glass (0.8), IOR 2.42": ({"Transmission Weight": 1.0, "IOR": 2.42}, {}),
+           "Grey glass (0.8), IOR 2.42, level 0.125": ({"Transmission Weight": 1.0, "IOR": 2.42,
+                                                        "Specular IOR Level": 0.125}, {})}
 
 
 def hdri_world(name):
@@ -45,10 +52,11 @@ def main():
     parser.add_argument("--world", default="forest.exr")
     parser.add_argument("--matched", action="store_true")
     parser.add_argument("--metals", action="store_true")
+    parser.add_argument("--diamond", action="store_true")
     parser.add_argument("--cycles-samples", type=int, default=256)
     parser.add_argument("--cell", type=int, default=64, help="sphere cell size in pixels")
     args = parser.parse_args()
-    features = METALS if args.metals else coverage.available()
+    features = METALS if args.metals else DIAMOND if args.diamond else coverage.available()
     rows = [(n, (lambda n, i, s: lambda r: coverage.material(f"{n} {r:.1f}", i, s, r))(n, *spec))
             for n, spec in features.items()]
     scene, grid = furnace.build_scene("Feature parity", rows, coverage.ROUGHNESS, cell_px=args.cell,

@@ -61,7 +61,7 @@ def _refraction(b, s, albedo, beside):
                    label="q")
         color = b.scale(color, b.math("DIVIDE", 1.0, q, label="1 / q"), label="sqrt refraction / q")
     refraction = b.node("ShaderNodeBsdfRefraction", "Refraction (glass)",
-                        {"Color": color, "Roughness": s.roughness, "IOR": s.refraction_ior,
+                        {"Color": color, "Roughness": s.roughness, "IOR": s.ior,
                          "Normal": s.N}, distribution="GGX")
     return refraction.outputs[0]
 

@@ -31,7 +31,7 @@ from ...luts.shading import (GLASS_CYCLES_LOSS_X, GLASS_FIRST_LOSS, GLASS_FIRST_
 def layer(b, s, above):
     if "transmission" not in s.lobes:
         return None
-    lobe = s.dielectric_lobe
+    lobe = s.glass_lobe
     b.frame("Transmission: compensated glass")
     E_g = ggx.glass_albedo(b, s.image, s.table, lobe)
     k_g = b.math("SUBTRACT", b.math("DIVIDE", 1.0, b.math("MAXIMUM", E_g, ggx.E_MIN), label="1/E_g"), 1.0,
@@ -179,9 +179,3 @@ def _inside_reflection(b, s, table_reflection):
     weight = b.math("MULTIPLY", smooth, b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1"), label="exact share")
     return b.mix("FLOAT", weight, table_reflection, F, label="reflection (IOR below 1)")
 
-
-def closure_ior(b, s, lobe):
-    """The IOR Cycles refracts with: from F0, so Specular IOR Level moves it as it moves the
-    Fresnel; below 1 where the IOR input is (Cycles' ``ior_from_F0``, then 1/eta)."""
-    inside = b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1")
-    return b.mix("FLOAT", inside, lobe.eta, b.math("DIVIDE", 1.0, lobe.eta, label="1 / eta"), label="refraction IOR")

@@ -34,7 +34,10 @@ EXTRA = {
 # move its spheres and EEVEE's noise with them): the glass's tint (c = sqrt(base colour) at each
 # interface, Favg = c), and its refraction beside a diffuse, which EEVEE draws by what lies
 # beside it (nodes/compat.py)
-GLASSES = {
+GLASSES = {  # first, away from the next two (Cycles' solids see their neighbours through their refraction)
+    # Specular IOR Level moves the dielectric layer alone: Cycles' glass keeps the IOR as it is
+    "Diamond glass, level 0.125": ({"Base Color": (1.0, 1.0, 1.0, 1.0), "Transmission Weight": 1.0, "IOR": 2.42,
+                                    "Specular IOR Level": 0.125}, {}),
     "Tinted glass": ({"Base Color": (0.8, 0.3, 0.1, 1.0), "Transmission Weight": 1.0}, {}),
     "Glass beside diffuse": ({"Base Color": (1.0, 1.0, 1.0, 1.0), "Transmission Weight": 0.5}, {}),
 }
@@ -304,7 +307,10 @@ def test_glass_lands_on_cycles_glass(coverage):
     keeps less of a tinted light (``luts.shading.glass_interior``, its first meeting inside
     following N.V): the node 0.63% mean, 2.9% at most, the built-in 9.8% / 41%; with the first
     meeting spread as the later ones 2.2% / 9.7% (the centre at roughness 0.5), the two
-    interfaces' c^2 alone 14.6% / 54% (5.3.0)."""
+    interfaces' c^2 alone 14.6% / 54% (5.3.0). A white diamond glass at Specular IOR Level 0.125,
+    which moves Cycles' dielectric layer but not its glass: the node 1.7% mean, 3.5% at most, the
+    built-in 11% / 14%; with the glass's F0 and IOR moved by the level too (as before 0.5.0)
+    7.3% / 19%."""
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     readout = importlib.import_module(ADDON + ".scenes.readout")
@@ -334,6 +340,7 @@ def test_glass_lands_on_cycles_glass(coverage):
     assert found["Tinted glass"][0] <= 0.04 and found["Tinted glass"][2] <= 0.01 and found["Tinted glass"][1] >= 0.07
     assert found["Glass beside diffuse"][0] <= (WHITE_GLASS_BEFORE_5_3[1] if BEFORE_5_3 else 0.005) and \
         found["Glass beside diffuse"][1] >= 0.015
+    assert found["Diamond glass, level 0.125"][0] <= 0.05 and found["Diamond glass, level 0.125"][1] >= 0.05
 
 
 @pytest.mark.endpoints

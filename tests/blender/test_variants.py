@@ -29,9 +29,10 @@ CASES = {  # name: (Principled inputs, lobes, texel fetches: 4 for a metal's GGX
     "Sheen": ({"Sheen Weight": 0.5}, {"sheen", "dielectric"}, 4),
     "Black sheen": ({"Sheen Weight": 0.5, "Sheen Tint": (0.0, 0.0, 0.0, 1.0)}, {"dielectric"}, 4),
     "Skin": ({"Subsurface Weight": 1.0}, {"dielectric", "subsurface"}, 4),
-    # the glass reads E_g and Eavg_g beside the dielectric's lookups, which it shares
+    # the glass reads E_g and Eavg_g beside its Fresnel's lookups; beside a dielectric, whose Fresnel
+    # Specular IOR Level moves and the glass's it does not, two more
     "Glass": ({"Transmission Weight": 1.0}, {"transmission"}, 8),
-    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 8),
+    "Half glass": ({"Transmission Weight": 0.5}, {"transmission", "dielectric"}, 10),
     "Glass skin": ({"Transmission Weight": 1.0, "Subsurface Weight": 1.0}, {"transmission"}, 8),
     "Gold glass": (dict(GOLD, **{"Transmission Weight": 1.0}), {"metal"}, 4),
     "Brushed gold": (dict(GOLD, Anisotropic=0.8), {"metal", "anisotropic"}, 5),  # E at r_eff (r' is the lobe's)
