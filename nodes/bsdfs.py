@@ -110,12 +110,6 @@ def _glass_fixed(node, reader):
     return {"Transmission Weight": 1.0, "Metallic": 0.0, "Specular IOR Level": 0.5, "Specular Tint": WHITE}
 
 
-# --- Refraction BSDF: Cycles' refraction-only GGX (``MicrofacetFresnel::NONE``) through a solid,
-# its colour at each interface (``lobes/refraction.py``); Beckmann, its default, is left to EEVEE
-def _refraction_fixed(node, reader):
-    return {"Metallic": 0.0}
-
-
 # --- Sheen BSDF: Microfiber is the Principled's sheen alone (``sheen_bsdf``, weight = colour)
 def _sheen_fixed(node, reader):
     return {"Sheen Weight": 1.0, "Base Color": BLACK}
@@ -132,9 +126,11 @@ KINDS = {
     "ShaderNodeBsdfGlass": Kind(
         "Glass BSDF", lambda node: {"Base Color": "Color", "Roughness": "Roughness", "IOR": "IOR", **NORMALS},
         lambda reader: frozenset({"transmission", "tinted glass"}), _glass_fixed, _distribution_not(GGX)),
+    # Cycles' refraction-only GGX (``MicrofacetFresnel::NONE``) through a solid, its colour at each
+    # interface (``lobes/refraction.py``); Beckmann, the node's default, is left to EEVEE
     "ShaderNodeBsdfRefraction": Kind(
         "Refraction BSDF", lambda node: {"Base Color": "Color", "Roughness": "Roughness", "IOR": "IOR", **NORMALS},
-        lambda reader: frozenset({"refraction"}), _refraction_fixed, _distribution_not(("GGX",))),
+        lambda reader: frozenset({"refraction"}), left_to_eevee=_distribution_not(("GGX",))),
     "ShaderNodeBsdfSheen": Kind(
         "Sheen BSDF", lambda node: {"Sheen Tint": "Color", "Sheen Roughness": "Roughness", **NORMALS},
         lambda reader: frozenset({"sheen"}), _sheen_fixed, _distribution_not(("MICROFIBER",))),

@@ -179,6 +179,9 @@ def other_bsdfs():
     sheen, outputs = group.nodes.new("ShaderNodeBsdfSheen"), group.nodes.new("NodeGroupOutput")
     refraction, inside = group.nodes.new("ShaderNodeBsdfRefraction"), group.nodes.new("ShaderNodeAddShader")
     refraction.distribution = "GGX"  # Beckmann, its default, is left to EEVEE
+    # a name of its own: 5.0's MaterialX writer numbers same-named nodes across the tree and its
+    # groups in the order it meets them, which converting changes ("Add_Shader_BSDF_001")
+    inside.name = "Sheen and refraction"
     group.links.new(sheen.outputs[0], inside.inputs[0])
     group.links.new(refraction.outputs[0], inside.inputs[1])
     group.links.new(inside.outputs[0], outputs.inputs["Shader"])
