@@ -29,6 +29,29 @@ def hammersley(count):
 ALPHA_MIN = 1e-8
 
 
+# Heitz 2018 listing 1, written out for a view V = (sin, 0, cos) in the x-z plane:
+# Nh = t1 T1 + t2 T2 + t3 Vh with T1 = (0, 1, 0), T2 = Vh x T1 = (-vz, 0, vx).
+def visible_normals(NoV, alpha, count):
+    """V.H and N.H of ``count`` visible normals per view, for views at ``NoV`` (n, 1) and
+    widths ``alpha`` (n, 1): each (n, count)."""
+    u1, u2 = hammersley(count)
+    sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
+    norm = np.sqrt((alpha * sin_v) ** 2 + NoV * NoV)
+    vx, vz = alpha * sin_v / norm, NoV / norm
+    r = np.sqrt(u1)
+    t1 = r * np.cos(2.0 * np.pi * u2)
+    t2 = r * np.sin(2.0 * np.pi * u2)
+    s = 0.5 * (1.0 + vz)
+    t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
+    t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
+    hx = alpha * (t3 * vx - t2 * vz)
+    hy = alpha * t1
+    hz = np.maximum(t2 * vx + t3 * vz, 0.0)
+    inv = 1.0 / np.sqrt(hx * hx + hy * hy + hz * hz)
+    hx, hz = hx * inv, hz * inv
+    return np.clip(sin_v * hx + NoV * hz, 0.0, 1.0), hz
+
+
 class _Lobe:
     """Visible-normal samples of one lobe: for each (mu, roughness) pair, ``count`` values
     of V.H, N.L and the F = 1 weight ``G2 / G1(V)`` (zero where L is below the horizon)."""
@@ -36,26 +59,8 @@ class _Lobe:
     def __init__(self, NoV, roughness, count):
         NoV = np.asarray(NoV, dtype=np.float64).reshape(-1, 1)
         alpha = np.maximum(np.asarray(roughness, dtype=np.float64).reshape(-1, 1) ** 2, ALPHA_MIN)
-        u1, u2 = hammersley(count)
-        # V = (sin, 0, cos): Heitz 2018 listing 1, written out for a view in the x-z plane.
-        sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
-        norm = np.sqrt((alpha * sin_v) ** 2 + NoV * NoV)
-        vx, vz = alpha * sin_v / norm, NoV / norm
-        r = np.sqrt(u1)
-        t1 = r * np.cos(2.0 * np.pi * u2)
-        t2 = r * np.sin(2.0 * np.pi * u2)
-        s = 0.5 * (1.0 + vz)
-        t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
-        t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
-        # Nh = t1 T1 + t2 T2 + t3 Vh with T1 = (0, 1, 0), T2 = Vh x T1 = (-vz, 0, vx).
-        hx = alpha * (t3 * vx - t2 * vz)
-        hy = alpha * t1
-        hz = np.maximum(t2 * vx + t3 * vz, 0.0)
-        inv = 1.0 / np.sqrt(hx * hx + hy * hy + hz * hz)
-        hx, hz = hx * inv, hz * inv
-        self.VoH = np.clip(sin_v * hx + NoV * hz, 0.0, 1.0)
-        self.NoH = hz
-        self.NoL = 2.0 * self.VoH * hz - NoV
+        self.VoH, self.NoH = visible_normals(NoV, alpha, count)
+        self.NoL = 2.0 * self.VoH * self.NoH - NoV
         above = self.NoL > 0.0
         NoL = np.where(above, self.NoL, 1.0)
         self.alpha, self.NoV, self.above, self.NoL_safe = alpha, NoV, above, NoL

@@ -11,7 +11,7 @@ the angle it left the near one (|N.L| at entry is the cosine at exit).
 
 import numpy as np
 
-from .integrals import _Lobe
+from .integrals import ALPHA_MIN, visible_normals
 from .microfacet import lambda_ggx
 
 
@@ -20,16 +20,17 @@ from .microfacet import lambda_ggx
 def transmitted(NoV, roughness, eta, count=2048):
     """Per view: (the weight each sample carries through, N.L of the refracted direction, <= 0),
     each (n, count), for views at ``NoV`` through an interface of relative IOR ``eta``."""
-    lobe = _Lobe(NoV, roughness, count)
-    NoV, alpha = lobe.NoV, lobe.alpha
+    NoV = np.asarray(NoV, dtype=np.float64).reshape(-1, 1)
+    alpha = np.maximum(np.asarray(roughness, dtype=np.float64).reshape(-1, 1) ** 2, ALPHA_MIN)
+    VoH, NoH = visible_normals(NoV, alpha, count)
     inv = 1.0 / np.asarray(eta, dtype=np.float64).reshape(-1, 1)
-    k = 1.0 - inv * inv * (1.0 - lobe.VoH * lobe.VoH)
+    k = 1.0 - inv * inv * (1.0 - VoH * VoH)
     # L = (inv V.H - sqrt k) m - inv V, its z component
-    NoL = (inv * lobe.VoH - np.sqrt(np.maximum(k, 0.0))) * lobe.NoH - inv * NoV
+    NoL = (inv * VoH - np.sqrt(np.maximum(k, 0.0))) * NoH - inv * NoV
     below = (k > 0.0) & (NoL < 0.0)
     cos_L = np.where(below, -NoL, 1.0)
-    weight = np.where(below, (1.0 + lambda_ggx(NoV, alpha)) / (1.0 + lambda_ggx(NoV, alpha) + lambda_ggx(cos_L, alpha)),
-                      0.0)
+    lambda_V = 1.0 + lambda_ggx(NoV, alpha)
+    weight = np.where(below, lambda_V / (lambda_V + lambda_ggx(cos_L, alpha)), 0.0)
     return weight, np.where(below, NoL, 0.0)
 
 

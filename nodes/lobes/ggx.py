@@ -85,8 +85,7 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
     F0 = ((ior - 1) / (ior + 1))^2 * 2 level (Cycles' Specular IOR Level); z = F0^(1/4)
     indexes the slices. A texel of block 1 + k holds s at slices k and k + 1 for its row and
     the next (R, G and B, A), so columns i and i + 1 give all eight corners of the cell."""
-    Z = table.z_slices
-    q = b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0), label="(n-1)/(n+1)")
+    q = _ior_ratio(b, ior)
     F0 = b.math("MULTIPLY", b.math("MULTIPLY", q, q), b.math("MULTIPLY", specular_level, 2.0),
                 label="F0 (dielectric)")
     F0 = b.math("MINIMUM", F0, F0_MAX, label="F0 <= 0.99")
@@ -95,6 +94,11 @@ def dielectric_fresnel(b, image, table, lobe, ior, specular_level):
     s = _sliced(b, image, table, lobe.cell, slice_k, slice_t, table.layout.dielectric_s(), "s")
     return DielectricLobe(**vars(lobe), F0=F0, z=z, slice=slice_k, slice_t=slice_t, s=s,
                           eta=dielectric_eta(b, b.math("SQRT", F0, label="sqrt F0")))
+
+
+def _ior_ratio(b, ior):
+    """(IOR - 1) / (IOR + 1): sqrt F0 at Specular IOR Level 0.5, its square root the table's z."""
+    return b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0), label="(n-1)/(n+1)")
 
 
 def _slice(b, table, z):
@@ -108,7 +112,7 @@ def refraction_albedo(b, image, table, NoV, roughness, ior):
     """A_r, what a solid sphere of Cycles' refraction-only GGX returns at (N.V, roughness, IOR),
     IOR at least 1: two texel fetches from block 2 Z + 2 + k, z = sqrt((IOR - 1) / (IOR + 1))."""
     ior = b.math("MAXIMUM", ior, 1.0, label="IOR >= 1")
-    z = b.math("SQRT", b.math("DIVIDE", b.math("SUBTRACT", ior, 1.0), b.math("ADD", ior, 1.0)), label="z")
+    z = b.math("SQRT", _ior_ratio(b, ior), label="z")
     slice_k, slice_t = _slice(b, table, z)
     return _sliced(b, image, table, _cell(b, table, NoV, roughness), slice_k, slice_t, table.layout.refraction(),
                    "A_r")

@@ -298,19 +298,36 @@ def test_a_walk_through_a_thin_object_reads_cycles_albedo(addon):
         assert node <= bound and eevee >= 0.15
 
 
-def test_glass_lands_on_cycles_glass(coverage):
+def glass_errors(name, ours, builtin):
+    """(ours max, built-in mean, ours mean) of a glass's errors, printed."""
+    print(f"{name}, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
+          f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}; "
+          f"worst against the built-in {(ours - builtin).max():+.4f} (band, row, roughness, channel "
+          f"{np.unravel_index((ours - builtin).argmax(), ours.shape)})")
+    return ours.max(), builtin.mean(), ours.mean()
+
+
+def test_a_white_glass_lands_on_cycles_glass(coverage):
     """A white glass against Cycles' solid (5.3: whole, invisible in the furnace; before, 1-4%
     lost inside a rough one); EEVEE's built-in squares its refraction's colour, the Fresnel's
-    transmittance included, and reads 3.5% off on average (4.9% at most; 4.2 2.6%), more beside
-    a diffuse. A tinted glass against Cycles' solid sphere (``measure.solid_cycles``:
-    in, around inside, out), which EEVEE's refraction closure stands for: its rough interior
-    keeps less of a tinted light (``luts.shading.glass_interior``, its first meeting inside
-    following N.V): the node 0.63% mean, 2.9% at most, the built-in 9.8% / 41%; with the first
-    meeting spread as the later ones 2.2% / 9.7% (the centre at roughness 0.5), the two
-    interfaces' c^2 alone 14.6% / 54% (5.3.0). A white diamond glass at Specular IOR Level 0.125,
-    which moves Cycles' dielectric layer but not its glass: the node 1.7% mean, 3.5% at most, the
-    built-in 11% / 14%; with the glass's F0 and IOR moved by the level too (as before 0.5.0)
-    7.3% / 19%."""
+    transmittance included, and reads 3.5% off on average (4.9% at most; 4.2 2.6%)."""
+    features, _, coverage_before, coverage_after, _, _ = coverage
+    ours, builtin = (errors(m, coverage_before, [list(features).index("Glass")]) for m in (coverage_after, coverage_before))
+    worst, builtin_mean, _ = glass_errors("Glass", ours, builtin)
+    assert worst <= (WHITE_GLASS_BEFORE_5_3[1] if BEFORE_5_3 else 0.005) and builtin_mean >= 0.02
+
+
+@pytest.mark.endpoints
+def test_tinted_half_and_high_ior_glasses_land_on_cycles_solids(addon):
+    """Glasses against Cycles' solid spheres (``measure.solid_cycles``: in, around inside, out),
+    which EEVEE's refraction closure stands for. A tinted glass: its rough interior keeps less of
+    a tinted light (``luts.shading.glass_interior``, its first meeting inside following N.V): the
+    node 0.63% mean, 2.9% at most, the built-in 9.8% / 41%; with the first meeting spread as the
+    later ones 2.2% / 9.7% (the centre at roughness 0.5), the two interfaces' c^2 alone 14.6% /
+    54% (5.3.0). A white glass beside a diffuse, which EEVEE draws by what lies beside it
+    (nodes/compat.py). A white diamond glass at Specular IOR Level 0.125, which moves Cycles'
+    dielectric layer but not its glass: the node 1.7% mean, 3.5% at most, the built-in 11% /
+    14%; with the glass's F0 and IOR moved by the level too (as before 0.5.0) 7.3% / 19%."""
     coverage_scene = importlib.import_module(ADDON + ".scenes.coverage")
     measure = importlib.import_module(ADDON + ".scenes.measure")
     readout = importlib.import_module(ADDON + ".scenes.readout")
@@ -318,25 +335,14 @@ def test_glass_lands_on_cycles_glass(coverage):
     keys = [(name, "ANY") for name in GLASSES] + [("Lambert", "ANY")]
     glasses = {obj.material_slots[0].material for obj in scene.objects
                if obj.type == "MESH" and not obj.name.startswith("Lambert")}
-    tinted = list(GLASSES).index("Tinted glass")
     before, after, _ = converted_renders(scene, grid, keys, glasses)
     rows = list(range(len(GLASSES)))
     solid = readout.sphere_means(measure.solid_cycles(scene, grid, rows, 64, before.pixels["CYCLES"]), grid)
     importlib.import_module(ADDON + ".scenes.furnace").remove_scene(scene)
     for band in BAND_NOV:
         before.means["CYCLES"][band][rows] = solid[band][rows]
-    features, _, coverage_before, coverage_after, _, _ = coverage
-    found = {}
-    for name, (ours, builtin) in {
-            "Glass": [errors(m, coverage_before, [list(features).index("Glass")])
-                      for m in (coverage_after, coverage_before)],
-            **{name: [errors(m, before, [k]) for m in (after, before)] for k, name in enumerate(GLASSES)}}.items():
-        print(f"{name}, floor divided out: ours mean {ours.mean():.4f} max {ours.max():.4f}; "
-              f"built-in mean {builtin.mean():.4f} max {builtin.max():.4f}; "
-              f"worst against the built-in {(ours - builtin).max():+.4f} (band, row, roughness, channel "
-              f"{np.unravel_index((ours - builtin).argmax(), ours.shape)})")
-        found[name] = ours.max(), builtin.mean(), ours.mean()
-    assert found["Glass"][0] <= (WHITE_GLASS_BEFORE_5_3[1] if BEFORE_5_3 else 0.005) and found["Glass"][1] >= 0.02
+    found = {name: glass_errors(name, *(errors(m, before, [k]) for m in (after, before)))
+             for k, name in enumerate(GLASSES)}
     assert found["Tinted glass"][0] <= 0.04 and found["Tinted glass"][2] <= 0.01 and found["Tinted glass"][1] >= 0.07
     assert found["Glass beside diffuse"][0] <= (WHITE_GLASS_BEFORE_5_3[1] if BEFORE_5_3 else 0.005) and \
         found["Glass beside diffuse"][1] >= 0.015
