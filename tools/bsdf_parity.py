@@ -1,12 +1,13 @@
 """The BSDF coverage scene (scenes/bsdf_coverage.py: Glossy, Metallic, Glass, Sheen and Refraction
 BSDFs) in a white world or under one of Blender's studio-light HDRIs: EEVEE before and after
 converting against Cycles, each sphere's disc mean, the white Lambert row's floor divided out in
-the white world. ./dev measure bsdfs [--world forest.exr] [--matched] [--cycles-samples N] [--rows TEXT]
+the white world. ./dev measure bsdfs [--world forest.exr] [--matched] [--cycles-samples N] [--rows TEXT] [--forward]
 
 Glass and Refraction spheres are compared with Cycles rendering each as the solid it is
 (``measure.solid_cycles``).
 Prints per row the worst channel of EEVEE / Cycles - 1 per roughness, before and after, and per
-node type the mean error before and after."""
+node type the mean error before and after; with --forward, after converting, also EEVEE with every
+material Blended (forward: no deferred colour store between the closure and the light)."""
 
 import argparse
 
@@ -26,6 +27,7 @@ def main():
     parser.add_argument("--matched", action="store_true")
     parser.add_argument("--cycles-samples", type=int, default=128)
     parser.add_argument("--rows", default="", help="only the rows whose label holds this text")
+    parser.add_argument("--forward", action="store_true", help="also render the converted spheres Blended")
     args = parser.parse_args()
     rows = {label: spec for label, spec in coverage.available().items() if args.rows in label}
     scene, grid = coverage.build_scene(rows)
@@ -43,16 +45,24 @@ def main():
     solid = measure.solid_cycles(scene, grid, coverage.transmissive_rows(rows), args.cycles_samples,
                                  before.pixels["CYCLES"])
     node, builtin = measure.disc_errors(before, after, grid, lambert=args.world is None, cycles=solid)
+    forward = None
+    if args.forward:
+        for material in bpy.data.materials:
+            material.surface_render_method = "BLENDED"
+        blended = measure.render_all(scene, grid, keys, ("EEVEE",), 16, args.cycles_samples)
+        forward, _ = measure.disc_errors(before, blended, grid, lambert=args.world is None, cycles=solid)
     if args.world:  # no floor row to divide out: leave the Lambert row out
         node, builtin = node[:-1], builtin[:-1]
+        forward = forward if forward is None else forward[:-1]
     world = args.world or "white world"
     print(f"{report.summary('Converted')}\n\n| sphere ({world}, Blender {bpy.app.version_string}; roughness "
-          f"{' / '.join(map(str, grid.roughness))}) | EEVEE before | after |\n|---|---|---|")
+          f"{' / '.join(map(str, grid.roughness))}) | EEVEE before | after |"
+          + (" after, Blended |\n|---|---|---|---|" if args.forward else "\n|---|---|---|"))
     worst = lambda errors: max(errors, key=abs)  # noqa: E731
     by_type = {}
     for row, label in enumerate(rows):
-        print(f"| {label} | " + " / ".join(f"{worst(e):+.1%}" for e in builtin[row]) + " | "
-              + " / ".join(f"{worst(e):+.1%}" for e in node[row]) + " |")
+        print(f"| {label} | " + " | ".join(" / ".join(f"{worst(e):+.1%}" for e in errors[row])
+                                            for errors in (builtin, node, forward) if errors is not None) + " |")
         kind = rows[label][0].removeprefix("ShaderNodeBsdf") + (
             " conductor" if "PHYSICAL_CONDUCTOR" in rows[label][2].values() else "")
         by_type.setdefault(kind, []).append(row)
