@@ -31,9 +31,10 @@ ALPHA_MIN = 1e-8
 
 # Heitz 2018 listing 1, written out for a view V = (sin, 0, cos) in the x-z plane:
 # Nh = t1 T1 + t2 T2 + t3 Vh with T1 = (0, 1, 0), T2 = Vh x T1 = (-vz, 0, vx).
-def visible_normals(NoV, alpha, count):
+def visible_normals(NoV, alpha, count, slopes=False):
     """V.H and N.H of ``count`` visible normals per view, for views at ``NoV`` (n, 1) and
-    widths ``alpha`` (n, 1): each (n, count)."""
+    widths ``alpha`` (n, 1): each (n, count); with ``slopes``, tan^2(theta_m) / alpha^2 too
+    (from the unstretched normal: 1 - N.H^2 is lost to rounding at small alpha)."""
     u1, u2 = hammersley(count)
     sin_v = np.sqrt(np.maximum(1.0 - NoV * NoV, 0.0))
     norm = np.sqrt((alpha * sin_v) ** 2 + NoV * NoV)
@@ -44,12 +45,15 @@ def visible_normals(NoV, alpha, count):
     s = 0.5 * (1.0 + vz)
     t2 = (1.0 - s) * np.sqrt(np.maximum(1.0 - t1 * t1, 0.0)) + s * t2
     t3 = np.sqrt(np.maximum(1.0 - t1 * t1 - t2 * t2, 0.0))
-    hx = alpha * (t3 * vx - t2 * vz)
+    unstretched_x = t3 * vx - t2 * vz
+    hx = alpha * unstretched_x
     hy = alpha * t1
     hz = np.maximum(t2 * vx + t3 * vz, 0.0)
     inv = 1.0 / np.sqrt(hx * hx + hy * hy + hz * hz)
-    hx, hz = hx * inv, hz * inv
-    return np.clip(sin_v * hx + NoV * hz, 0.0, 1.0), hz
+    VoH = np.clip(sin_v * (hx * inv) + NoV * (hz * inv), 0.0, 1.0)
+    if slopes:
+        return VoH, hz * inv, (unstretched_x * unstretched_x + t1 * t1) / np.maximum(hz * hz, 1e-300)
+    return VoH, hz * inv
 
 
 class _Lobe:

@@ -1,4 +1,4 @@
-"""GGX microfacet terms, in the tangent frame of the surface (N = +z).
+"""GGX and Beckmann microfacet terms, in the tangent frame of the surface (N = +z).
 
 Conventions follow Heitz, "Understanding the Masking-Shadowing Function in
 Microfacet-Based BRDFs" (JCGT 2014): ``alpha`` is the GGX width, ``alpha =
@@ -13,6 +13,23 @@ def lambda_ggx(cos_theta, alpha):
     cos2 = np.clip(cos_theta * cos_theta, 1e-12, 1.0)
     tan2 = (1.0 - cos2) / cos2
     return 0.5 * (np.sqrt(1.0 + alpha * alpha * tan2) - 1.0)
+
+
+# Lambda_B(a) = (1 - 1.259 a + 0.396 a^2) / (3.535 a + 2.181 a^2) for a = 1 / (alpha tan) < 1.6,
+# else 0: Walter et al. 2007's rational fit below eq. 27 of Beckmann's erf form (Heitz 2014 eq.
+# 69), as Cycles evaluates it (``bsdf_lambda_from_sqr_alpha_tan_n``, bsdf_microfacet.h).
+def lambda_beckmann(cos_theta, alpha):
+    cos2 = np.clip(cos_theta * cos_theta, 1e-12, 1.0)
+    alpha2_tan2 = alpha * alpha * (1.0 - cos2) / cos2
+    a = 1.0 / np.sqrt(np.maximum(alpha2_tan2, 0.39))
+    return np.where(alpha2_tan2 < 0.39, 0.0, ((0.396 * a - 1.259) * a + 1.0) / ((2.181 * a + 3.535) * a))
+
+
+# D_B(m) / D_GGX(m) = exp(-x) (1 + x)^2, x = tan^2(theta_m) / alpha^2: Beckmann's
+# exp(-tan^2 / alpha^2) / (pi alpha^2 cos^4) over GGX's alpha^2 / (pi cos^4 (alpha^2 + tan^2)^2),
+# at most 4 / e (x = 1): GGX's visible normals sample Beckmann's with bounded weights.
+def beckmann_over_ggx(x):
+    return np.exp(-x) * (1.0 + x) ** 2
 
 
 def G1(cos_theta, alpha):

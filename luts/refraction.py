@@ -12,45 +12,52 @@ the angle it left the near one (|N.L| at entry is the cosine at exit).
 import numpy as np
 
 from .integrals import ALPHA_MIN, visible_normals
-from .microfacet import lambda_ggx
+from .microfacet import beckmann_over_ggx, lambda_beckmann, lambda_ggx
 
 
 # T(mu, r, eta) = integral over visible normals m of G2(V, L) / G1(V), L = V refracted at m by
-# eta = n_beyond / n_here, where it refracts (Walter et al. 2007 eq. 40 for L).
-def transmitted(NoV, roughness, eta, count=2048):
+# eta = n_beyond / n_here, where it refracts (Walter et al. 2007 eq. 40 for L). For Beckmann
+# the normals are GGX's visible ones, each weighted by D_B / D_GGX (``beckmann_over_ggx``):
+# T = integral D_B / D_GGX G2_B(V, L) / G1_GGX(V).
+def transmitted(NoV, roughness, eta, count=2048, distribution="GGX"):
     """Per view: (the weight each sample carries through, N.L of the refracted direction, <= 0),
-    each (n, count), for views at ``NoV`` through an interface of relative IOR ``eta``."""
+    each (n, count), for views at ``NoV`` through an interface of relative IOR ``eta``, GGX or
+    BECKMANN normals."""
     NoV = np.asarray(NoV, dtype=np.float64).reshape(-1, 1)
     alpha = np.maximum(np.asarray(roughness, dtype=np.float64).reshape(-1, 1) ** 2, ALPHA_MIN)
-    VoH, NoH = visible_normals(NoV, alpha, count)
+    VoH, NoH, x = visible_normals(NoV, alpha, count, slopes=True)
     inv = 1.0 / np.asarray(eta, dtype=np.float64).reshape(-1, 1)
     k = 1.0 - inv * inv * (1.0 - VoH * VoH)
     # L = (inv V.H - sqrt k) m - inv V, its z component
     NoL = (inv * VoH - np.sqrt(np.maximum(k, 0.0))) * NoH - inv * NoV
     below = (k > 0.0) & (NoL < 0.0)
     cos_L = np.where(below, -NoL, 1.0)
-    lambda_V = 1.0 + lambda_ggx(NoV, alpha)
-    weight = np.where(below, lambda_V / (lambda_V + lambda_ggx(cos_L, alpha)), 0.0)
-    return weight, np.where(below, NoL, 0.0)
+    lambda_V = 1.0 + lambda_ggx(NoV, alpha)  # 1 / G1_GGX(V)
+    if distribution == "GGX":
+        weight = lambda_V / (lambda_V + lambda_ggx(cos_L, alpha))
+    else:
+        weight = beckmann_over_ggx(x) * lambda_V / (
+            1.0 + lambda_beckmann(NoV, alpha) + lambda_beckmann(cos_L, alpha))
+    return np.where(below, weight, 0.0), np.where(below, NoL, 0.0)
 
 
-def albedo(NoV, roughness, eta, count=2048):
+def albedo(NoV, roughness, eta, count=2048, distribution="GGX"):
     """T(N.V, roughness, eta): what one refraction-only interface lets through."""
-    return transmitted(NoV, roughness, eta, count)[0].mean(axis=-1)
+    return transmitted(NoV, roughness, eta, count, distribution)[0].mean(axis=-1)
 
 
-def solid_sphere(NoV, roughness, ior, count=2048, nodes=512):
-    """A = E_in[T_out(mu_chord)]: what a solid sphere of the Refraction BSDF (white) returns to a
-    white world at N.V, per ``NoV``, ``roughness``, ``ior`` (T_out tabulated once per roughness
-    and IOR over ``nodes`` cosines, and as many again either side of the critical angle, where a
-    smooth interface's T_out steps from 0 to 1)."""
+def solid_sphere(NoV, roughness, ior, count=2048, nodes=512, distribution="GGX"):
+    """A = E_in[T_out(mu_chord)]: what a solid sphere of the Refraction BSDF (white, GGX or
+    BECKMANN) returns to a white world at N.V, per ``NoV``, ``roughness``, ``ior`` (T_out tabulated
+    once per roughness and IOR over ``nodes`` cosines, and as many again either side of the
+    critical angle, where a smooth interface's T_out steps from 0 to 1)."""
     NoV, roughness, ior = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (NoV, roughness, ior)))
     out = np.empty(NoV.shape)
     for r, eta in set(zip(roughness.ravel().tolist(), ior.ravel().tolist())):
         here = (roughness == r) & (ior == eta)
-        weight, NoL = transmitted(NoV[here], np.full(here.sum(), r), np.full(here.sum(), eta), count)
+        weight, NoL = transmitted(NoV[here], np.full(here.sum(), r), np.full(here.sum(), eta), count, distribution)
         mu = _cosines(eta, nodes)
-        T_out = albedo(mu, np.full(mu.size, r), np.full(mu.size, 1.0 / eta), count)
+        T_out = albedo(mu, np.full(mu.size, r), np.full(mu.size, 1.0 / eta), count, distribution)
         out[here] = np.mean(weight * np.interp(-NoL, mu, T_out), axis=-1)
     return out
 

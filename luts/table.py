@@ -22,6 +22,7 @@ Layout (one RGBA float image, rows listed bottom first as Blender stores them):
     block 2 Z + 2 + k R = A_r(z_k), G = A_r(z_k+1): what a solid sphere of Cycles' refraction-only
                       GGX (the Refraction BSDF, white) returns at N.V (``refraction.solid_sphere``:
                       in, then out or never), on the s blocks' axes; B, A = R, G of the next row up
+    block 3 Z + 1 + k the same A_r of a Beckmann Refraction BSDF (the node's default distribution)
 
 Each texel fetch costs the node about 1% of EEVEE's render time on software OpenGL (measured:
 nine fewer fetches took the anisotropic metal from 1.10 to 1.03 of the built-in), so a lobe
@@ -42,9 +43,9 @@ from . import integrals
 from . import exr
 from . import refraction
 
-FORMAT_VERSION = 6  # 2: blocks 1 + k carry the next row's s in B, A; 3: block Z, the F82 moment;
+FORMAT_VERSION = 7  # 2: blocks 1 + k carry the next row's s in B, A; 3: block Z, the F82 moment;
 # 4: the glass's E_g (blocks Z + 1 + k) and Eavg_g (block Z); 5: E and E_eevee at cell corners;
-# 6: the refraction-only solid sphere's A_r (blocks 2 Z + 2 + k)
+# 6: the refraction-only solid sphere's A_r (blocks 2 Z + 2 + k); 7: its Beckmann A_r (3 Z + 1 + k)
 NOV_MIN = 1e-3  # N.V floor: grazing 89.94 deg; back faces and silhouettes clamp here
 RESOLUTION = 64
 Z_SLICES = 16
@@ -98,7 +99,7 @@ class Layout:
         self.f82 = z_slices  # C, C of the next row | Eavg_g, Eavg_g of the next row
         self.e_corners = 2 * z_slices  # E at the cell's four corners
         self.e_eevee_corners = 2 * z_slices + 1  # E_eevee at the cell's four corners
-        self.blocks = 3 * z_slices + 1
+        self.blocks = 4 * z_slices
         self.height = self.blocks * rows
 
     def dielectric_s(self, k=0):
@@ -109,15 +110,20 @@ class Layout:
         """The block of E_g at slices k and k + 1."""
         return self.z_slices + 1 + k
 
-    def refraction(self, k=0):
-        """The block of A_r at slices k and k + 1."""
-        return 2 * self.z_slices + 2 + k
+    def refraction(self, k=0, distribution="GGX"):
+        """The block of A_r at slices k and k + 1, of a GGX or BECKMANN Refraction BSDF."""
+        first = 2 * self.z_slices + 2 if distribution == "GGX" else 3 * self.z_slices + 1
+        return first + k
+
+    def beckmann_refraction(self, k=0):
+        """The block of a Beckmann Refraction BSDF's A_r at slices k and k + 1."""
+        return self.refraction(k, "BECKMANN")
 
     def sliced(self):
         """The blocks of a quantity on slices k and k + 1 (s, E_g, A_r), k = 0 .. Z - 2: their
         texels hold their row's R, G and the next row's in B, A."""
         last = self.z_slices - 1
-        return [block for first in (self.dielectric_s, self.glass, self.refraction)
+        return [block for first in (self.dielectric_s, self.glass, self.refraction, self.beckmann_refraction)
                 for block in range(first(0), first(last))]
 
     def row(self, block, j=0):
@@ -214,9 +220,10 @@ class Table:
         """E_g at (NoV, roughness, ior): the GGX glass's reflection and refraction, blocks Z + 1 + k."""
         return self._sliced(self.layout.glass, NoV, roughness, ior)
 
-    def refraction_albedo(self, NoV, roughness, ior):
-        """A_r at (NoV, roughness, ior): the refraction-only solid sphere, blocks 2 Z + 2 + k."""
-        return self._sliced(self.layout.refraction, NoV, roughness, ior)
+    def refraction_albedo(self, NoV, roughness, ior, distribution="GGX"):
+        """A_r at (NoV, roughness, ior): the refraction-only solid sphere, GGX (blocks 2 Z + 2 + k)
+        or BECKMANN (blocks 3 Z + 1 + k)."""
+        return self._sliced(lambda k: self.layout.refraction(k, distribution), NoV, roughness, ior)
 
     def glass_average(self, roughness, ior):
         """Eavg_g at (roughness, ior): block Z's B channel, z along the columns."""
@@ -257,9 +264,10 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
             s[k, part] = np.clip((ratio - F0[k]) / (1.0 - F0[k]), 0.0, 1.0)
             Eg[k, part] = np.clip(D + T, 0.0, 1.0)
     s[-1] = 1.0  # eta -> infinity: F = 1 everywhere
-    A_r = refraction.solid_sphere(np.tile(NoV, z_slices), np.tile(roughness, z_slices), np.repeat(eta, NoV.size),
-                                  max(1, samples // REFRACTION_SAMPLE_SHARE), REFRACTION_COSINES)
-    A_r = np.clip(A_r, 0.0, 1.0).reshape(z_slices, NoV.size)
+    A_r, A_r_beckmann = (
+        np.clip(refraction.solid_sphere(np.tile(NoV, z_slices), np.tile(roughness, z_slices), np.repeat(eta, NoV.size),
+                                        max(1, samples // REFRACTION_SAMPLE_SHARE), REFRACTION_COSINES, distribution),
+                0.0, 1.0).reshape(z_slices, NoV.size) for distribution in ("GGX", "BECKMANN"))
     Eavg = integrals.average_albedo(x ** 2, samples)
     # Eavg_g at the z slices, linear between them along block Z's columns
     Eavg_slices = integrals.glass_average_albedo(x ** 2, eta, samples)
@@ -270,7 +278,8 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
     lobe = rgba[layout.rows_of(layout.lobe)]
     lobe[..., 0], lobe[..., 1], lobe[..., 2] = A.reshape(shape), B.reshape(shape), Ee.reshape(shape)
     lobe[..., 3] = Eavg[:, None]
-    for block_of_slice, slices in ((layout.dielectric_s, s), (layout.glass, Eg), (layout.refraction, A_r)):
+    for block_of_slice, slices in ((layout.dielectric_s, s), (layout.glass, Eg), (layout.refraction, A_r),
+                                   (layout.beckmann_refraction, A_r_beckmann)):
         for k in range(z_slices - 1):
             rows = layout.rows_of(block_of_slice(k))
             rgba[rows, :, 0] = slices[k].reshape(shape)
@@ -288,7 +297,8 @@ def bake(resolution=RESOLUTION, z_slices=Z_SLICES, samples=SAMPLES, chunk=1 << 2
                        "blockZ=C at rows j and j+1, Eavg_g(z = column) at rows j and j+1; "
                        "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1; "
                        "block2Z=E=A+B, block2Z+1=E_eevee at (i,j),(i+1,j),(i,j+1),(i+1,j+1); "
-                       "block2Z+2+k=A_r(z_k),A_r(z_k+1) at rows j and j+1",
+                       "block2Z+2+k=A_r(z_k),A_r(z_k+1) at rows j and j+1; "
+                       "block3Z+1+k=A_r of Beckmann(z_k),(z_k+1) at rows j and j+1",
         "cpbr_axes": f"u=sqrt(NoV) from sqrt({NOV_MIN}) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": resolution,

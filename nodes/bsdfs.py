@@ -110,6 +110,11 @@ def _glass_fixed(node, reader):
     return {"Transmission Weight": 1.0, "Metallic": 0.0, "Specular IOR Level": 0.5, "Specular Tint": WHITE}
 
 
+# --- Refraction BSDF: the refraction lobe of its distribution, each with A_r of its own
+def _refraction_lobes(reader):
+    return frozenset({"Beckmann refraction" if reader.node.distribution == "BECKMANN" else "refraction"})
+
+
 # --- Sheen BSDF: Microfiber is the Principled's sheen alone (``sheen_bsdf``, weight = colour)
 def _sheen_fixed(node, reader):
     return {"Sheen Weight": 1.0, "Base Color": BLACK}
@@ -126,11 +131,11 @@ KINDS = {
     "ShaderNodeBsdfGlass": Kind(
         "Glass BSDF", lambda node: {"Base Color": "Color", "Roughness": "Roughness", "IOR": "IOR", **NORMALS},
         lambda reader: frozenset({"transmission", "tinted glass"}), _glass_fixed, _distribution_not(GGX)),
-    # Cycles' refraction-only GGX (``MicrofacetFresnel::NONE``) through a solid, its colour at each
-    # interface (``lobes/refraction.py``); Beckmann, the node's default, is left to EEVEE
+    # Cycles' refraction-only GGX or Beckmann (``MicrofacetFresnel::NONE``) through a solid, its
+    # colour at each interface (``lobes/refraction.py``)
     "ShaderNodeBsdfRefraction": Kind(
         "Refraction BSDF", lambda node: {"Base Color": "Color", "Roughness": "Roughness", "IOR": "IOR", **NORMALS},
-        lambda reader: frozenset({"refraction"}), left_to_eevee=_distribution_not(("GGX",))),
+        _refraction_lobes),
     "ShaderNodeBsdfSheen": Kind(
         "Sheen BSDF", lambda node: {"Sheen Tint": "Color", "Sheen Roughness": "Roughness", **NORMALS},
         lambda reader: frozenset({"sheen"}), _sheen_fixed, _distribution_not(("MICROFIBER",))),

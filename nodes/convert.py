@@ -73,8 +73,8 @@ def holds_converted(tree, memo=None):
 
 def why_not_convertible(material):
     """Why ``material`` (its own BSDF nodes and those in the groups it uses) cannot be
-    converted, NOTHING_TO_CONVERT when it holds none a twin draws (a Beckmann Glossy or
-    Refraction alone is EEVEE's to draw), or None."""
+    converted, NOTHING_TO_CONVERT when it holds none a twin draws (a Beckmann Glossy alone is
+    EEVEE's to draw), or None."""
     if material.library is not None:
         return "linked from a library"
     if material.node_tree is None:

@@ -36,9 +36,10 @@ GROUP_NAME = "Compensated PBR"
 # 11: a tinted glass's rough interior (what a solid keeps of a tinted light); 12: its first meeting inside
 # following the view's N.V; 13: EEVEE's alone (beside the Principled, not in its place), the Principled's panels,
 # ranges and tooltips; 14: the thin film over the metal too (Cycles 5.0 on); 15: the Refraction BSDF's lobe
-# (table format 6); 16: the glass keeps the IOR as it is (Specular IOR Level moves the dielectric alone).
+# (table format 6); 16: the glass keeps the IOR as it is (Specular IOR Level moves the dielectric alone);
+# 17: the Beckmann Refraction BSDF's lobe (table format 7).
 # Groups of version 12 and before carry a Cycles output (legacy.py).
-GROUP_VERSION = 16
+GROUP_VERSION = 17
 LEGACY_VERSION = 12
 IOR_MIN = 1e-4
 # the lobe builders, top layer first

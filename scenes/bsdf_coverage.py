@@ -26,13 +26,15 @@ ROWS = {
     "Glass white": ("ShaderNodeBsdfGlass", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 1.5}, {}),
     "Glass white, IOR 2.42": ("ShaderNodeBsdfGlass", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 2.42}, {}),  # diamond
     "Sheen": ("ShaderNodeBsdfSheen", {"Color": (0.9, 0.8, 0.7, 1.0)}, {}),
-    # Cycles' refraction-only GGX (the node has no Multiscatter GGX; Beckmann is its default)
+    # Cycles' refraction-only GGX and Beckmann, the node's default (it has no Multiscatter GGX)
     "Refraction white": ("ShaderNodeBsdfRefraction", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 1.5},
                          {"distribution": "GGX"}),
     "Refraction tinted": ("ShaderNodeBsdfRefraction", {"Color": (0.8, 0.3, 0.1, 1.0), "IOR": 1.5},
                           {"distribution": "GGX"}),
     "Refraction white, IOR 2.42": ("ShaderNodeBsdfRefraction", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 2.42},
                                    {"distribution": "GGX"}),
+    "Refraction Beckmann": ("ShaderNodeBsdfRefraction", {"Color": (1.0, 1.0, 1.0, 1.0), "IOR": 1.5},
+                            {"distribution": "BECKMANN"}),
     # metals under a 500 nm film (film IOR 1.33), which Cycles renders from 5.0
     "Metallic F82 filmed": ("ShaderNodeBsdfMetallic", {"Base Color": COPPER, "Thin Film Thickness": 500.0},
                             {"fresnel_type": "F82"}),

@@ -19,11 +19,11 @@ SUBSURFACE = {"RANDOM_WALK": "subsurface", "RANDOM_WALK_SKIN": "skin subsurface"
 DEFAULT_METHOD = "RANDOM_WALK"
 # in the order variant names list them
 LOBES = ("sheen", "metal", "glossy", "edge tint", "anisotropic", "transmission", "tinted glass", "refraction",
-         "dielectric", "rough diffuse", "thin film", *SUBSURFACE.values(), "coat", "emission", "alpha")
+         "Beckmann refraction", "dielectric", "rough diffuse", "thin film", *SUBSURFACE.values(), "coat", "emission", "alpha")
 # a group holding every lobe (as groups before version 3 did) renders random-walk subsurface; the
 # lobes standing for other BSDF nodes (the Glossy's colour Fresnel, the Glass BSDF's tint, the
 # Refraction BSDF) are no Principled's
-OTHER_NODES = frozenset({"glossy", "tinted glass", "refraction"})
+OTHER_NODES = frozenset({"glossy", "tinted glass", "refraction", "Beckmann refraction"})
 ALL = frozenset(LOBES) - (frozenset(SUBSURFACE.values()) - {SUBSURFACE[DEFAULT_METHOD]}) - OTHER_NODES
 
 

@@ -108,14 +108,15 @@ def _slice(b, table, z):
     return slice_k, b.math("SUBTRACT", zk, slice_k, label="between k and k+1")
 
 
-def refraction_albedo(b, image, table, NoV, roughness, ior):
-    """A_r, what a solid sphere of Cycles' refraction-only GGX returns at (N.V, roughness, IOR),
-    IOR at least 1: two texel fetches from block 2 Z + 2 + k, z = sqrt((IOR - 1) / (IOR + 1))."""
+def refraction_albedo(b, image, table, NoV, roughness, ior, distribution="GGX"):
+    """A_r, what a solid sphere of Cycles' refraction-only GGX (or BECKMANN) returns at (N.V,
+    roughness, IOR), IOR at least 1: two texel fetches from block 2 Z + 2 + k (Beckmann's 3 Z + 1
+    + k), z = sqrt((IOR - 1) / (IOR + 1))."""
     ior = b.math("MAXIMUM", ior, 1.0, label="IOR >= 1")
     z = b.math("SQRT", _ior_ratio(b, ior), label="z")
     slice_k, slice_t = _slice(b, table, z)
-    return _sliced(b, image, table, _cell(b, table, NoV, roughness), slice_k, slice_t, table.layout.refraction(),
-                   "A_r")
+    return _sliced(b, image, table, _cell(b, table, NoV, roughness), slice_k, slice_t,
+                   table.layout.refraction(0, distribution), "A_r")
 
 
 def glass_albedo(b, image, table, lobe):

@@ -53,6 +53,7 @@ CASES = {
     "refraction": ("ShaderNodeBsdfRefraction", {"Color": (0.9, 0.6, 0.2, 1.0), "IOR": 2.42}, {"distribution": "GGX"},
                    {"refraction"}),
     "refraction bubble": ("ShaderNodeBsdfRefraction", {"IOR": 0.8}, {"distribution": "GGX"}, {"refraction"}),
+    "refraction, default": ("ShaderNodeBsdfRefraction", {"Color": (0.3, 0.8, 0.9, 1.0)}, {}, {"Beckmann refraction"}),
 }
 if HAS_METALLIC:
     CASES.update({
@@ -109,6 +110,21 @@ def test_a_glossy_s_links_values_and_keyframes_reach_its_twin(nodes):
     assert twin.inputs["Anisotropic"].default_value == pytest.approx(0.6)
 
 
+def test_a_refraction_s_twin_follows_its_distribution(nodes):
+    """Beckmann, the node's default, and GGX each have an A_r of their own (table blocks 3 Z + 1 + k
+    and 2 Z + 2 + k): the twin's lobe and closure follow the node's distribution."""
+    material, refraction = bsdf_material("Refraction", "ShaderNodeBsdfRefraction")
+    tree = material.node_tree
+    nodes.convert.convert([material])
+    twin = twin_of(nodes, tree, refraction)
+    closures = lambda: [n.distribution for n in twin.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfRefraction"]  # noqa: E731
+    assert carried(nodes, twin) == {"Beckmann refraction"} and closures() == ["BECKMANN"]
+    refraction.distribution = "GGX"
+    nodes.convert.sync([tree])
+    twin = twin_of(nodes, tree, refraction)
+    assert carried(nodes, twin) == {"refraction"} and closures() == ["GGX"]
+
+
 def test_a_node_the_group_does_not_model_is_left_to_eevee_and_the_rest_converts(nodes):
     material, beckmann = bsdf_material("Beckmann", "ShaderNodeBsdfGlossy", distribution="BECKMANN")
     tree = material.node_tree
@@ -154,10 +170,11 @@ def test_a_physical_conductor_s_twin_holds_its_fitted_metal_and_follows_its_valu
 # scenes/bsdf_coverage.py at four): worst channel of EEVEE / Cycles - 1 over each disc, EEVEE's
 # floor divided out. The bounds hold the issue's targets with room for Cycles' noise at 64 samples
 PARITY_ROWS = ("Glossy gold", "Glossy anisotropic", "Metallic F82 copper", "Conductor gold", "Glass tinted",
-               "Glass white", "Sheen", "Refraction tinted")
+               "Glass white", "Sheen", "Refraction tinted", "Refraction Beckmann")
 PARITY_ROUGHNESS = [0.5, 1.0]
 BOUNDS = {"Glossy gold": 0.012, "Glossy anisotropic": 0.02, "Metallic F82 copper": 0.012,
-          "Conductor gold": 0.012, "Glass white": 0.012, "Sheen": 0.015, "Refraction tinted": 0.03}
+          "Conductor gold": 0.012, "Glass white": 0.012, "Sheen": 0.015, "Refraction tinted": 0.03,
+          "Refraction Beckmann": 0.02}
 # On 4.2, 4.5 and 5.0 a rough white glass's twin reads +1.3% over Cycles at roughness 1 (5.3: within
 # 0.6%; 5.1 and 5.2 not measured; +2.2-2.4% before Cycles' loss inside, luts/shading.GLASS_CYCLES_LOSS,
 # was fitted per release), where EEVEE's own Glass BSDF reads -0.5%: the one sphere the never-further

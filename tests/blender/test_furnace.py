@@ -130,9 +130,10 @@ def test_selected_materials_the_converter_refuses_are_left_out(addon, user_scene
     glass = material.copy()
     glass.name = "Glass"
     tree = glass.node_tree
-    tree.nodes.remove(tree.nodes["Principled BSDF"])  # nothing the converter converts (a Beckmann Refraction BSDF)
-    refraction = tree.nodes.new("ShaderNodeBsdfRefraction")
-    tree.links.new(refraction.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
+    tree.nodes.remove(tree.nodes["Principled BSDF"])  # nothing the converter converts (a Beckmann Glossy BSDF)
+    glossy = tree.nodes.new("ShaderNodeBsdfGlossy")
+    glossy.distribution = "BECKMANN"
+    tree.links.new(glossy.outputs[0], tree.nodes["Material Output"].inputs["Surface"])
     bpy.context.active_object.data.materials.append(glass)
     bpy.ops.compensated_pbr.furnace_scene(source="SELECTED", steps=2)
     furnace = bpy.data.scenes["Compensated PBR Furnace"]

@@ -370,6 +370,8 @@ LOOKUPS = {  # row: what the node computes (nodes/lobes/ggx.py), and the same fr
     "Eavg, block 0": (lambda lobes: lobes["block 0"].Eavg, lambda t, s, NoV, r: t.eavg(r)),
     "A_r, between IOR slices": (lambda lobes: lobes["refraction"],
                                 lambda t, s, NoV, r: t.refraction_albedo(NoV, r, REFRACTION_IOR)),
+    "A_r of Beckmann, between IOR slices": (lambda lobes: lobes["Beckmann refraction"],
+                                            lambda t, s, NoV, r: t.refraction_albedo(NoV, r, REFRACTION_IOR, "BECKMANN")),
 }
 REFRACTION_IOR = 1.7  # between the table's slices 7 and 8
 
@@ -397,7 +399,8 @@ def test_the_node_reads_the_table_as_numpy_does(addon):
         NoV = b.vmath("DOT_PRODUCT", geometry["Normal"], geometry["Incoming"], label="N.V")
         lobes = {"corners": ggx.lookup(b, image, table, NoV, r),
                  "block 0": ggx.lookup(b, image, table, NoV, r, moments=True),
-                 "refraction": ggx.refraction_albedo(b, image, table, NoV, r, REFRACTION_IOR)}
+                 "refraction": ggx.refraction_albedo(b, image, table, NoV, r, REFRACTION_IOR),
+                 "Beckmann refraction": ggx.refraction_albedo(b, image, table, NoV, r, REFRACTION_IOR, "BECKMANN")}
         color = b.node("ShaderNodeCombineXYZ", "N.V, value", [NoV, value(lobes), 0.0]).outputs[0]
         emission = b.node("ShaderNodeEmission", "Emission", {"Color": color})
         b.links.new(emission.outputs[0], b.node("ShaderNodeOutputMaterial", "Output").inputs["Surface"])

@@ -34,7 +34,9 @@ def write_bad(tmp_path, kind):
             attribute = b"cpbr_format\0string\0\x01\0\0\0"
             shipped = str(luts.FORMAT_VERSION).encode()
             assert data.count(attribute + shipped) == 1
-            data, message = data.replace(attribute + shipped, attribute + b"7"), "format version 7 is not supported"
+            later = str(luts.FORMAT_VERSION + 1)  # a format of a later add-on (one character, as the attribute's size)
+            data, message = data.replace(attribute + shipped, attribute + later.encode()), \
+                f"format version {later} is not supported"
         with open(path, "wb") as f:
             f.write(data)
         return path, message

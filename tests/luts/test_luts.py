@@ -1,5 +1,6 @@
 """The table maths, numpy only (no Blender needed for any of these)."""
 
+import itertools
 import os
 import subprocess
 import sys
@@ -205,11 +206,11 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
     """Each channel of each block at the nodes, against the independent references: what
     the shipped-table comparison above holds too, in a second instead of half a minute."""
     small = luts.bake(resolution=5, z_slices=3, samples=4096, chunk=4096 * 3)  # 3 texels a chunk
-    assert small.rgba.shape == (50, 5, 4) and small.metadata["cpbr_samples"] == "4096"
+    assert small.rgba.shape == (60, 5, 4) and small.metadata["cpbr_samples"] == "4096"
     layout = small.layout
     f82, s_block, glass = (lambda j: layout.row(layout.f82, min(j, 4)), lambda k, j: layout.row(layout.dielectric_s(k), j),
                            lambda k, j: layout.row(layout.glass(k), min(j, 4)))
-    refraction_block = lambda k, j: layout.row(layout.refraction(k), min(j, 4))  # noqa: E731
+    refraction_block = lambda k, j, d: layout.row(layout.refraction(k, d), min(j, 4))  # noqa: E731
     nodes = np.linspace(0.0, 1.0, 5)
     z = np.clip(np.linspace(0.0, 1.0, 3), 1e-3, 1.0 - 1e-7)
     etas = (1.0 + z * z) / (1.0 - z * z)
@@ -217,6 +218,9 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
     for j, y in enumerate(nodes):
         roughness = y * y
         assert np.abs(small.rgba[j, :, 3] - TABLE.eavg(roughness)).max() <= EAVG_BOUND
+        # the refraction-only sphere's A_r at this row's columns, per slice and distribution
+        A_r_model = {(k, d): refraction.solid_sphere(luts.table.nov_of_x(nodes), roughness, eta, count=4096, distribution=d)
+                     for (k, eta), d in itertools.product(enumerate(etas[:-1]), ("GGX", "BECKMANN"))}
         for i, NoV in enumerate(luts.table.nov_of_x(nodes)):
             if NoV < 0.05:  # the grazing column: 4096 samples are not enough there
                 continue
@@ -245,9 +249,9 @@ def test_a_small_bake_holds_every_integral_at_its_grid_nodes():
                 assert E_g == pytest.approx(reference.glass_albedo(NoV, roughness, eta, count=1 << 16), abs=2e-3)
                 assert E_g_next == small.rgba[glass(k + 1, j), i, 0] if k + 1 < len(etas) - 1 else True
                 assert small.rgba[glass(k, j), i, 2] == small.rgba[glass(k, j + 1), i, 0]
-            for k, eta in enumerate(etas[:-1]):  # blocks 2 Z + 2 + k: the refraction-only sphere's A_r
-                A_r = small.rgba[refraction_block(k, j), i, 0]
-                assert A_r == pytest.approx(refraction.solid_sphere(NoV, roughness, eta, count=4096), abs=5e-3), (i, j, k)
+            # blocks 2 Z + 2 + k and 3 Z + 1 + k: the refraction-only sphere's A_r, GGX and Beckmann
+            for (k, distribution), A_r in A_r_model.items():
+                assert small.rgba[refraction_block(k, j, distribution), i, 0] == pytest.approx(A_r[i], abs=5e-3), (i, j, k)
         # block Z, B: the glass's Eavg_g on columns z = i / 4, the slices at columns 0, 2, 4
         for column, eta in zip((0, 2, 4), etas):
             expected = reference.average(lambda mu: reference.glass_albedo(mu, roughness, eta, count=1 << 14))
@@ -492,11 +496,11 @@ def test_validate_names_each_problem():
     luts.validate(rgba, meta, "t.exr")  # the shipped table is valid
     cases = [
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_format"}, "no 'cpbr_format' metadata: not a Compensated PBR table"),
-        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 6)"),
+        (rgba, dict(meta, cpbr_format="2"), "format version 2 is not supported (this add-on reads version 7)"),
         (rgba, {k: v for k, v in meta.items() if k != "cpbr_z_slices"}, "resolution metadata missing or not a number"),
         (rgba, dict(meta, cpbr_resolution="sixty-four"), "resolution metadata missing or not a number"),
         (rgba.astype(np.float64), meta, "pixels are float64, expected float32"),
-        (rgba[:, :, :3], meta, "size 64x3136 with 3 channels does not match its metadata (64x3136, RGBA)"),
+        (rgba[:, :, :3], meta, "size 64x4096 with 3 channels does not match its metadata (64x4096, RGBA)"),
         (rgba - 0.5, meta, "values outside [0, 1] (min -0.5, max 0.5)"),
         (rgba + 0.01, meta, "values outside [0, 1] (min 0.01, max 1.01)"),
     ]
@@ -583,12 +587,13 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
     chunked = luts.bake(resolution=5, z_slices=3, samples=64, chunk=64 * 3)  # texels 3 at a time
     assert np.array_equal(small.rgba, chunked.rgba)
     assert small.metadata == {
-        "cpbr_format": "6",
+        "cpbr_format": "7",
         "cpbr_layout": "block0=A,B,E_eevee,Eavg; block1+k=s(z_k),s(z_k+1) at rows j and j+1; "
                        "blockZ=C at rows j and j+1, Eavg_g(z = column) at rows j and j+1; "
                        "blockZ+1+k=E_g(z_k),E_g(z_k+1) at rows j and j+1; "
                        "block2Z=E=A+B, block2Z+1=E_eevee at (i,j),(i+1,j),(i,j+1),(i+1,j+1); "
-                       "block2Z+2+k=A_r(z_k),A_r(z_k+1) at rows j and j+1",
+                       "block2Z+2+k=A_r(z_k),A_r(z_k+1) at rows j and j+1; "
+                       "block3Z+1+k=A_r of Beckmann(z_k),(z_k+1) at rows j and j+1",
         "cpbr_axes": "u=sqrt(NoV) from sqrt(0.001) to 1; v=sqrt(roughness) 0..1 per block; "
                      "z=sqrt((ior-1)/(ior+1))",
         "cpbr_resolution": "5", "cpbr_z_slices": "3", "cpbr_samples": "64",
@@ -596,11 +601,11 @@ def test_a_small_bake_is_complete_and_chunked_the_same():
     luts.validate(small.rgba, small.metadata, "small")
     layout = small.layout
     assert (layout.f82, layout.sliced(), layout.e_corners, layout.e_eevee_corners, layout.blocks) == (
-        3, [1, 2, 4, 5, 8, 9], 6, 7, 10)
+        3, [1, 2, 4, 5, 8, 9, 10, 11], 6, 7, 12)
     block_Z = small.rgba[layout.rows_of(layout.f82)]  # G, A: R, B one row up
     assert np.array_equal(block_Z[:-1, :, 1::2], block_Z[1:, :, 0::2])
     assert np.array_equal(block_Z[-1, :, 1::2], block_Z[-1, :, 0::2])
-    # IOR blocks (s, E_g, A_r): B, A = R, G one row up
+    # IOR blocks (s, E_g, A_r of GGX and Beckmann): B, A = R, G one row up
     for block in (small.rgba[layout.rows_of(k)] for k in layout.sliced()):
         assert np.array_equal(block[:-1, :, 2:], block[1:, :, :2])
         assert np.array_equal(block[-1, :, 2:], block[-1, :, :2])
@@ -708,10 +713,10 @@ def test_dielectric_compensation_on_a_constant_table(ior):
 def test_complete_files_are_told_from_truncated_ones():
     with open(luts.SHIPPED_PATH, "rb") as f:
         data = f.read()
-    exr.check_complete(data)  # 3136 lines, ZIP: 196 chunks of 16, all inside
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 195 of 196 ends past the file\)$"):
+    exr.check_complete(data)  # 4096 lines, ZIP: 256 chunks of 16, all inside
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk 255 of 256 ends past the file\)$"):
         exr.check_complete(data[:-1])
-    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk [1-9]\d* of 196 ends past the file\)$"):
+    with pytest.raises(exr.EXRFormatError, match=r"^truncated \(pixel chunk [1-9]\d* of 256 ends past the file\)$"):
         exr.check_complete(data[:len(data) // 2])  # a cut through the pixels, past the first chunk
     offsets = data.index(b"\0", data.index(b"cpbr_z_slices")) + 1  # inside the last attribute
     with pytest.raises(exr.EXRFormatError, match=r"^truncated or damaged \("):
@@ -1142,34 +1147,44 @@ def test_the_gulbrandsen_metal_gives_the_film_the_conductor_s_own_n_and_k():
 # Cycles' Refraction BSDF (white, GGX) rendered as solid spheres in a white furnace: rows (IOR,
 # roughness, N.V, R, G, B), N.V the mean of a band of the disc or -1 for the whole disc, 256
 # samples (``./dev fixtures refraction``, 5.3.0)
-REFRACTION_CYCLES = np.load(os.path.join(os.path.dirname(__file__), "refraction_solid_cycles_5.3.npy"))
+REFRACTION_CYCLES = {distribution: np.load(os.path.join(os.path.dirname(__file__), name)) for distribution, name in
+                     (("GGX", "refraction_solid_cycles_5.3.npy"), ("BECKMANN", "refraction_beckmann_solid_cycles_5.3.npy"))}
+OTHER_DISTRIBUTION = {"GGX": "BECKMANN", "BECKMANN": "GGX"}
 
 
-def test_a_refraction_only_sphere_lands_on_cycles_solid():
+@pytest.mark.parametrize("distribution", REFRACTION_CYCLES)
+def test_a_refraction_only_sphere_lands_on_cycles_solid(distribution):
     """In, then out or never (no Fresnel, total internal reflection ends the path): the model
-    within 0.016 of Cycles' bands of N.V (measured 0.015, where A falls fastest across a band;
-    0.0013 on average; the bands read from 1 down to 0.3 of the world); a smooth sphere returns
-    all its light, to the rim."""
-    ior, r, NoV, measured = REFRACTION_CYCLES[:, 0], REFRACTION_CYCLES[:, 1], REFRACTION_CYCLES[:, 2], REFRACTION_CYCLES[:, 3]
+    within 0.017 of Cycles' bands of N.V (measured GGX 0.015, Beckmann 0.0166, where A falls
+    fastest across a band; 0.0013 / 0.0014 on average; the bands read from 1 down to 0.17 of the
+    world), the other distribution's model 0.08 off on average; a smooth sphere returns all its
+    light, to the rim."""
+    ior, r, NoV, measured = (REFRACTION_CYCLES[distribution][:, column] for column in range(4))
     bands = NoV >= 0.0  # the rows of whole discs hold N.V -1
-    model = refraction.solid_sphere(NoV[bands], r[bands], ior[bands])
-    assert np.abs(model - measured[bands]).max() <= 0.016 and np.abs(model - measured[bands]).mean() <= 0.002
+    model = refraction.solid_sphere(NoV[bands], r[bands], ior[bands], distribution=distribution)
+    other = refraction.solid_sphere(NoV[bands], r[bands], ior[bands], 512, 64, OTHER_DISTRIBUTION[distribution])
+    assert np.abs(model - measured[bands]).max() <= 0.017 and np.abs(model - measured[bands]).mean() <= 0.002
+    assert np.abs(other - measured[bands]).mean() >= 0.05
     assert measured[bands].min() <= 0.35
-    assert np.allclose(refraction.solid_sphere(np.linspace(1e-3, 1.0, 21), 0.0, np.array([[1.5], [2.42]])), 1.0,
-                       atol=2e-3)
+    assert np.allclose(refraction.solid_sphere(np.linspace(1e-3, 1.0, 21), 0.0, np.array([[1.5], [2.42]]),
+                                               distribution=distribution), 1.0, atol=2e-3)
 
 
-def test_the_table_s_refraction_only_sphere_lands_on_cycles_solid():
-    """A_r as the node reads it (blocks 2 Z + 2 + k, linear between IOR slices): within 0.015 of
-    Cycles' bands (measured 0.014) and 0.002 on average (0.0016); within 0.006 of the model
-    (0.0046); a smooth sphere whole, to the rim."""
-    ior, r, NoV, measured = (REFRACTION_CYCLES[:, column] for column in range(4))
+@pytest.mark.parametrize("distribution", REFRACTION_CYCLES)
+def test_the_table_s_refraction_only_sphere_lands_on_cycles_solid(distribution):
+    """A_r as the node reads it (GGX blocks 2 Z + 2 + k, Beckmann 3 Z + 1 + k, linear between IOR
+    slices): within 0.017 of Cycles' bands (measured GGX 0.0138, Beckmann 0.0137) and 0.002 on
+    average (0.0016, 0.0017); within 0.006 of the model (GGX 0.0046), Beckmann's 0.012 (0.0111, at
+    IOR 2.42, roughness 0.5, N.V 0.975, between the table's nodes, where Cycles reads the model's);
+    a smooth sphere whole, to the rim."""
+    ior, r, NoV, measured = (REFRACTION_CYCLES[distribution][:, column] for column in range(4))
     bands = NoV >= 0.0
-    looked_up = TABLE.refraction_albedo(NoV[bands], r[bands], ior[bands])
+    looked_up = TABLE.refraction_albedo(NoV[bands], r[bands], ior[bands], distribution)
     error = np.abs(looked_up - measured[bands])
-    assert error.max() <= 0.015 and error.mean() <= 0.002
-    assert np.abs(looked_up - refraction.solid_sphere(NoV[bands], r[bands], ior[bands])).max() <= 0.006
-    assert np.allclose(TABLE.refraction_albedo(np.linspace(0.0, 1.0, 11), 0.0, 1.5), 1.0, atol=2e-3)
+    assert error.max() <= 0.017 and error.mean() <= 0.002
+    assert np.abs(looked_up - refraction.solid_sphere(NoV[bands], r[bands], ior[bands], distribution=distribution)
+                  ).max() <= {"GGX": 0.006, "BECKMANN": 0.012}[distribution]
+    assert np.allclose(TABLE.refraction_albedo(np.linspace(0.0, 1.0, 11), 0.0, 1.5, distribution), 1.0, atol=2e-3)
 
 
 # Cycles' white solid glass (Principled, Transmission Weight 1) at IOR 1.1 to 3, rows as
