@@ -54,6 +54,8 @@ NODES = {
                            "metal, edge tint"),
     "Refraction BSDF": ("ShaderNodeBsdfRefraction", lambda c: {"Color": (*c, 1.0)}, {"distribution": "GGX"},
                         "refraction"),
+    "Refraction BSDF, Beckmann": ("ShaderNodeBsdfRefraction", lambda c: {"Color": (*c, 1.0)},
+                                  {"distribution": "BECKMANN"}, "Beckmann refraction"),
 }
 
 
