@@ -17,7 +17,7 @@ def layer(b, s, above):
     if lobe is None:
         return None
     distribution = DISTRIBUTIONS[lobe]
-    b.frame(f"Refraction ({distribution.title()}): what Cycles' refraction-only solid returns (colour = c sqrt(A_r))")
+    b.frame(f"{lobe.capitalize()}: what Cycles' refraction-only solid returns (colour = c sqrt(A_r))")
     A_r = ggx.refraction_albedo(b, s.image, s.table, s.NoV, s.roughness, s.ior, distribution)
     A_r = b.mix("FLOAT", b.math("LESS_THAN", s.ior, 1.0, label="IOR < 1"), A_r, 1.0, label="A_r (1 below IOR 1)")
     color = b.scale(s.base_color, b.math("SQRT", A_r, label="sqrt A_r"), label="c sqrt(A_r)")
