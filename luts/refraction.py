@@ -25,7 +25,8 @@ def transmitted(NoV, roughness, eta, count=2048, distribution="GGX"):
     BECKMANN normals."""
     NoV = np.asarray(NoV, dtype=np.float64).reshape(-1, 1)
     alpha = np.maximum(np.asarray(roughness, dtype=np.float64).reshape(-1, 1) ** 2, ALPHA_MIN)
-    VoH, NoH, x = visible_normals(NoV, alpha, count, slopes=True)
+    normals = visible_normals(NoV, alpha, count, slopes=distribution == "BECKMANN")  # GGX needs no slopes
+    VoH, NoH = normals[:2]
     inv = 1.0 / np.asarray(eta, dtype=np.float64).reshape(-1, 1)
     k = 1.0 - inv * inv * (1.0 - VoH * VoH)
     # L = (inv V.H - sqrt k) m - inv V, its z component
@@ -36,7 +37,7 @@ def transmitted(NoV, roughness, eta, count=2048, distribution="GGX"):
     if distribution == "GGX":
         weight = lambda_V / (lambda_V + lambda_ggx(cos_L, alpha))
     else:
-        weight = beckmann_over_ggx(x) * lambda_V / (
+        weight = beckmann_over_ggx(normals[2]) * lambda_V / (
             1.0 + lambda_beckmann(NoV, alpha) + lambda_beckmann(cos_L, alpha))
     return np.where(below, weight, 0.0), np.where(below, NoL, 0.0)
 
